@@ -1,0 +1,14 @@
+"""diffdrive: models, controllers, obstacle avoidance, simulation and firmware for
+differential-drive mobile robots.
+
+``import diffdrive`` loads no plotting code; figures load matplotlib when first drawn.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("diffdrive")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0.0.0"
+
+__all__ = ["__version__"]

@@ -1,0 +1,53 @@
+"""The one compiled entry point the simulator calls for every built-in controller.
+
+Adding a controller: write its compiled command function, give it a new kernel id, add one
+branch to :func:`control_step` and one :func:`~diffdrive.controllers.base.register` line.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import ArrayLike, NDArray
+
+from .base import register
+from .cartesian import CARTESIAN_KIND, CartesianConfig, cartesian_command
+from .constant import CONSTANT_KIND, ConstantConfig
+
+__all__ = ["control_step", "goal_vector"]
+
+
+def goal_vector(goal: ArrayLike) -> NDArray[np.float64]:
+    """Pack a goal ``[x, y]`` or ``[x, y, theta]`` as ``[x, y, theta, has_theta]``."""
+    g = np.asarray(goal, dtype=float).ravel()
+    if g.shape not in {(2,), (3,)}:
+        raise ValueError(f"goal must be [x, y] or [x, y, theta], got shape {g.shape}")
+    if g.size == 3:
+        return np.array([g[0], g[1], g[2], 1.0])
+    return np.array([g[0], g[1], 0.0, 0.0])
+
+
+@njit(cache=True)
+def control_step(
+    kind: int,
+    params: NDArray[np.float64],
+    state: NDArray[np.float64],
+    x: float,
+    y: float,
+    theta: float,
+    goal: NDArray[np.float64],
+    t: float,
+    dt: float,
+) -> tuple[float, float]:  # pragma: no cover - compiled
+    """Return ``(v, omega)`` of built-in controller ``kind``; may update ``state`` in place."""
+    if kind == CONSTANT_KIND:
+        return params[0], params[1]
+    if kind == CARTESIAN_KIND:
+        return cartesian_command(params, x, y, theta, goal[0], goal[1])
+    return math.nan, math.nan
+
+
+register("constant", ConstantConfig, CONSTANT_KIND, "open-loop constant v and omega")
+register("cartesian", CartesianConfig, CARTESIAN_KIND, "go to a point (eqs 4.20-4.29)")
