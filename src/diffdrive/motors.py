@@ -115,9 +115,7 @@ def motor_state_space(
     """Return ``(A, B)`` of the motor, state ``(omega_m, i)``, input ``e_a`` (eq 3.14)."""
     p = params or MotorParams()
     j, b = p.shaft_inertia, p.shaft_damping
-    a = np.array(
-        [[-b / j, p.k_t / j], [-p.k_b / p.inductance, -p.resistance / p.inductance]]
-    )
+    a = np.array([[-b / j, p.k_t / j], [-p.k_b / p.inductance, -p.resistance / p.inductance]])
     bb = np.array([0.0, 1.0 / p.inductance])
     return a, bb
 

@@ -1,0 +1,85 @@
+"""The robot's physical description: wheels, encoders, footprint, drive and plant model.
+
+Defaults are the thesis robot in SI units (THESIS-NOTES: R = 1.9 cm, L = 9.9 cm, 20-tick
+single-channel encoders, Table 3.1 motors).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+from .controllers.base import ParameterError, check_nonnegative, check_positive
+from .motors import MotorParams
+
+__all__ = ["PLANT_MODELS", "PlantModel", "Robot"]
+
+PlantModel = Literal["kinematic", "dynamic"]
+#: Plant model names and the integer codes the compiled kernels use.
+PLANT_MODELS: dict[str, int] = {"kinematic": 0, "dynamic": 1}
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A differential-drive robot.
+
+    Attributes
+    ----------
+    wheel_radius : float
+        Wheel radius R [m], > 0 (thesis: 0.019). Odometry and the controllers' wheel map use
+        this nominal value; a calibration fault makes the true wheels differ.
+    wheel_separation : float
+        Distance between the wheels' contact points L [m], > 0 (thesis: 0.099). Too small a
+        value makes odometry over-estimate every turn.
+    model : {"kinematic", "dynamic"}
+        ``kinematic``: the commanded (v, omega) become the wheel speeds at once.
+        ``dynamic``: wheel-speed references go through a proportional wheel loop, PWM and the
+        DC motor model, so the wheels lag and saturate.
+    ticks_per_rev : int
+        Encoder ticks per wheel revolution, >= 1 (thesis: 20). Fewer ticks, coarser odometry.
+    encoder : {"single", "quadrature"}
+        ``single``: counts without direction (the thesis robot); odometry takes the sign of
+        the wheel's commanded speed. ``quadrature``: signed counts.
+    radius : float or None
+        Footprint radius for collisions [m], > 0; default half the wheel separation plus 1 cm.
+    wheel_kp : float
+        Proportional gain of the dynamic model's wheel-speed loop [V per rad/s], >= 0. The
+        loop adds a feed-forward ``reference / dc_gain``, so 0 runs it open loop.
+    motor : MotorParams
+        The drive motors (both the same), Table 3.1 by default.
+    """
+
+    wheel_radius: float = 0.019
+    wheel_separation: float = 0.099
+    model: PlantModel = "kinematic"
+    ticks_per_rev: int = 20
+    encoder: Literal["single", "quadrature"] = "single"
+    radius: float | None = None
+    wheel_kp: float = 2.0
+    motor: MotorParams = field(default_factory=MotorParams)
+
+    def __post_init__(self) -> None:
+        check_positive(self, "wheel_radius", "wheel_separation")
+        check_nonnegative(self, "wheel_kp")
+        if self.model not in PLANT_MODELS:
+            raise ParameterError(f"model must be one of {sorted(PLANT_MODELS)}, got {self.model!r}")
+        if self.encoder not in ("single", "quadrature"):
+            raise ParameterError(f"encoder must be 'single' or 'quadrature', got {self.encoder!r}")
+        tpr = self.ticks_per_rev
+        if isinstance(tpr, bool) or not isinstance(tpr, int) or tpr < 1:
+            raise ParameterError(f"ticks_per_rev must be an integer >= 1, got {tpr!r}")
+        if self.radius is not None:
+            check_positive(self, "radius")
+        if not isinstance(self.motor, MotorParams):
+            raise ParameterError("motor must be a MotorParams")
+
+    @property
+    def footprint_radius(self) -> float:
+        """Collision radius [m]: ``radius`` or half the wheel separation plus 1 cm."""
+        return self.radius if self.radius is not None else 0.5 * self.wheel_separation + 0.01
+
+    @property
+    def metres_per_tick(self) -> float:
+        """Wheel travel per encoder tick [m]."""
+        return 2.0 * math.pi * self.wheel_radius / self.ticks_per_rev

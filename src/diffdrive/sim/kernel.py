@@ -1,0 +1,407 @@
+"""The compiled simulation loop.
+
+One robot's whole state is a flat float64 array (layout ``S_*`` below) and its fixed
+parameters another (``P_*``), so the same scalar code runs one robot or a batch
+(``prange`` over robots). Per plant step: control (at the controller's sample, zero-order
+hold) -> wheel loop and motors (dynamic model) -> wheels -> encoders -> pose -> record.
+
+Randomness is counter-based (SplitMix64 of the run's key and a per-step counter), so a run
+is reproducible bit for bit whether it runs alone, in a batch, or in pieces from Python.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+from ..angles import wrap_angle
+from ..controllers.dispatch import control_step
+from ..kinematics import step_pose
+from ..odometry import odometry_increment
+
+# --- state layout -------------------------------------------------------------------------
+S_X, S_Y, S_TH = 0, 1, 2  # true pose
+S_XO, S_YO, S_THO = 3, 4, 5  # odometry pose
+S_WL, S_WR = 6, 7  # wheel speeds [rad/s]
+S_IL, S_IR = 8, 9  # motor currents [A]
+S_EL, S_ER = 10, 11  # encoder positions [ticks, real]
+S_NL, S_NR = 12, 13  # ticks counted since the last sample (as the encoder reports them)
+S_V, S_OM = 14, 15  # held command
+S_PWL, S_PWR = 16, 17  # PWM duty
+S_REFL, S_REFR = 18, 19  # wheel-speed references [rad/s]
+S_PATH = 20  # path length [m]
+S_T = 21  # time [s]
+S_MINCLR = 22  # smallest clearance seen [m] (inf without obstacles)
+S_STATUS = 23  # 0 running, 1 goal reached, 2 collided, 3 timed out, 4 invalid command
+S_TGOAL = 24  # first time the goal was reached (nan if never)
+S_MODE = 25  # current controller mode
+S_NSWITCH = 26  # mode switches
+S_SAMPLE_TL, S_SAMPLE_TR = 27, 28  # ticks of the last sample (signed, for odometry)
+STATE_SIZE = 32
+
+# --- parameter layout ---------------------------------------------------------------------
+P_R, P_SEP, P_RL, P_RR, P_TPR, P_ENC, P_MODEL, P_DT, P_INTEG = 0, 1, 2, 3, 4, 5, 6, 7, 8
+P_SLIP, P_MISS, P_KP, P_SUPPLY, P_GEAR = 9, 10, 11, 12, 13
+P_AD = 14  # 14..17: motor Ad row-major
+P_BD = 18  # 18..19: motor Bd
+P_GTOL, P_HTOL, P_ODOM, P_FEEDBACK, P_RADIUS, P_DCGAIN, P_STOP = 20, 21, 22, 23, 24, 25, 26
+PARAM_SIZE = 32
+
+STATUS_RUNNING, STATUS_GOAL, STATUS_COLLIDED, STATUS_TIMEOUT, STATUS_INVALID = 0, 1, 2, 3, 4
+
+# recorded columns
+REC_COLUMNS = (
+    "t",
+    "x",
+    "y",
+    "theta",
+    "x_odom",
+    "y_odom",
+    "theta_odom",
+    "v",
+    "omega",
+    "wheel_left",
+    "wheel_right",
+    "pwm_left",
+    "pwm_right",
+    "mode",
+)
+N_REC = len(REC_COLUMNS)
+MAX_EVENTS = 4096
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+
+
+@njit(cache=True)
+def uniform(key: np.uint64, counter: int) -> float:  # pragma: no cover - compiled
+    """A uniform number in [0, 1) from SplitMix64 of ``key`` and ``counter``."""
+    z = key + np.uint64(counter) * _GOLDEN
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    z = z ^ (z >> np.uint64(31))
+    return float(z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+@njit(cache=True)
+def set_command(
+    st: NDArray[np.float64], p: NDArray[np.float64], v: float, omega: float
+) -> None:  # pragma: no cover - compiled
+    """Hold a new command and the wheel-speed references it implies (eq 4.5)."""
+    if not (math.isfinite(v) and math.isfinite(omega)):
+        st[S_STATUS] = STATUS_INVALID
+        v, omega = 0.0, 0.0
+    st[S_V] = v
+    st[S_OM] = omega
+    half = 0.5 * p[P_SEP] * omega
+    st[S_REFL] = (v - half) / p[P_R]
+    st[S_REFR] = (v + half) / p[P_R]
+
+
+@njit(cache=True)
+def sample_odometry(
+    st: NDArray[np.float64], p: NDArray[np.float64]
+) -> None:  # pragma: no cover - compiled
+    """Turn the ticks counted since the last sample into an odometry update."""
+    nl, nr = st[S_NL], st[S_NR]
+    if p[P_ENC] == 0.0:  # single channel: the count has no sign; take the commanded one
+        if st[S_REFL] < 0.0:
+            nl = -nl
+        if st[S_REFR] < 0.0:
+            nr = -nr
+    st[S_SAMPLE_TL] = nl
+    st[S_SAMPLE_TR] = nr
+    mpt = 2.0 * math.pi * p[P_R] / p[P_TPR]
+    x, y, th = odometry_increment(
+        st[S_XO], st[S_YO], st[S_THO], nl, nr, mpt, p[P_SEP], int(p[P_ODOM])
+    )
+    st[S_XO] = x
+    st[S_YO] = y
+    st[S_THO] = th
+    st[S_NL] = 0.0
+    st[S_NR] = 0.0
+
+
+@njit(cache=True)
+def _pwm(volts: float, supply: float) -> float:  # pragma: no cover - compiled
+    duty = round(volts / supply * 255.0)
+    if duty > 255.0:
+        return 255.0
+    if duty < -255.0:
+        return -255.0
+    return duty
+
+
+@njit(cache=True)
+def _encoder(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    idx_pos: int,
+    idx_count: int,
+    dangle: float,
+    key: np.uint64,
+    counter: int,
+) -> None:  # pragma: no cover - compiled
+    old = st[idx_pos]
+    new = old + dangle * p[P_TPR] / (2.0 * math.pi)
+    st[idx_pos] = new
+    n = int(math.floor(new) - math.floor(old))
+    if n == 0:
+        return
+    if p[P_MISS] > 0.0:
+        kept = 0
+        for j in range(abs(n)):
+            if uniform(key, counter + (j % 4)) >= p[P_MISS]:
+                kept += 1
+        n = kept if n > 0 else -kept
+    if p[P_ENC] == 0.0:
+        st[idx_count] += abs(n)
+    else:
+        st[idx_count] += n
+
+
+@njit(cache=True)
+def plant_step(
+    st: NDArray[np.float64], p: NDArray[np.float64], k: int, key: np.uint64
+) -> None:  # pragma: no cover - compiled
+    """Advance the plant one step ``dt`` under the held command (step index ``k``)."""
+    dt = p[P_DT]
+    if p[P_MODEL] == 0.0:  # kinematic: the wheels follow their references at once
+        wl, wr = st[S_REFL], st[S_REFR]
+        st[S_PWL] = _pwm(wl / p[P_DCGAIN], p[P_SUPPLY])
+        st[S_PWR] = _pwm(wr / p[P_DCGAIN], p[P_SUPPLY])
+    else:  # dynamic: feed-forward + P wheel loop -> PWM -> armature voltage -> motor
+        for side in range(2):
+            iw, ii, iref, ipwm = S_WL + side, S_IL + side, S_REFL + side, S_PWL + side
+            ref = st[iref]
+            volts = ref / p[P_DCGAIN] + p[P_KP] * (ref - st[iw])
+            duty = _pwm(volts, p[P_SUPPLY])
+            st[ipwm] = duty
+            ea = duty / 255.0 * p[P_SUPPLY]
+            wm = st[iw] / p[P_GEAR]
+            cur = st[ii]
+            wm_new = p[P_AD] * wm + p[P_AD + 1] * cur + p[P_BD] * ea
+            cur_new = p[P_AD + 2] * wm + p[P_AD + 3] * cur + p[P_BD + 1] * ea
+            st[iw] = wm_new * p[P_GEAR]
+            st[ii] = cur_new
+        wl, wr = st[S_WL], st[S_WR]
+    st[S_WL] = wl
+    st[S_WR] = wr
+    base = k * 16
+    _encoder(st, p, S_EL, S_NL, wl * dt, key, base + 4)
+    _encoder(st, p, S_ER, S_NR, wr * dt, key, base + 8)
+    gl, gr = 1.0, 1.0
+    if p[P_SLIP] > 0.0:
+        gl = max(0.0, 1.0 - 2.0 * p[P_SLIP] * uniform(key, base))
+        gr = max(0.0, 1.0 - 2.0 * p[P_SLIP] * uniform(key, base + 1))
+    sl = gl * p[P_RL] * wl
+    sr = gr * p[P_RR] * wr
+    v = 0.5 * (sl + sr)
+    omega = (sr - sl) / p[P_SEP]
+    x0, y0 = st[S_X], st[S_Y]
+    x, y, th = step_pose(x0, y0, st[S_TH], v, omega, dt, int(p[P_INTEG]))
+    st[S_X] = x
+    st[S_Y] = y
+    st[S_TH] = th
+    st[S_PATH] += math.sqrt((x - x0) * (x - x0) + (y - y0) * (y - y0))
+    st[S_T] = (k + 1) * dt
+
+
+@njit(cache=True)
+def check_goal(
+    st: NDArray[np.float64], p: NDArray[np.float64], goal: NDArray[np.float64]
+) -> bool:  # pragma: no cover - compiled
+    """Record the first time the goal is reached; return whether it is reached now."""
+    dx, dy = goal[0] - st[S_X], goal[1] - st[S_Y]
+    ok = dx * dx + dy * dy <= p[P_GTOL] * p[P_GTOL]
+    if ok and goal[3] != 0.0 and math.isfinite(p[P_HTOL]):
+        ok = abs(wrap_angle(st[S_TH] - goal[2])) <= p[P_HTOL]
+    if ok and math.isnan(st[S_TGOAL]):
+        st[S_TGOAL] = st[S_T]
+    return ok
+
+
+@njit(cache=True)
+def record_row(
+    st: NDArray[np.float64], rec: NDArray[np.float64], row: int
+) -> None:  # pragma: no cover - compiled
+    """Write the recorded columns (``REC_COLUMNS``) of the current state into ``rec[row]``."""
+    rec[row, 0] = st[S_T]
+    rec[row, 1] = st[S_X]
+    rec[row, 2] = st[S_Y]
+    rec[row, 3] = st[S_TH]
+    rec[row, 4] = st[S_XO]
+    rec[row, 5] = st[S_YO]
+    rec[row, 6] = st[S_THO]
+    rec[row, 7] = st[S_V]
+    rec[row, 8] = st[S_OM]
+    rec[row, 9] = st[S_WL]
+    rec[row, 10] = st[S_WR]
+    rec[row, 11] = st[S_PWL]
+    rec[row, 12] = st[S_PWR]
+    rec[row, 13] = st[S_MODE]
+
+
+@njit(cache=True)
+def init_state(
+    st: NDArray[np.float64], start: NDArray[np.float64]
+) -> None:  # pragma: no cover - compiled
+    """Put a robot at rest at ``start`` with its odometry agreeing."""
+    st[:] = 0.0
+    st[S_X] = start[0]
+    st[S_Y] = start[1]
+    st[S_TH] = start[2]
+    st[S_XO] = start[0]
+    st[S_YO] = start[1]
+    st[S_THO] = start[2]
+    st[S_MINCLR] = math.inf
+    st[S_TGOAL] = math.nan
+
+
+@njit(cache=True)
+def advance(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    kind: int,
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    k0: int,
+    k1: int,
+    control_every: int,
+    record_every: int,
+    key: np.uint64,
+    rec: NDArray[np.float64],
+    row: int,
+    events: NDArray[np.float64],
+) -> tuple[int, int]:  # pragma: no cover - compiled
+    """Run plant steps ``k0 .. k1 - 1``; return ``(next step, next record row)``.
+
+    With ``kind >= 0`` the built-in controller ``kind`` runs at every sample boundary. With
+    ``kind < 0`` the caller has set the command (a Python controller) and ``k1 - k0`` must
+    not cross a sample boundary. Rows are recorded every ``record_every`` steps (``rec`` may
+    have zero rows: then nothing is recorded). Stops early when the run ends.
+    """
+    n_rows = rec.shape[0]
+    k = k0
+    dt = p[P_DT]
+    while k < k1:
+        if kind >= 0 and k % control_every == 0:
+            sample_odometry(st, p)
+            if p[P_FEEDBACK] == 0.0:
+                x, y, th = st[S_X], st[S_Y], st[S_TH]
+            else:
+                x, y, th = st[S_XO], st[S_YO], st[S_THO]
+            v, om = control_step(kind, cparams, cstate, x, y, th, goal, k * dt, dt * control_every)
+            set_command(st, p, v, om)
+            mode = cstate[cstate.shape[0] - 1]
+            if mode != st[S_MODE]:
+                ne = int(st[S_NSWITCH])
+                if ne < events.shape[0]:
+                    events[ne, 0] = k * dt
+                    events[ne, 1] = st[S_MODE]
+                    events[ne, 2] = mode
+                st[S_NSWITCH] = ne + 1
+                st[S_MODE] = mode
+        if k % record_every == 0 and row < n_rows:
+            record_row(st, rec, row)
+            row += 1
+        plant_step(st, p, k, key)
+        k += 1
+        reached = check_goal(st, p, goal)
+        if st[S_STATUS] != STATUS_RUNNING:
+            break
+        if reached and p[P_STOP] != 0.0:
+            st[S_STATUS] = STATUS_GOAL
+            break
+    return k, row
+
+
+@njit(cache=True)
+def finish(
+    st: NDArray[np.float64], n_steps: int, k: int, rec: NDArray[np.float64], row: int
+) -> int:  # pragma: no cover - compiled
+    """Close a run: timeout status and a final recorded row; return the rows used."""
+    if st[S_STATUS] == STATUS_RUNNING and k >= n_steps:
+        st[S_STATUS] = STATUS_TIMEOUT if math.isnan(st[S_TGOAL]) else STATUS_GOAL
+    if row < rec.shape[0] and (row == 0 or rec[row - 1, 0] != st[S_T]):
+        record_row(st, rec, row)
+        row += 1
+    return row
+
+
+@njit(cache=True)
+def run_one(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    kind: int,
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    start: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    record_every: int,
+    key: np.uint64,
+    rec: NDArray[np.float64],
+    events: NDArray[np.float64],
+) -> int:  # pragma: no cover - compiled
+    """Run one robot with a built-in controller from rest to the end; return rows recorded."""
+    init_state(st, start)
+    k, row = advance(
+        st,
+        p,
+        kind,
+        cparams,
+        cstate,
+        goal,
+        0,
+        n_steps,
+        control_every,
+        record_every,
+        key,
+        rec,
+        0,
+        events,
+    )
+    return finish(st, n_steps, k, rec, row)
+
+
+@njit(cache=True, parallel=True)
+def run_batch(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    kinds: NDArray[np.int64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    record_every: int,
+    keys: NDArray[np.uint64],
+    rec: NDArray[np.float64],
+    events: NDArray[np.float64],
+    rows: NDArray[np.int64],
+) -> None:  # pragma: no cover - compiled
+    """Run N robots (leading axis of every array) in parallel; ``rows[i]`` gets rows used."""
+    for i in prange(st.shape[0]):
+        rows[i] = run_one(
+            st[i],
+            p[i],
+            kinds[i],
+            cparams[i],
+            cstate[i],
+            goals[i],
+            starts[i],
+            n_steps,
+            control_every,
+            record_every,
+            keys[i],
+            rec[i],
+            events[i],
+        )

@@ -1,0 +1,81 @@
+"""A scenario: everything one run needs, as validated plain data."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..controllers.base import Controller, ParameterError
+from ..robot import Robot
+from .config import Faults, SimConfig
+
+__all__ = ["PythonController", "Scenario"]
+
+#: A user's controller: ``f(t [s], pose (3,), goal (2,) or (3,)) -> (v [m/s], omega [rad/s])``.
+PythonController = Callable[[float, NDArray[np.float64], NDArray[np.float64]], Any]
+
+
+def _vector(name: str, value: Any, sizes: tuple[int, ...]) -> tuple[float, ...]:
+    try:
+        arr = np.asarray(value, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a list of numbers, got {value!r}") from None
+    if arr.size not in sizes:
+        want = " or ".join(str(s) for s in sizes)
+        raise ParameterError(f"{name} must have {want} numbers, got {arr.size}")
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(f"{name} must be finite, got {value!r}")
+    return tuple(float(v) for v in arr)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A complete run description.
+
+    Attributes
+    ----------
+    controller : Controller or callable
+        A built-in controller (``make_controller(...)``) or a Python callable
+        ``f(t, pose, goal) -> (v, omega)``.
+    start : tuple of float
+        ``[x, y, theta]`` [m, m, rad].
+    goal : tuple of float
+        ``[x, y]`` or ``[x, y, theta]``.
+    robot, sim, faults :
+        The robot, the simulation settings and the injected faults.
+    name : str
+        Shown in results and used for default output folders.
+    obstacles : tuple
+        Obstacle descriptions (see the world module); empty for free space.
+    """
+
+    controller: Controller | PythonController
+    start: tuple[float, ...] = (0.0, 0.0, 0.0)
+    goal: tuple[float, ...] = (1.0, 1.0)
+    robot: Robot = field(default_factory=Robot)
+    sim: SimConfig = field(default_factory=SimConfig)
+    faults: Faults = field(default_factory=Faults)
+    name: str = "scenario"
+    obstacles: tuple[Any, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "start", _vector("start", self.start, (3,)))
+        object.__setattr__(self, "goal", _vector("goal", self.goal, (2, 3)))
+        if not (isinstance(self.controller, Controller) or callable(self.controller)):
+            raise ParameterError("controller must be a built-in Controller or a callable")
+        for attr, kind in (("robot", Robot), ("sim", SimConfig), ("faults", Faults)):
+            if not isinstance(getattr(self, attr), kind):
+                raise ParameterError(f"{attr} must be a {kind.__name__}")
+        if self.sim.heading_tolerance is not None and len(self.goal) == 2:
+            pass  # a heading tolerance without a goal heading is simply unused
+        if not math.isfinite(sum(self.start)):
+            raise ParameterError("start must be finite")
+
+    def replace(self, **changes: Any) -> Scenario:
+        """A copy with some fields changed (validated again)."""
+        return replace(self, **changes)

@@ -1,0 +1,273 @@
+"""``simulate()`` and ``simulate_batch()``: run scenarios through the compiled loop."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..controllers.base import CONTROLLER_STATE_SIZE, Controller, ParameterError
+from ..controllers.dispatch import goal_vector
+from ..kinematics import INTEGRATORS
+from ..motors import motor_discrete
+from ..robot import PLANT_MODELS
+from . import kernel as K
+from .scenario import Scenario
+from .trajectory import Trajectory
+
+__all__ = ["pack_params", "run_key", "simulate", "simulate_batch"]
+
+_STATUS = {
+    K.STATUS_GOAL: "goal",
+    K.STATUS_COLLIDED: "collided",
+    K.STATUS_TIMEOUT: "timeout",
+    K.STATUS_INVALID: "invalid",
+    K.STATUS_RUNNING: "running",
+}
+
+
+def run_key(seed: int) -> np.uint64:
+    """The run's noise key, drawn from its ``numpy.random.Generator(seed)``."""
+    rng = np.random.default_rng(seed)
+    return np.uint64(rng.integers(0, 2**63 - 1, dtype=np.int64))
+
+
+def pack_params(scenario: Scenario) -> NDArray[np.float64]:
+    """The plant parameter vector (layout ``kernel.P_*``) of a scenario."""
+    r, s, f = scenario.robot, scenario.sim, scenario.faults
+    p = np.zeros(K.PARAM_SIZE)
+    p[K.P_R] = r.wheel_radius
+    p[K.P_SEP] = r.wheel_separation
+    p[K.P_RL] = r.wheel_radius * (1.0 + f.wheel_radius_error[0])
+    p[K.P_RR] = r.wheel_radius * (1.0 + f.wheel_radius_error[1])
+    p[K.P_TPR] = r.ticks_per_rev
+    p[K.P_ENC] = 0.0 if r.encoder == "single" else 1.0
+    p[K.P_MODEL] = PLANT_MODELS[r.model]
+    p[K.P_DT] = s.dt
+    p[K.P_INTEG] = INTEGRATORS[s.integrator]
+    p[K.P_SLIP] = f.slip
+    p[K.P_MISS] = f.missed_tick_prob
+    p[K.P_KP] = r.wheel_kp
+    p[K.P_SUPPLY] = r.motor.supply_voltage
+    p[K.P_GEAR] = r.motor.gear_ratio
+    ad, bd = motor_discrete(r.motor, s.dt)
+    p[K.P_AD : K.P_AD + 4] = ad.ravel()
+    p[K.P_BD : K.P_BD + 2] = bd
+    p[K.P_GTOL] = s.goal_tolerance
+    p[K.P_HTOL] = math.inf if s.heading_tolerance is None else s.heading_tolerance
+    p[K.P_ODOM] = INTEGRATORS[s.odometry]
+    p[K.P_FEEDBACK] = 0.0 if s.feedback == "true" else 1.0
+    p[K.P_RADIUS] = r.footprint_radius
+    p[K.P_DCGAIN] = r.motor.dc_gain
+    p[K.P_STOP] = 1.0 if s.stop_at_goal else 0.0
+    return p
+
+
+def _n_rows(scenario: Scenario) -> int:
+    return scenario.sim.n_steps // scenario.sim.record_every + 2
+
+
+def _trajectory(
+    scenario: Scenario,
+    st: NDArray[np.float64],
+    rec: NDArray[np.float64],
+    rows: int,
+    events: NDArray[np.float64],
+) -> Trajectory:
+    tg = st[K.S_TGOAL]
+    mc = st[K.S_MINCLR]
+    return Trajectory.from_record(
+        rec[:rows].copy(),
+        events=events,
+        n_events=int(st[K.S_NSWITCH]),
+        status=_STATUS[int(st[K.S_STATUS])],
+        time_to_goal=None if math.isnan(tg) else float(tg),
+        path_length=float(st[K.S_PATH]),
+        min_clearance=None if math.isinf(mc) else float(mc),
+        final_pose=(float(st[K.S_X]), float(st[K.S_Y]), float(st[K.S_TH])),
+        final_pose_odom=(float(st[K.S_XO]), float(st[K.S_YO]), float(st[K.S_THO])),
+        goal=scenario.goal,
+        seed=scenario.sim.seed,
+        scenario=scenario.name,
+    )
+
+
+def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
+    """Run one scenario and return its :class:`Trajectory`.
+
+    A built-in controller runs entirely in the compiled loop; a Python callable is called
+    once per control sample between compiled plant steps: slower, never different.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        What to run.
+    record : bool
+        Record the time series (otherwise only the first and final rows).
+
+    Examples
+    --------
+    >>> from diffdrive.controllers import make_controller
+    >>> sc = Scenario(make_controller("cartesian", k_s=0.4, k_theta=0.5), goal=(1.0, 1.0))
+    >>> simulate(sc).reached_goal
+    True
+    """
+    if not isinstance(scenario, Scenario):
+        raise ParameterError(f"simulate() takes a Scenario, got {type(scenario).__name__}")
+    p = pack_params(scenario)
+    s = scenario.sim
+    n_steps, ce, re = s.n_steps, s.control_every, s.record_every
+    rec = np.zeros((_n_rows(scenario) if record else 0, K.N_REC))
+    events = np.zeros((K.MAX_EVENTS, 3))
+    st = np.zeros(K.STATE_SIZE)
+    goal = goal_vector(scenario.goal)
+    start = np.array(scenario.start)
+    key = run_key(s.seed)
+    ctrl = scenario.controller
+    if isinstance(ctrl, Controller):
+        ctrl.reset()
+        rows = K.run_one(
+            st,
+            p,
+            ctrl.spec.kind,
+            ctrl.params,
+            ctrl.state,
+            goal,
+            start,
+            n_steps,
+            ce,
+            re,
+            key,
+            rec,
+            events,
+        )
+    else:
+        rows = _run_python(ctrl, scenario, st, p, goal, start, n_steps, ce, re, key, rec, events)
+    if not record:
+        rec = np.zeros((2, K.N_REC))
+        K.record_row(st, rec, 1)
+        rec[0, 0], rec[0, 1:4], rec[0, 4:7] = 0.0, start, start
+        rows = 2
+    return _trajectory(scenario, st, rec, rows, events)
+
+
+def _run_python(
+    ctrl: Any,
+    scenario: Scenario,
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    start: NDArray[np.float64],
+    n_steps: int,
+    ce: int,
+    re: int,
+    key: np.uint64,
+    rec: NDArray[np.float64],
+    events: NDArray[np.float64],
+) -> int:
+    if hasattr(ctrl, "reset"):
+        ctrl.reset()
+    empty = np.zeros(1)
+    g_user = np.array(scenario.goal)
+    feedback_odom = scenario.sim.feedback == "odometry"
+    dt = scenario.sim.dt
+    K.init_state(st, start)
+    k, row = 0, 0
+    lo = K.S_XO if feedback_odom else K.S_X
+    advance, sample, set_command = K.advance, K.sample_odometry, K.set_command
+    while k < n_steps:
+        sample(st, p)
+        out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user)
+        try:
+            v, omega = float(out[0]), float(out[1])
+        except (TypeError, IndexError, ValueError):
+            raise ParameterError(
+                f"the Python controller must return (v, omega) as two numbers, got {out!r}"
+            ) from None
+        set_command(st, p, v, omega)
+        k, row = advance(
+            st, p, -1, empty, empty, goal, k, min(k + ce, n_steps), ce, re, key, rec, row, events
+        )
+        if st[K.S_STATUS] != K.STATUS_RUNNING:
+            break
+    return int(K.finish(st, n_steps, k, rec, row))
+
+
+def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> list[Trajectory]:
+    """Run many scenarios in one compiled, parallel batch.
+
+    Every scenario must use a built-in controller and share ``dt``, ``duration``,
+    ``control_period`` and ``record_dt``; robots, gains, starts, goals, faults and seeds may
+    differ. Each result equals ``simulate(scenario)`` bit for bit.
+    """
+    items = list(scenarios)
+    if not items:
+        return []
+    first = items[0].sim
+    for i, sc in enumerate(items):
+        if not isinstance(sc, Scenario):
+            raise ParameterError(f"scenario {i} is a {type(sc).__name__}, not a Scenario")
+        if not isinstance(sc.controller, Controller):
+            raise ParameterError(
+                f"scenario {i} ({sc.name}) has a Python controller; batches run built-in "
+                "controllers only (use simulate() for it)"
+            )
+        s = sc.sim
+        if (s.dt, s.n_steps, s.control_every, s.record_every) != (
+            first.dt,
+            first.n_steps,
+            first.control_every,
+            first.record_every,
+        ):
+            raise ParameterError(
+                f"scenario {i} ({sc.name}) has a different dt, duration, control_period or "
+                "record_dt from scenario 0; a batch shares them"
+            )
+    n = len(items)
+    width = max(len(sc.controller.params) for sc in items)  # type: ignore[union-attr]
+    cparams = np.zeros((n, width))
+    kinds = np.empty(n, dtype=np.int64)
+    for i, sc in enumerate(items):
+        c = sc.controller
+        assert isinstance(c, Controller)
+        cparams[i, : len(c.params)] = c.params
+        kinds[i] = c.spec.kind
+    p = np.stack([pack_params(sc) for sc in items])
+    goals = np.stack([goal_vector(sc.goal) for sc in items])
+    starts = np.array([sc.start for sc in items])
+    keys = np.array([run_key(sc.sim.seed) for sc in items], dtype=np.uint64)
+    rows_per = _n_rows(items[0]) if record else 0
+    rec = np.zeros((n, rows_per, K.N_REC))
+    events = np.zeros((n, K.MAX_EVENTS if record else 64, 3))
+    st = np.zeros((n, K.STATE_SIZE))
+    cstate = np.zeros((n, CONTROLLER_STATE_SIZE))
+    rows = np.zeros(n, dtype=np.int64)
+    K.run_batch(
+        st,
+        p,
+        kinds,
+        cparams,
+        cstate,
+        goals,
+        starts,
+        first.n_steps,
+        first.control_every,
+        first.record_every,
+        keys,
+        rec,
+        events,
+        rows,
+    )
+    out = []
+    for i, sc in enumerate(items):
+        if record:
+            out.append(_trajectory(sc, st[i], rec[i], int(rows[i]), events[i]))
+        else:
+            r = np.zeros((2, K.N_REC))
+            r[0, 1:4], r[0, 4:7] = sc.start, sc.start
+            K.record_row(st[i], r, 1)
+            out.append(_trajectory(sc, st[i], r, 2, events[i]))
+    return out
