@@ -1,6 +1,6 @@
-"""diffdrive: models, controllers, obstacle avoidance, simulation and firmware for
-differential-drive mobile robots.
+"""diffdrive: a toolkit for differential-drive mobile robots.
 
+Models, controllers, obstacle avoidance, simulation and firmware.
 ``import diffdrive`` loads no plotting code; figures load matplotlib when first drawn.
 """
 

@@ -90,7 +90,7 @@ class SimConfig:
     @property
     def n_steps(self) -> int:
         """Plant steps in the full duration."""
-        return int(math.floor(self.duration / self.dt + 1e-9))
+        return math.floor(self.duration / self.dt + 1e-9)
 
     @property
     def control_every(self) -> int:
