@@ -1,0 +1,21 @@
+"""Scenario files: the strict YAML loader and the packaged scenarios."""
+
+from .loader import (
+    TOP_LEVEL_KEYS,
+    ScenarioError,
+    apply_overrides,
+    list_packaged,
+    load_scenario,
+    parse_scenario,
+    resolve_scenario,
+)
+
+__all__ = [
+    "TOP_LEVEL_KEYS",
+    "ScenarioError",
+    "apply_overrides",
+    "list_packaged",
+    "load_scenario",
+    "parse_scenario",
+    "resolve_scenario",
+]

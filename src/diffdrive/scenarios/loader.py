@@ -1,0 +1,352 @@
+"""The strict scenario-file loader.
+
+A scenario file is YAML with a fixed top level (``name``, ``robot``, ``start``, ``goal``,
+``controller``, ``simulation``, ``obstacles``). Every key is checked: an unknown key gets a
+"did you mean", a duplicated key is an error, and every value is checked against the
+parameter it sets. Errors are :class:`ScenarioError`, whose message names the file, the key
+path, the bad value and what is allowed.
+
+Nested keys map one to one onto the fields of :class:`~diffdrive.robot.Robot` (and
+``robot.motor`` onto :class:`~diffdrive.motors.MotorParams`),
+:class:`~diffdrive.sim.SimConfig` (and ``simulation.faults`` onto
+:class:`~diffdrive.sim.Faults`) and the chosen controller's config class.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import types
+import typing
+from collections.abc import Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ..controllers.base import Controller, ParameterError, did_you_mean, get_controller
+from ..motors import MotorParams
+from ..robot import Robot
+from ..sim.config import Faults, SimConfig
+from ..sim.scenario import Scenario
+
+__all__ = [
+    "TOP_LEVEL_KEYS",
+    "ScenarioError",
+    "apply_overrides",
+    "list_packaged",
+    "load_scenario",
+    "parse_scenario",
+    "resolve_scenario",
+]
+
+TOP_LEVEL_KEYS = ("name", "robot", "start", "goal", "controller", "simulation", "obstacles")
+_PACKAGED = "packaged"
+
+
+class ScenarioError(ValueError):
+    """A scenario file (or override) is invalid; the message says where and how to fix it."""
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that rejects duplicated mapping keys."""
+
+
+def _no_duplicates(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> Any:
+    seen: dict[Any, Any] = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+        if key in seen:
+            line = key_node.start_mark.line + 1
+            raise ScenarioError(f"line {line}: key {key!r} appears twice")
+        seen[key] = True
+    return loader.construct_mapping(node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _no_duplicates)
+
+
+def _fail(source: str, path: str, message: str) -> ScenarioError:
+    where = f"{source}: {path}" if path else source
+    return ScenarioError(f"{where}: {message}")
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _check_finite(value: Any, source: str, path: str) -> None:
+    """Reject NaN and infinities anywhere in a file."""
+    if _is_number(value) and not math.isfinite(value):
+        raise _fail(source, path, f"{value!r} is not a finite number")
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            _check_finite(v, source, f"{path}.{k}" if path else str(k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            _check_finite(v, source, f"{path}[{i}]")
+
+
+def _describe(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if origin is typing.Literal:
+        return "one of " + ", ".join(repr(a) for a in typing.get_args(tp))
+    if origin in (types.UnionType, typing.Union):
+        return " or ".join(_describe(a) for a in typing.get_args(tp) if a is not type(None))
+    if tp is float:
+        return "a number"
+    if tp is int:
+        return "an integer"
+    if tp is bool:
+        return "true or false"
+    if origin is tuple:
+        return "a list of numbers"
+    return getattr(tp, "__name__", str(tp))
+
+
+def _coerce(tp: Any, value: Any, source: str, path: str) -> Any:
+    """Check ``value`` against the annotation ``tp``; return it in the field's type."""
+    origin = typing.get_origin(tp)
+    bad = _fail(source, path, f"got {value!r}; expected {_describe(tp)}")
+    if origin in (types.UnionType, typing.Union):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        for a in args:
+            if a is type(None):
+                continue
+            try:
+                return _coerce(a, value, source, path)
+            except ScenarioError:
+                continue
+        raise bad
+    if origin is typing.Literal:
+        if value not in typing.get_args(tp):
+            choices = [str(a) for a in typing.get_args(tp)]
+            hint = did_you_mean(str(value), choices)
+            raise _fail(source, path, f"got {value!r}{hint}; expected {_describe(tp)}")
+        return value
+    if tp is float:
+        if not _is_number(value):
+            raise bad
+        return float(value)
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad
+        return value
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise bad
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise bad
+        return value
+    if origin is tuple:
+        if not isinstance(value, list | tuple) or not all(_is_number(v) for v in value):
+            raise bad
+        return tuple(float(v) for v in value)
+    return value
+
+
+def build_config(cls: type, raw: Any, source: str, path: str, nested: Mapping[str, Any]) -> Any:
+    """Build dataclass ``cls`` from the mapping ``raw`` at key ``path``, strictly.
+
+    ``nested`` maps field names to a builder for fields that are themselves mappings.
+    """
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, Mapping):
+        raise _fail(source, path, f"expected a mapping of keys, got {raw!r}")
+    hints = typing.get_type_hints(cls)
+    names = [f.name for f in dataclasses.fields(cls)]
+    kwargs: dict[str, Any] = {}
+    for key, value in raw.items():
+        sub = f"{path}.{key}" if path else str(key)
+        if key not in names:
+            allowed = ", ".join(n for n in names)
+            raise _fail(
+                source, sub, f"unknown key{did_you_mean(str(key), names)}; allowed: {allowed}"
+            )
+        if key in nested:
+            kwargs[key] = nested[key](value, sub)
+        else:
+            kwargs[key] = _coerce(hints[key], value, source, sub)
+    try:
+        return cls(**kwargs)
+    except (ParameterError, ValueError, TypeError) as exc:
+        msg = str(exc)
+        first = msg.split(" ", 1)[0].split(".")[-1]
+        if first in names:  # the message names a field: point at it
+            return_path = f"{path}.{first}" if path else first
+            raise _fail(source, return_path, msg) from None
+        raise _fail(source, path, msg) from None
+
+
+def _controller(raw: Any, source: str) -> Controller:
+    if not isinstance(raw, Mapping) or "type" not in raw:
+        raise _fail(
+            source,
+            "controller",
+            "expected a mapping with a 'type' key, e.g. {type: cartesian, k_s: 0.4, k_theta: 0.5}",
+        )
+    params = {k: v for k, v in raw.items() if k != "type"}
+    try:
+        spec = get_controller(str(raw["type"]))
+    except ParameterError as exc:
+        raise _fail(source, "controller.type", str(exc)) from None
+    config = build_config(spec.config_cls, params, source, "controller", {})
+    return Controller(spec, config)
+
+
+def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
+    """Validate a scenario given as plain data (a parsed YAML document)."""
+    if not isinstance(data, Mapping):
+        raise _fail(
+            source,
+            "",
+            "a scenario file must be a mapping of the top-level keys " + ", ".join(TOP_LEVEL_KEYS),
+        )
+    for key in data:
+        if key not in TOP_LEVEL_KEYS:
+            raise _fail(
+                source,
+                str(key),
+                f"unknown top-level key{did_you_mean(str(key), TOP_LEVEL_KEYS)}; "
+                f"allowed: {', '.join(TOP_LEVEL_KEYS)}",
+            )
+    _check_finite(dict(data), source, "")
+    if "controller" not in data:
+        raise _fail(source, "controller", "missing; e.g. {type: cartesian, k_s: 0.4, k_theta: 0.5}")
+    name = data.get("name", Path(source).stem)
+    if not isinstance(name, str) or not name:
+        raise _fail(source, "name", f"expected a non-empty string, got {name!r}")
+
+    def motor(raw: Any, path: str) -> MotorParams:
+        return build_config(MotorParams, raw, source, path, {})  # type: ignore[no-any-return]
+
+    def faults(raw: Any, path: str) -> Faults:
+        return build_config(Faults, raw, source, path, {})  # type: ignore[no-any-return]
+
+    robot = build_config(Robot, data.get("robot"), source, "robot", {"motor": motor})
+    sim_raw = data.get("simulation")
+    sim_map = dict(sim_raw) if isinstance(sim_raw, Mapping) else sim_raw
+    fault_cfg = Faults()
+    if isinstance(sim_map, dict) and "faults" in sim_map:
+        fault_cfg = faults(sim_map.pop("faults"), "simulation.faults")
+    sim = build_config(SimConfig, sim_map, source, "simulation", {})
+    controller = _controller(data["controller"], source)
+    obstacles = data.get("obstacles") or []
+    if not isinstance(obstacles, list):
+        raise _fail(source, "obstacles", f"expected a list, got {obstacles!r}")
+    if obstacles:
+        raise _fail(source, "obstacles", "obstacle worlds are not supported yet; use []")
+    try:
+        return Scenario(
+            controller=controller,
+            start=data.get("start", (0.0, 0.0, 0.0)),
+            goal=data.get("goal", (1.0, 1.0)),
+            robot=robot,
+            sim=sim,
+            faults=fault_cfg,
+            name=name,
+            obstacles=tuple(obstacles),
+        )
+    except ParameterError as exc:
+        msg = str(exc)
+        key = msg.split(" ", 1)[0] if msg.split(" ", 1)[0] in ("start", "goal") else ""
+        raise _fail(source, key, msg) from None
+
+
+def _read_yaml(text: str, source: str) -> Any:
+    try:
+        return yaml.load(text, Loader=_StrictLoader)  # a SafeLoader subclass
+    except ScenarioError as exc:
+        raise ScenarioError(f"{source}: {exc}") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ScenarioError(f"{source}:{where}: not valid YAML: {problem}") from None
+
+
+def parse_value(text: str) -> Any:
+    """Parse an override's value as a YAML scalar or flow collection (``0.3``, ``[1, 2]``)."""
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def apply_overrides(data: Any, overrides: list[str], source: str) -> Any:
+    """Apply ``key.path=value`` overrides to parsed scenario data (a copy is returned)."""
+    import copy
+
+    out = copy.deepcopy(data) if isinstance(data, dict) else {}
+    for item in overrides:
+        if "=" not in item:
+            raise ScenarioError(f"--set {item!r}: expected key.path=value, e.g. controller.k_s=0.3")
+        path, _, value = item.partition("=")
+        keys = [k for k in path.strip().split(".") if k]
+        if not keys:
+            raise ScenarioError(f"--set {item!r}: empty key path")
+        node = out
+        for k in keys[:-1]:
+            child = node.get(k)
+            if child is None:
+                child = {}
+                node[k] = child
+            if not isinstance(child, dict):
+                raise ScenarioError(f"--set {item!r}: {k!r} is not a mapping in {source}")
+            node = child
+        node[keys[-1]] = parse_value(value)
+    return out
+
+
+def _packaged_root() -> Any:
+    return resources.files("diffdrive.scenarios").joinpath(_PACKAGED)
+
+
+def list_packaged() -> list[str]:
+    """Names of the packaged scenarios (``go-to-point``, ``thesis/fig4.16``, ...)."""
+    root = Path(str(_packaged_root()))
+    return sorted(
+        str(p.relative_to(root).with_suffix("")).replace("\\", "/") for p in root.rglob("*.yaml")
+    )
+
+
+def resolve_scenario(name_or_path: str) -> tuple[str, str]:
+    """Return ``(source, text)`` for a file path or a packaged scenario name."""
+    path = Path(name_or_path)
+    if path.suffix in {".yaml", ".yml"} or path.exists():
+        try:
+            return str(path), path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise ScenarioError(f"{path}: no such file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ScenarioError(f"{path}: cannot read: {exc}") from None
+    names = list_packaged()
+    if name_or_path in names:
+        text = _packaged_root().joinpath(f"{name_or_path}.yaml").read_text(encoding="utf-8")
+        return f"{name_or_path} (packaged)", text
+    raise ScenarioError(
+        f"{name_or_path!r} is neither a scenario file nor a packaged scenario"
+        f"{did_you_mean(name_or_path, names)}; `diffdrive scenarios` lists the packaged ones"
+    )
+
+
+def load_scenario(name_or_path: str, overrides: list[str] | None = None) -> Scenario:
+    """Load and validate a scenario file or packaged scenario, with optional overrides.
+
+    Examples
+    --------
+    >>> sc = load_scenario("go-to-point", ["controller.k_s=0.3"])
+    >>> sc.controller.config.k_s
+    0.3
+    """
+    source, text = resolve_scenario(name_or_path)
+    data = _read_yaml(text, source)
+    if overrides:
+        data = apply_overrides(data, overrides, source)
+    return parse_scenario(data, source)
