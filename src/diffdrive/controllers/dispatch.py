@@ -12,9 +12,20 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from .astolfi import ASTOLFI_KIND, AstolfiConfig, astolfi_command
 from .base import register
 from .cartesian import CARTESIAN_KIND, CartesianConfig, cartesian_command
 from .constant import CONSTANT_KIND, ConstantConfig
+from .cruise import CRUISE_KIND, CruiseConfig, cruise_command
+from .path import (
+    PATH_KIND,
+    PURE_PURSUIT_KIND,
+    PathConfig,
+    PurePursuitConfig,
+    path_command,
+    pure_pursuit_command,
+)
+from .posture import POSTURE_KIND, PostureConfig, posture_command
 
 __all__ = ["control_step", "goal_vector"]
 
@@ -46,8 +57,23 @@ def control_step(
         return params[0], params[1]
     if kind == CARTESIAN_KIND:
         return cartesian_command(params, x, y, theta, goal[0], goal[1])
+    if kind == POSTURE_KIND:
+        return posture_command(params, state, x, y, theta, goal)
+    if kind == ASTOLFI_KIND:
+        return astolfi_command(params, state, x, y, theta, goal)
+    if kind == PATH_KIND:
+        return path_command(params, state, x, y, theta)
+    if kind == PURE_PURSUIT_KIND:
+        return pure_pursuit_command(params, state, x, y, theta)
+    if kind == CRUISE_KIND:
+        return cruise_command(params, x, y, theta, goal[0], goal[1])
     return math.nan, math.nan
 
 
 register("constant", ConstantConfig, CONSTANT_KIND, "open-loop constant v and omega")
 register("cartesian", CartesianConfig, CARTESIAN_KIND, "go to a point (eqs 4.20-4.29)")
+register("posture", PostureConfig, POSTURE_KIND, "go to a pose by a running reference (4.34-4.46)")
+register("astolfi", AstolfiConfig, ASTOLFI_KIND, "go to a pose in polar coordinates (Astolfi)")
+register("path", PathConfig, PATH_KIND, "waypoints as cartesian goals with a look-ahead (4.5)")
+register("pure_pursuit", PurePursuitConfig, PURE_PURSUIT_KIND, "pure pursuit along waypoints")
+register("cruise", CruiseConfig, CRUISE_KIND, "commanded speed and heading (eq 4.10)")
