@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -134,7 +135,7 @@ def motor_discrete(
     return np.ascontiguousarray(e[:2, :2]), np.ascontiguousarray(e[:2, 2])
 
 
-def motor_transfer_function(params: MotorParams | None = None, *, at_wheel: bool = True):  # type: ignore[no-untyped-def]
+def motor_transfer_function(params: MotorParams | None = None, *, at_wheel: bool = True) -> Any:
     """Voltage-to-speed transfer function (eq 3.15) as a ``control.TransferFunction``.
 
     ``at_wheel=True`` includes the gear ratio (wheel speed); ``False`` gives shaft speed.

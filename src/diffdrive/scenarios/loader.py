@@ -56,7 +56,7 @@ class _StrictLoader(yaml.SafeLoader):
 def _no_duplicates(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> Any:
     seen: dict[Any, Any] = {}
     for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+        key = loader.construct_object(key_node, deep=deep)
         if key in seen:
             line = key_node.start_mark.line + 1
             raise ScenarioError(f"line {line}: key {key!r} appears twice")
@@ -224,10 +224,10 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
         raise _fail(source, "name", f"expected a non-empty string, got {name!r}")
 
     def motor(raw: Any, path: str) -> MotorParams:
-        return build_config(MotorParams, raw, source, path, {})  # type: ignore[no-any-return]
+        return build_config(MotorParams, raw, source, path, {})
 
     def faults(raw: Any, path: str) -> Faults:
-        return build_config(Faults, raw, source, path, {})  # type: ignore[no-any-return]
+        return build_config(Faults, raw, source, path, {})
 
     robot = build_config(Robot, data.get("robot"), source, "robot", {"motor": motor})
     sim_raw = data.get("simulation")

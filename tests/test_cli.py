@@ -1,0 +1,133 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from diffdrive.cli import main
+
+
+def test_run_writes_outputs_and_reaches_the_goal(tmp_path, capsys):
+    out = tmp_path / "gtp"
+    assert main(["run", "go-to-point", "--out", str(out)]) == 0
+    for name in ("trajectory.csv", "summary.json", "trajectory.png"):
+        assert (out / name).stat().st_size > 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["reached_goal"] is True
+    assert summary["collided"] is False
+    assert summary["mode_switches"] == 0
+    assert len(summary["final_pose"]) == 3
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header[:9] == ["t", "x", "y", "theta", "x_odom", "y_odom", "theta_odom", "v", "omega"]
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_run_with_set_and_no_plot(tmp_path):
+    out = tmp_path / "o"
+    assert (
+        main(
+            [
+                "run",
+                "go-to-point",
+                "--out",
+                str(out),
+                "--no-plot",
+                "--quiet",
+                "--set",
+                "controller.k_s=0.2",
+                "--set",
+                "simulation.duration=5",
+            ]
+        )
+        == 0
+    )
+    assert not (out / "trajectory.png").exists()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["reached_goal"] is False  # 5 s is too short at k_s = 0.2
+    assert summary["time_to_goal"] is None
+
+
+def test_default_out_dir_is_out_slash_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "go-to-point", "--no-plot", "--quiet"]) == 0
+    assert (tmp_path / "out" / "go-to-point" / "summary.json").exists()
+
+
+def test_scenarios_lists_packaged(capsys):
+    assert main(["scenarios"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert any(line.startswith("go-to-point\t") for line in lines)
+
+
+def test_check_good_and_bad(tmp_path, capsys):
+    assert main(["check", "go-to-point"]) == 0
+    assert "ok" in capsys.readouterr().out
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("controller: {type: cartesian, k_s: 0.4, k_thetta: 0.5}\n")
+    assert main(["check", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err
+    assert "controller.k_thetta" in err
+    assert "did you mean 'k_theta'" in err
+
+
+def test_bad_input_exits_2_without_traceback_and_keeps_earlier_outputs(tmp_path):
+    out = tmp_path / "keep"
+    out.mkdir()
+    (out / "summary.json").write_text("earlier")
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "diffdrive.cli",
+            "run",
+            "go-to-point",
+            "--out",
+            str(out),
+            "--set",
+            "simulation.dt=-1",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert "simulation.dt" in proc.stderr
+    assert (out / "summary.json").read_text() == "earlier"
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["run"],
+        ["frobnicate"],
+        ["run", "no-such-scenario"],
+        ["run", "go-to-point", "--set", "x"],
+        [],
+    ],
+)
+def test_usage_errors_exit_2(argv, capsys):
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own errors
+        code = exc.code
+    assert code == 2
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0
+    assert capsys.readouterr().out.startswith("diffdrive ")
+
+
+def test_console_script_is_installed():
+    import shutil
+
+    exe = shutil.which("diffdrive") or str(
+        __import__("pathlib").Path(sys.executable).with_name("diffdrive")
+    )
+    proc = subprocess.run([exe, "--version"], capture_output=True, text=True)
+    assert proc.returncode == 0
+    assert "diffdrive" in proc.stdout

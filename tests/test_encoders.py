@@ -1,0 +1,42 @@
+import math
+
+import numpy as np
+import pytest
+
+from diffdrive.encoders import angle_to_ticks, tick_delta
+
+
+def test_one_revolution_is_ticks_per_rev():
+    assert int(tick_delta(0.0, 2 * math.pi, 20, "quadrature")) == 20
+    assert int(tick_delta(0.0, -2 * math.pi, 20, "quadrature")) == -20
+    assert int(tick_delta(0.0, -2 * math.pi, 20, "single")) == 20  # no sign on one channel
+
+
+def test_fractions_carry_over_no_tick_lost_or_invented():
+    # a long random walk of the wheel angle in tiny steps: the per-step ticks add up to the
+    # ticks between the first and last angle exactly, in both modes
+    rng = np.random.default_rng(7)
+    steps = rng.normal(0.004, 0.01, size=200_000)
+    angles = np.concatenate([[0.0], np.cumsum(steps)])
+    per_step = tick_delta(angles[:-1], angles[1:], 20, "quadrature")
+    total = math.floor(angle_to_ticks(angles[-1], 20)) - math.floor(angle_to_ticks(0.0, 20))
+    assert int(per_step.sum()) == total
+    assert set(np.unique(per_step)) <= {-1, 0, 1}
+    single = tick_delta(angles[:-1], angles[1:], 20, "single")
+    assert int(single.sum()) == int(np.abs(per_step).sum())
+
+
+def test_forward_only_single_equals_quadrature():
+    angles = np.linspace(0, 30.0, 5000)
+    a = tick_delta(angles[:-1], angles[1:], 20, "single")
+    b = tick_delta(angles[:-1], angles[1:], 20, "quadrature")
+    assert np.array_equal(a, b)
+    assert int(a.sum()) == math.floor(30.0 * 20 / (2 * math.pi))
+
+
+@pytest.mark.parametrize(
+    ("tpr", "mode", "match"), [(0, "single", "ticks_per_rev"), (20, "gray", "mode")]
+)
+def test_bad_input(tpr, mode, match):
+    with pytest.raises(ValueError, match=match):
+        tick_delta(0.0, 1.0, tpr, mode)

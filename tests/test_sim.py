@@ -1,0 +1,279 @@
+import math
+
+import numpy as np
+import pytest
+
+from diffdrive.controllers import ParameterError, make_controller
+from diffdrive.robot import Robot
+from diffdrive.sim import Faults, Scenario, SimConfig, simulate, simulate_batch
+
+
+def constant(v, omega):
+    return make_controller("constant", v=v, omega=omega)
+
+
+def test_constant_twist_drives_the_exact_circle():
+    # v / omega = 0.5 m; after pi / omega seconds the robot is at the top of the circle
+    v, omega = 0.1, 0.2
+    sc = Scenario(
+        constant(v, omega),
+        goal=(10.0, 10.0),
+        robot=Robot(encoder="quadrature"),
+        sim=SimConfig(duration=math.pi / omega, integrator="arc", dt=0.001),
+    )
+    tr = simulate(sc)
+    x, y, th = tr.final_pose
+    t_end = tr.time[-1]
+    assert t_end == pytest.approx(math.pi / omega, abs=1e-3)
+    # compare with the circle at the time actually reached (whole steps)
+    assert (x, y, th) == pytest.approx(
+        (0.5 * math.sin(omega * t_end), 0.5 * (1 - math.cos(omega * t_end)), omega * t_end),
+        abs=1e-9,
+    )
+    assert tr.path_length == pytest.approx(v * t_end, rel=1e-6)
+    assert tr.status == "timeout"
+    assert not tr.reached_goal
+
+
+def test_default_scenario_reaches_the_goal(cartesian):
+    tr = simulate(Scenario(cartesian, goal=(1.0, 1.0)))
+    assert tr.status == "goal"
+    assert tr.reached_goal
+    assert tr.final_distance <= 0.01
+    assert 0 < tr.time_to_goal < 100
+    assert tr.path_length >= math.sqrt(2) - 0.01
+
+
+def test_same_seed_same_bits_different_seed_differs(cartesian):
+    faults = Faults(slip=0.1, missed_tick_prob=0.05)
+    sc = Scenario(cartesian, sim=SimConfig(seed=11, feedback="odometry"), faults=faults)
+    a, b = simulate(sc), simulate(sc)
+    assert np.array_equal(a.to_array(), b.to_array())
+    c = simulate(sc.replace(sim=SimConfig(seed=12, feedback="odometry")))
+    assert not np.array_equal(a.to_array(), c.to_array())
+
+
+def test_batch_equals_single_runs_bit_for_bit():
+    scs = []
+    for i, (ks, kt) in enumerate([(0.1, 0.4), (0.3, 0.4), (0.5, 0.9), (0.2, 2.0)]):
+        scs.append(
+            Scenario(
+                make_controller("cartesian", k_s=ks, k_theta=kt),
+                start=(0.1 * i, -0.2 * i, 0.5 * i),
+                goal=(1.0, 1.0),
+                robot=Robot(model="dynamic" if i % 2 else "kinematic"),
+                sim=SimConfig(seed=i, duration=30.0, feedback="odometry"),
+                faults=Faults(slip=0.02 * i, missed_tick_prob=0.01 * i),
+            )
+        )
+    batch = simulate_batch(scs)
+    for sc, tb in zip(scs, batch, strict=True):
+        ts = simulate(sc)
+        assert np.array_equal(tb.to_array(), ts.to_array())
+        assert tb.final_pose == ts.final_pose
+        assert tb.summary() == ts.summary()
+
+
+def test_batch_rejects_mixed_timing_and_python_controllers(cartesian):
+    a = Scenario(cartesian)
+    with pytest.raises(ParameterError, match="dt"):
+        simulate_batch([a, a.replace(sim=SimConfig(dt=0.002))])
+    with pytest.raises(ParameterError, match="Python controller"):
+        simulate_batch([a, a.replace(controller=lambda t, p, g: (0.0, 0.0))])
+
+
+def test_python_controller_gives_the_same_bits_as_the_builtin(cartesian):
+    sc = Scenario(cartesian, sim=SimConfig(seed=5, control_period=0.01), faults=Faults(slip=0.05))
+    ref = simulate(sc)
+
+    def law(t, pose, goal):
+        return cartesian(t, pose, goal, 0.01)
+
+    got = simulate(sc.replace(controller=law))
+    assert np.array_equal(ref.to_array(), got.to_array())
+
+
+def test_python_controller_sees_time_pose_and_goal():
+    seen = []
+
+    def law(t, pose, goal):
+        seen.append((t, pose.copy(), goal.copy()))
+        return 0.1, 0.0
+
+    simulate(Scenario(law, goal=(2.0, 0.0), sim=SimConfig(duration=0.05, control_period=0.01)))
+    assert [round(s[0], 9) for s in seen] == [0.0, 0.01, 0.02, 0.03, 0.04]
+    assert seen[-1][1][0] == pytest.approx(0.004)  # 0.1 m/s for 40 ms, true pose fed back
+    assert list(seen[0][2]) == [2.0, 0.0]
+
+
+def test_bad_python_controller_output_is_a_clear_error():
+    with pytest.raises(ParameterError, match=r"\(v, omega\)"):
+        simulate(Scenario(lambda t, p, g: None, sim=SimConfig(duration=0.1)))
+
+
+def test_non_finite_command_ends_the_run_as_invalid():
+    tr = simulate(Scenario(lambda t, p, g: (math.nan, 0.0), sim=SimConfig(duration=1.0)))
+    assert tr.status == "invalid"
+    assert tr.time[-1] < 0.01
+
+
+def test_zero_order_hold_between_control_samples(cartesian):
+    sc = Scenario(cartesian, sim=SimConfig(control_period=0.1, record_dt=0.001, duration=2.0))
+    tr = simulate(sc)
+    cmd = tr.command[:-1]
+    # recorded every plant step: the command changes only at multiples of 100 steps
+    changes = np.nonzero(np.any(np.diff(cmd, axis=0) != 0, axis=1))[0] + 1
+    assert len(changes) > 5
+    assert np.all(np.round(tr.time[changes] / 0.1, 6) % 1 == 0)
+
+
+def test_control_period_must_be_whole_steps():
+    with pytest.raises(ParameterError, match="whole number"):
+        SimConfig(dt=0.001, control_period=0.0015)
+
+
+def test_dynamic_model_follows_a_speed_step():
+    # feed-forward + P loop: the wheel settles on its reference (5 cm/s) within PWM resolution,
+    # with the mechanical lag of about 1 s: after 0.3 s it is still clearly below
+    v = 0.05
+    sc = Scenario(
+        constant(v, 0.0),
+        goal=(10.0, 0.0),
+        robot=Robot(model="dynamic"),
+        sim=SimConfig(duration=8.0, record_dt=0.001),
+    )
+    tr = simulate(sc)
+    ref = v / 0.019
+    assert tr.wheel_speed[-1] == pytest.approx([ref, ref], rel=0.01)
+    i = np.searchsorted(tr.time, 0.3)
+    assert tr.wheel_speed[i, 0] < 0.9 * ref
+    assert np.all(np.abs(tr.pwm) <= 255)
+
+
+def test_dynamic_model_saturates_at_the_supply():
+    # 1 m/s needs 52.6 rad/s; the motor reaches at most 6 V x 0.99 = 5.94 rad/s
+    sc = Scenario(
+        constant(1.0, 0.0),
+        goal=(10.0, 0.0),
+        robot=Robot(model="dynamic"),
+        sim=SimConfig(duration=10.0),
+    )
+    tr = simulate(sc)
+    assert np.all(tr.pwm[1:] == 255)
+    assert tr.wheel_speed[-1, 0] == pytest.approx(
+        6.0 * 0.01 / 0.0101 * (1 - math.exp(-10.09)), rel=1e-3
+    )
+
+
+def test_wheel_radius_error_curves_the_true_path_not_the_odometry():
+    # right wheel 2 % larger: the true path turns left; odometry (nominal radius) sees straight
+    sc = Scenario(
+        constant(0.1, 0.0),
+        goal=(10.0, 0.0),
+        sim=SimConfig(duration=10.0),
+        faults=Faults(wheel_radius_error=(0.0, 0.02)),
+    )
+    tr = simulate(sc)
+    assert tr.final_pose[1] > 0.01
+    assert tr.final_pose_odom[1] == 0.0
+    # the true heading rate is (R_r - R_l) w / L = 0.02 R w / L with w = v / R
+    assert tr.final_pose[2] == pytest.approx(0.02 * 0.1 / 0.099 * tr.time[-1], rel=1e-3)
+
+
+def test_slip_makes_odometry_over_estimate_travel():
+    sc = Scenario(
+        constant(0.1, 0.0),
+        goal=(10.0, 0.0),
+        sim=SimConfig(duration=10.0),
+        faults=Faults(slip=0.1),
+    )
+    tr = simulate(sc)
+    # mean slip 10 %: the robot covers about 0.9 m, the encoders count about 1 m
+    assert tr.final_pose[0] == pytest.approx(0.9, rel=0.01)
+    assert tr.final_pose_odom[0] == pytest.approx(1.0, abs=0.01)
+
+
+def test_missed_ticks_make_odometry_under_estimate_travel():
+    sc = Scenario(
+        constant(0.1, 0.0),
+        goal=(10.0, 0.0),
+        sim=SimConfig(duration=20.0),
+        faults=Faults(missed_tick_prob=0.2),
+    )
+    tr = simulate(sc)
+    assert tr.final_pose[0] == pytest.approx(2.0, abs=1e-6)
+    # 2 m is 335 ticks per wheel; 20 % lost leaves about 268 (binomial sd ~7), so the odometry
+    # path is about 1.6 m long (the two wheels lose different ticks, so it also curves)
+    odom_length = np.sum(np.hypot(*np.diff(tr.pose_odom[:, :2], axis=0).T))
+    assert odom_length == pytest.approx(0.8 * 2.0, abs=0.1)
+
+
+def test_single_channel_odometry_uses_the_commanded_sign():
+    sc = Scenario(constant(-0.1, 0.0), goal=(10.0, 0.0), sim=SimConfig(duration=5.0))
+    tr = simulate(sc)
+    assert tr.final_pose[0] == pytest.approx(-0.5)
+    assert tr.final_pose_odom[0] == pytest.approx(-0.5, abs=2 * 2 * math.pi * 0.019 / 20)
+
+
+def test_heading_tolerance_is_required_when_the_goal_has_a_heading():
+    # the cartesian law ignores the goal heading: with a tight heading tolerance the goal
+    # position is reached but the run only ends at the timeout
+    sc = Scenario(
+        make_controller("cartesian", k_s=0.4, k_theta=0.5, stop_radius=0.005),
+        goal=(1.0, 1.0, -math.pi / 2),
+        sim=SimConfig(duration=30.0, heading_tolerance=0.01),
+    )
+    tr = simulate(sc)
+    assert tr.status == "timeout"
+    assert tr.final_distance < 0.01
+    free = simulate(sc.replace(sim=SimConfig(duration=30.0)))
+    assert free.status == "goal"
+
+
+def test_stop_at_goal_false_runs_the_whole_duration(cartesian):
+    tr = simulate(Scenario(cartesian, sim=SimConfig(duration=40.0, stop_at_goal=False)))
+    assert tr.time[-1] == pytest.approx(40.0)
+    assert tr.reached_goal
+    assert tr.status == "goal"
+    assert tr.time_to_goal < 40.0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"dt": 0.0}, "dt"),
+        ({"dt": -1e-3}, "dt"),
+        ({"duration": 1e-4}, "duration"),
+        ({"seed": -1}, "seed"),
+        ({"integrator": "heun"}, "integrator"),
+        ({"goal_tolerance": float("nan")}, "goal_tolerance"),
+        ({"feedback": "gps"}, "feedback"),
+    ],
+)
+def test_bad_sim_config(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        SimConfig(**kwargs)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"slip": 1.0}, "slip"),
+        ({"missed_tick_prob": -0.1}, "missed_tick_prob"),
+        ({"wheel_radius_error": (0.0, -1.0)}, "wheel_radius_error"),
+    ],
+)
+def test_bad_faults(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        Faults(**kwargs)
+
+
+def test_bad_scenario_fields(cartesian):
+    with pytest.raises(ParameterError, match="start"):
+        Scenario(cartesian, start=(0.0, 0.0))
+    with pytest.raises(ParameterError, match="goal"):
+        Scenario(cartesian, goal=(0.0, math.inf))
+    with pytest.raises(ParameterError, match="controller"):
+        Scenario(42)  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="Scenario"):
+        simulate("go-to-point")  # type: ignore[arg-type]
