@@ -1,0 +1,32 @@
+#include "ddc_wheel_pi.h"
+
+void ddc_wheel_pi_config_thesis(ddc_wheel_pi_config_t *config, uint8_t signed_output)
+{
+    config->kp = DDC_WHEEL_PI_THESIS_KP;
+    config->ki = DDC_WHEEL_PI_THESIS_KI;
+    config->out_max = DDC_PWM_MAX;
+    config->out_min = signed_output ? -DDC_PWM_MAX : 0.0f;
+}
+
+void ddc_wheel_pi_reset(ddc_wheel_pi_t *state)
+{
+    state->output = 0.0f;
+    state->last_error = 0.0f;
+}
+
+float ddc_wheel_pi_step(const ddc_wheel_pi_config_t *config, ddc_wheel_pi_t *state,
+                        float target_ticks, float measured_ticks)
+{
+    float error = target_ticks - measured_ticks;
+    float u = state->output + config->kp * (error - state->last_error)
+              + config->ki * state->last_error;
+    u = ddc_clampf(u, config->out_min, config->out_max);
+    state->output = u;
+    state->last_error = error;
+    return u;
+}
+
+float ddc_wheel_ticks_per_sample(float wheel_speed, uint16_t ticks_per_rev, float dt)
+{
+    return wheel_speed * dt * (float)ticks_per_rev / DDC_TWO_PI;
+}

@@ -1,0 +1,53 @@
+/* The port to the thesis robot: ATmega328P at 16 MHz (Arduino Uno pin numbers), two L293D
+ * channels, single-channel optical encoders, a Sharp IR sensor on A3.
+ *
+ *   right motor  phase D5 (OC0B), enable D6 (OC0A)     encoder D2 (INT0)
+ *   left motor   phase D9 (OC1A), enable D10 (OC1B)    encoder D3 (INT1)
+ *   range sensor A3 (ADC3)
+ *
+ * Each motor's two pins are the two inputs of its L293D half-bridge pair: forward holds
+ * the enable pin low and puts the PWM on the phase pin, reverse holds the phase pin low
+ * and puts the PWM on the enable pin, zero holds both low.
+ *
+ * The control tick comes from Timer2 (compare-match interrupt every 1 ms, divided down to
+ * the period asked for). Timer0 stays with the Arduino core (millis(), PWM on D5/D6) and
+ * Timer1 drives the PWM on D9/D10. The interrupt handlers only count, in integers.
+ */
+#ifndef DDC_PORT_H
+#define DDC_PORT_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DDC_PORT_TICK_MS_MIN 10
+#define DDC_PORT_TICK_MS_MAX 100
+#define DDC_PORT_PWM_MAX 255
+
+/* Set up pins, encoder interrupts, PWM, the ADC and the control tick of tick_ms
+ * milliseconds (clamped to 10..100); returns the period actually used [ms]. Enables
+ * interrupts. */
+uint8_t ddc_port_init(uint8_t tick_ms);
+
+/* Sleep until the next control tick; returns the ticks elapsed since the last call
+ * (more than 1 means the loop overran its period). */
+uint8_t ddc_port_tick_wait(void);
+
+/* Encoder edges (left, right) counted since the previous call; the counters are read and
+ * cleared atomically. The encoders cannot tell direction: counts are never negative. */
+void ddc_port_read_encoders(uint16_t counts[2]);
+
+/* Drive the motors (left, right) with a signed duty in -255..255 (values outside are
+ * clamped); positive is forward. */
+void ddc_port_set_pwm(int16_t left, int16_t right);
+
+/* One 10-bit conversion of the range sensor on A3 (AVcc reference), 0..1023. */
+uint16_t ddc_port_read_range_adc(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DDC_PORT_H */

@@ -1,0 +1,26 @@
+/* Every host test case; test_main.c runs them in this order. */
+#ifndef DDC_TESTS_H
+#define DDC_TESTS_H
+
+#define DDC_TEST_CASES(X)                                                                  \
+    X(test_wrap_edges)                                                                     \
+    X(test_wrap_vectors)                                                                   \
+    X(test_sinc)                                                                           \
+    X(test_odometry_straight_and_rotation)                                                 \
+    X(test_odometry_quarter_circle)                                                        \
+    X(test_odometry_vectors)                                                               \
+    X(test_wheel_pi_velocity_form)                                                         \
+    X(test_wheel_pi_antiwindup)                                                            \
+    X(test_wheel_pi_unsigned)                                                              \
+    X(test_wheel_ticks_per_sample)                                                         \
+    X(test_limiter)                                                                        \
+    X(test_limiter_unlimited)                                                              \
+    X(test_cartesian_branches)                                                             \
+    X(test_cartesian_vectors)                                                              \
+    X(test_wheel_map_roundtrip)                                                            \
+    X(test_drive_unsigned_clamps_reverse)
+
+#define DDC_DECLARE_TEST(name) void name(void);
+DDC_TEST_CASES(DDC_DECLARE_TEST)
+
+#endif /* DDC_TESTS_H */

@@ -1,0 +1,366 @@
+"""The firmware's C core, loaded from the host shared library through ctypes.
+
+``make -C firmware shared`` builds ``firmware/build/libddc.so`` from the same C99 sources
+that run on the robot; this module finds it (or the file named by the environment variable
+``DIFFDRIVE_LIBDDC``), checks that its interface version and struct layouts match what is
+declared here, and exposes thin wrappers with the signatures of the Python kernels they
+mirror, so the two can be compared on the same inputs and the C controllers run inside the
+simulator.
+
+The library is never built implicitly: a missing or mismatched one raises
+:class:`FirmwareError` naming the command that fixes it.
+
+The C core computes in single precision (``float``), as it does on the ATmega328P; expect
+agreement with the double-precision Python kernels to about 1e-5 relative.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+__all__ = [
+    "ABI_VERSION",
+    "ENV_VAR",
+    "FirmwareError",
+    "LimiterC",
+    "WheelPIC",
+    "c_arc_increment",
+    "c_cartesian_command",
+    "c_odometry_increment",
+    "c_twist_to_wheels",
+    "c_wrap_to_pi",
+    "default_library_path",
+    "library_path",
+    "load",
+]
+
+#: The interface version this module speaks (``DDC_ABI_VERSION`` in ``ddc_abi.h``).
+ABI_VERSION = 1
+#: Environment variable that overrides the library's location.
+ENV_VAR = "DIFFDRIVE_LIBDDC"
+_BUILD_HINT = "build it with `make -C firmware shared` from the repository root"
+
+
+class FirmwareError(RuntimeError):
+    """The firmware library is missing, cannot be loaded, or does not match this module."""
+
+
+class Pose(ctypes.Structure):
+    """``ddc_pose_t``: x [m], y [m], theta [rad]."""
+
+    _fields_ = (("x", ctypes.c_float), ("y", ctypes.c_float), ("theta", ctypes.c_float))
+
+
+class Twist(ctypes.Structure):
+    """``ddc_twist_t``: v [m/s], omega [rad/s]."""
+
+    _fields_ = (("v", ctypes.c_float), ("omega", ctypes.c_float))
+
+
+class Point(ctypes.Structure):
+    """``ddc_point_t``: x [m], y [m]."""
+
+    _fields_ = (("x", ctypes.c_float), ("y", ctypes.c_float))
+
+
+class OdometryConfig(ctypes.Structure):
+    """``ddc_odometry_config_t``."""
+
+    _fields_ = (
+        ("metres_per_tick", ctypes.c_float),
+        ("wheel_separation", ctypes.c_float),
+        ("method", ctypes.c_uint8),
+    )
+
+
+class WheelPIConfig(ctypes.Structure):
+    """``ddc_wheel_pi_config_t``."""
+
+    _fields_ = (
+        ("kp", ctypes.c_float),
+        ("ki", ctypes.c_float),
+        ("out_min", ctypes.c_float),
+        ("out_max", ctypes.c_float),
+    )
+
+
+class WheelPIState(ctypes.Structure):
+    """``ddc_wheel_pi_t``."""
+
+    _fields_ = (("output", ctypes.c_float), ("last_error", ctypes.c_float))
+
+
+class LimiterConfig(ctypes.Structure):
+    """``ddc_limiter_config_t``."""
+
+    _fields_ = (("max_value", ctypes.c_float), ("max_rate", ctypes.c_float))
+
+
+class LimiterState(ctypes.Structure):
+    """``ddc_limiter_t``."""
+
+    _fields_ = (("value", ctypes.c_float),)
+
+
+class CartesianConfigC(ctypes.Structure):
+    """``ddc_cartesian_config_t``, fields in ``CartesianConfig.pack()`` order."""
+
+    _fields_ = (
+        ("k_s", ctypes.c_float),
+        ("k_theta", ctypes.c_float),
+        ("v_max", ctypes.c_float),
+        ("omega_max", ctypes.c_float),
+        ("stop_radius", ctypes.c_float),
+        ("singular_radius", ctypes.c_float),
+    )
+
+
+class DriveConfig(ctypes.Structure):
+    """``ddc_drive_config_t``."""
+
+    _fields_ = (
+        ("wheel_radius", ctypes.c_float),
+        ("wheel_separation", ctypes.c_float),
+        ("ticks_per_rev", ctypes.c_uint16),
+        ("pi", WheelPIConfig),
+    )
+
+
+class DriveState(ctypes.Structure):
+    """``ddc_drive_t``."""
+
+    _fields_ = (("wheel", WheelPIState * 2),)
+
+
+# struct id in ddc_abi.h -> the mirror declared here
+_STRUCTS: dict[int, type[ctypes.Structure]] = {
+    0: Pose,
+    1: Twist,
+    2: Point,
+    3: OdometryConfig,
+    4: WheelPIConfig,
+    5: WheelPIState,
+    6: LimiterConfig,
+    7: LimiterState,
+    8: CartesianConfigC,
+    9: DriveConfig,
+    10: DriveState,
+}
+
+_P = ctypes.POINTER
+_F = ctypes.c_float
+_SIGNATURES: dict[str, tuple[object, list[object]]] = {
+    "ddc_abi_version": (ctypes.c_uint16, []),
+    "ddc_abi_struct_size": (ctypes.c_uint16, [ctypes.c_uint8]),
+    "ddc_wrap_to_pi": (_F, [_F]),
+    "ddc_angle_diff": (_F, [_F, _F]),
+    "ddc_sinc": (_F, [_F]),
+    "ddc_arc_increment": (None, [_F, _F, _F, _P(_F), _P(_F)]),
+    "ddc_odometry_step": (None, [_P(OdometryConfig), _P(Pose), _F, _F]),
+    "ddc_cartesian_step": (ctypes.c_uint8, [_P(CartesianConfigC), _P(Pose), _P(Point), _P(Twist)]),
+    "ddc_wheel_pi_reset": (None, [_P(WheelPIState)]),
+    "ddc_wheel_pi_step": (_F, [_P(WheelPIConfig), _P(WheelPIState), _F, _F]),
+    "ddc_wheel_ticks_per_sample": (_F, [_F, ctypes.c_uint16, _F]),
+    "ddc_limiter_reset": (None, [_P(LimiterState), _F]),
+    "ddc_limiter_step": (_F, [_P(LimiterConfig), _P(LimiterState), _F, _F]),
+    "ddc_twist_to_wheels": (None, [_P(Twist), _F, _F, _P(_F)]),
+    "ddc_drive_reset": (None, [_P(DriveState)]),
+    "ddc_drive_step": (None, [_P(DriveConfig), _P(DriveState), _P(Twist), _P(_F), _F, _P(_F)]),
+}
+
+
+def default_library_path() -> Path:
+    """Return ``firmware/build/libddc.so`` of the source tree this module lives in."""
+    return Path(__file__).resolve().parents[2] / "firmware" / "build" / "libddc.so"
+
+
+def library_path() -> Path:
+    """Return the library's path: ``$DIFFDRIVE_LIBDDC`` if set, else the build folder's."""
+    env = os.environ.get(ENV_VAR)
+    return Path(env) if env else default_library_path()
+
+
+def load(path: str | os.PathLike[str] | None = None) -> ctypes.CDLL:
+    """Load and check the firmware library (cached per path).
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The shared library; default :func:`library_path`.
+
+    Returns
+    -------
+    ctypes.CDLL
+        The library with argument and result types declared.
+
+    Raises
+    ------
+    FirmwareError
+        If the file is missing, cannot be loaded, lacks a function, or its interface
+        version or struct sizes differ from this module's; the message names the fix.
+    """
+    return _load(str(Path(path) if path is not None else library_path()))
+
+
+@functools.lru_cache(maxsize=8)
+def _load(path: str) -> ctypes.CDLL:
+    where = f"{path}" + (f" (from ${ENV_VAR})" if os.environ.get(ENV_VAR) else "")
+    if not Path(path).is_file():
+        raise FirmwareError(f"firmware library not found at {where}: {_BUILD_HINT}")
+    try:
+        lib = ctypes.CDLL(path)
+    except OSError as exc:
+        raise FirmwareError(f"cannot load firmware library {where}: {exc}; {_BUILD_HINT}") from exc
+    for name, (restype, argtypes) in _SIGNATURES.items():
+        try:
+            fn = getattr(lib, name)
+        except AttributeError:
+            raise FirmwareError(
+                f"{where} is not the diffdrive firmware library (no {name}); {_BUILD_HINT}"
+            ) from None
+        fn.restype = restype
+        fn.argtypes = argtypes
+    version = lib.ddc_abi_version()
+    if version != ABI_VERSION:
+        raise FirmwareError(
+            f"{where} has interface version {version}, this module expects {ABI_VERSION}: "
+            f"rebuild it (`make -C firmware clean shared`)"
+        )
+    for sid, struct in _STRUCTS.items():
+        size = lib.ddc_abi_struct_size(sid)
+        if size != ctypes.sizeof(struct):
+            raise FirmwareError(
+                f"{where}: struct {struct.__name__} is {size} bytes in C but "
+                f"{ctypes.sizeof(struct)} here; rebuild it (`make -C firmware clean shared`)"
+            )
+    return lib
+
+
+def c_wrap_to_pi(angle: float) -> float:
+    """C ``ddc_wrap_to_pi``: ``angle`` [rad] wrapped to (-pi, pi]."""
+    return float(load().ddc_wrap_to_pi(angle))
+
+
+def c_arc_increment(theta: float, ds: float, dtheta: float) -> tuple[float, float]:
+    """C ``ddc_arc_increment``: ``(dx, dy)`` of an arc, as ``kinematics.arc_increment``."""
+    dx, dy = _F(), _F()
+    load().ddc_arc_increment(theta, ds, dtheta, ctypes.byref(dx), ctypes.byref(dy))
+    return dx.value, dy.value
+
+
+def c_odometry_increment(
+    x: float,
+    y: float,
+    theta: float,
+    ticks_left: float,
+    ticks_right: float,
+    metres_per_tick: float,
+    wheel_separation: float,
+    method: int,
+) -> tuple[float, float, float]:
+    """C ``ddc_odometry_step`` with the signature of ``odometry.odometry_increment``.
+
+    The C heading is wrapped to (-pi, pi]; the Python one is not.
+    """
+    cfg = OdometryConfig(metres_per_tick, wheel_separation, 0 if method == 0 else 1)
+    pose = Pose(x, y, theta)
+    load().ddc_odometry_step(ctypes.byref(cfg), ctypes.byref(pose), ticks_left, ticks_right)
+    return pose.x, pose.y, pose.theta
+
+
+def c_cartesian_command(
+    params: Sequence[float], x: float, y: float, theta: float, gx: float, gy: float
+) -> tuple[float, float]:
+    """C ``ddc_cartesian_step`` with the signature of ``cartesian.cartesian_command``.
+
+    ``params`` is ``CartesianConfig(...).pack()``.
+    """
+    if len(params) != 6:
+        raise ValueError(f"params must be CartesianConfig.pack() (6 values), got {len(params)}")
+    cfg = CartesianConfigC(*(float(p) for p in params))
+    cmd = Twist()
+    load().ddc_cartesian_step(
+        ctypes.byref(cfg),
+        ctypes.byref(Pose(x, y, theta)),
+        ctypes.byref(Point(gx, gy)),
+        ctypes.byref(cmd),
+    )
+    return cmd.v, cmd.omega
+
+
+def c_twist_to_wheels(
+    v: float, omega: float, wheel_radius: float, wheel_separation: float
+) -> tuple[float, float]:
+    """C ``ddc_twist_to_wheels``: wheel speeds ``(left, right)`` [rad/s] (eq 4.5)."""
+    out = (_F * 2)()
+    load().ddc_twist_to_wheels(ctypes.byref(Twist(v, omega)), wheel_radius, wheel_separation, out)
+    return out[0], out[1]
+
+
+class WheelPIC:
+    """The C velocity-form wheel PI (``ddc_wheel_pi_step``) with its own state.
+
+    Parameters
+    ----------
+    kp, ki : float
+        Gains on ticks per sample (thesis firmware: 50 and 5).
+    out_min, out_max : float
+        Output limits [PWM counts]; ``out_min = 0`` for unsigned output.
+    """
+
+    def __init__(
+        self, kp: float = 50.0, ki: float = 5.0, out_min: float = -255.0, out_max: float = 255.0
+    ) -> None:
+        if not (math.isfinite(out_min) and math.isfinite(out_max) and out_min < out_max):
+            raise ValueError(f"need finite out_min < out_max, got {out_min}, {out_max}")
+        self._lib = load()
+        self.config = WheelPIConfig(kp, ki, out_min, out_max)
+        self.state = WheelPIState()
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the output and the error memory; gains are kept."""
+        self._lib.ddc_wheel_pi_reset(ctypes.byref(self.state))
+
+    def step(self, target_ticks: float, measured_ticks: float) -> float:
+        """One sample: return the new output [PWM counts]."""
+        return float(
+            self._lib.ddc_wheel_pi_step(
+                ctypes.byref(self.config), ctypes.byref(self.state), target_ticks, measured_ticks
+            )
+        )
+
+
+class LimiterC:
+    """The C speed and acceleration limiter (``ddc_limiter_step``) for one channel.
+
+    Parameters
+    ----------
+    max_value : float
+        ``|output|`` limit, > 0 (``inf`` for none).
+    max_rate : float
+        ``|d output / dt|`` limit per second, > 0 (``inf`` for none).
+    """
+
+    def __init__(self, max_value: float = math.inf, max_rate: float = math.inf) -> None:
+        self._lib = load()
+        self.config = LimiterConfig(max_value, max_rate)
+        self.state = LimiterState()
+        self.reset()
+
+    def reset(self, value: float = 0.0) -> None:
+        """Restart from ``value``."""
+        self._lib.ddc_limiter_reset(ctypes.byref(self.state), value)
+
+    def step(self, target: float, dt: float) -> float:
+        """One step of ``dt`` [s] towards ``target``; return the limited output."""
+        return float(
+            self._lib.ddc_limiter_step(
+                ctypes.byref(self.config), ctypes.byref(self.state), target, dt
+            )
+        )

@@ -1,0 +1,141 @@
+"""The C core (through ctypes) against the Python kernels on random inputs.
+
+The C core computes in float, Python in double: values agree to
+|c - py| <= ATOL + RTOL * |py|. Headings are compared through their wrapped difference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from diffdrive.angles import wrap_angle, wrap_to_pi
+from diffdrive.controllers.cartesian import CartesianConfig, cartesian_command
+from diffdrive.kinematics import arc_increment, twist_to_wheels
+from diffdrive.odometry import odometry_increment
+
+ATOL = 1e-5
+RTOL = 1e-5
+
+
+def close(c: float, py: float, atol: float = ATOL) -> bool:
+    return abs(c - py) <= atol + RTOL * abs(py)
+
+
+def angle_close(c: float, py: float, atol: float = ATOL) -> bool:
+    return abs(math.remainder(c - py, 2.0 * math.pi)) <= atol
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(12345)
+
+
+def test_wrap_matches(fw, rng):
+    for a in [0.0, math.pi, -math.pi, *rng.uniform(-50.0, 50.0, 500)]:
+        c = fw.c_wrap_to_pi(float(a))
+        assert -math.pi < c <= math.pi + 1e-6
+        assert angle_close(c, float(wrap_to_pi(a)), ATOL + RTOL * abs(a))
+
+
+def test_wrap_pi_endpoints(fw):
+    # (-pi, pi]: both ends land on +pi, as in Python
+    assert fw.c_wrap_to_pi(math.pi) == pytest.approx(math.pi, abs=1e-6)
+    assert fw.c_wrap_to_pi(-math.pi) == pytest.approx(math.pi, abs=1e-6)
+
+
+def test_arc_increment_matches(fw, rng):
+    for _ in range(300):
+        th = float(rng.uniform(-math.pi, math.pi))
+        ds = float(rng.uniform(-0.2, 0.2))
+        dth = float(rng.choice([0.0, 1e-6, -2e-3, *rng.uniform(-2.0, 2.0, 3)]))
+        c = fw.c_arc_increment(th, ds, dth)
+        py = arc_increment(th, ds, dth)
+        assert close(c[0], py[0]), (th, ds, dth, c, py)
+        assert close(c[1], py[1]), (th, ds, dth, c, py)
+
+
+@pytest.mark.parametrize("method", [0, 1])
+def test_odometry_increment_matches(fw, rng, method):
+    mpt = 2.0 * math.pi * 0.019 / 20
+    for _ in range(300):
+        x, y = rng.uniform(-2.0, 2.0, 2)
+        th = float(rng.uniform(-math.pi, math.pi))
+        tl, tr = (float(t) for t in rng.integers(-25, 26, 2))
+        c = fw.c_odometry_increment(x, y, th, tl, tr, mpt, 0.099, method)
+        py = odometry_increment(x, y, th, tl, tr, mpt, 0.099, method)
+        assert close(c[0], py[0]), (x, y, th, tl, tr)
+        assert close(c[1], py[1]), (x, y, th, tl, tr)
+        assert angle_close(c[2], py[2])
+
+
+def test_odometry_run_stays_close(fw, rng):
+    # a 500-sample run: float accumulation stays well inside 1 mm of the double result
+    mpt = 2.0 * math.pi * 0.019 / 20
+    c = (0.0, 0.0, 0.0)
+    py = (0.0, 0.0, 0.0)
+    for _ in range(500):
+        tl, tr = (float(t) for t in rng.integers(0, 6, 2))
+        c = fw.c_odometry_increment(*c, tl, tr, mpt, 0.099, 1)
+        py = odometry_increment(*py, tl, tr, mpt, 0.099, 1)
+    assert math.hypot(c[0] - py[0], c[1] - py[1]) < 1e-3
+    assert angle_close(c[2], py[2], 1e-4)
+
+
+def test_cartesian_matches(fw, rng):
+    configs = [
+        CartesianConfig(),
+        CartesianConfig(k_s=0.3, k_theta=1.0, v_max=0.1, omega_max=2.0, stop_radius=0.04),
+        CartesianConfig(k_s=0.7, k_theta=1.5, singular_radius=0.05),
+    ]
+    n = 0
+    for i in range(900):
+        params = configs[i % 3].pack()
+        x, y, gx, gy = (float(v) for v in rng.uniform(-2.0, 2.0, 4))
+        th = float(rng.uniform(-math.pi, math.pi))
+        if i % 5 == 0:
+            gx, gy = x + float(rng.uniform(-0.06, 0.06)), y + float(rng.uniform(-0.06, 0.06))
+        d = math.hypot(gx - x, gy - y)
+        e = wrap_angle(math.atan2(gy - y, gx - x) - th)
+        # skip the law's discontinuities, where float and double may pick different sides
+        if abs(abs(e) - math.pi) < 1e-3 or min(abs(d - params[4]), abs(d - params[5])) < 1e-4:
+            continue
+        c = fw.c_cartesian_command(params, x, y, th, gx, gy)
+        py = cartesian_command(params, x, y, th, gx, gy)
+        assert close(c[0], py[0]), (params, x, y, th, gx, gy, c, py)
+        assert close(c[1], py[1]), (params, x, y, th, gx, gy, c, py)
+        n += 1
+    assert n > 800
+
+
+def test_cartesian_rejects_wrong_params(fw):
+    with pytest.raises(ValueError, match="pack"):
+        fw.c_cartesian_command([0.4, 0.5], 0.0, 0.0, 0.0, 1.0, 1.0)
+
+
+def test_twist_to_wheels_matches(fw, rng):
+    for v, om in rng.uniform(-1.0, 1.0, (100, 2)):
+        c = fw.c_twist_to_wheels(float(v), float(om), 0.019, 0.099)
+        py = twist_to_wheels([v, om], 0.019, 0.099)
+        assert close(c[0], py[0])
+        assert close(c[1], py[1])
+
+
+def test_wheel_pi_thesis_sequence(fw):
+    # u = u_prev + 50 (e - e_prev) + 5 e_prev, clamped to [0, 255]
+    pi = fw.WheelPIC(out_min=0.0)
+    assert pi.step(2.0, 0.0) == pytest.approx(100.0)
+    assert pi.step(2.0, 1.0) == pytest.approx(60.0)
+    for _ in range(100):
+        u = pi.step(20.0, 0.0)
+    assert u == 255.0
+    pi.reset()
+    assert pi.step(0.0, 3.0) == 0.0
+
+
+def test_limiter_rate_and_cap(fw):
+    lim = fw.LimiterC(max_value=0.1, max_rate=0.5)
+    out = [lim.step(1.0, 0.1) for _ in range(4)]
+    assert out == pytest.approx([0.05, 0.1, 0.1, 0.1])

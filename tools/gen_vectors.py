@@ -1,0 +1,199 @@
+"""Generate the golden vectors the firmware's host tests compare against.
+
+The expected values come from the Python implementations in ``src/diffdrive`` (the one source
+of truth per equation); the C tests read them from the generated header
+``firmware/tests/vectors/ddc_vectors.h`` so they need no Python. Inputs are drawn from a fixed
+seed, so the file only changes when the Python side changes.
+
+Inputs that sit within a hair of a discontinuity of the law (the +-pi wrap of a heading
+error, the stop and singular radii) are skipped: float and double could legitimately fall on
+different sides there.
+
+Usage::
+
+    python tools/gen_vectors.py            # rewrite the header
+    python tools/gen_vectors.py --check    # exit 1 if the committed header is stale
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from diffdrive.angles import wrap_angle, wrap_to_pi
+from diffdrive.controllers.cartesian import CartesianConfig, cartesian_command
+from diffdrive.odometry import odometry_increment
+
+ROOT = Path(__file__).resolve().parents[1]
+HEADER = ROOT / "firmware" / "tests" / "vectors" / "ddc_vectors.h"
+SEED = 20240611
+
+#: Tolerances the C tests apply: |c - ref| <= ATOL + RTOL * |ref| (float against double).
+ATOL = 1e-5
+RTOL = 1e-5
+
+
+def _fmt(value: float) -> str:
+    if math.isinf(value):
+        return "INFINITY" if value > 0 else "-INFINITY"
+    if math.isnan(value):
+        raise ValueError("vectors must not contain NaN")
+    text = repr(float(value))
+    return text if ("e" in text or "." in text) else text + ".0"
+
+
+def _table(name: str, columns: Sequence[str], rows: Iterable[Sequence[float]]) -> str:
+    rows = list(rows)
+    upper = name.upper()
+    lines = [
+        f"/* {name}: {', '.join(columns)} */",
+        f"#define DDC_VEC_{upper}_N {len(rows)}",
+        f"#define DDC_VEC_{upper}_COLS {len(columns)}",
+        f"static const double ddc_vec_{name}[DDC_VEC_{upper}_N][DDC_VEC_{upper}_COLS] = {{",
+    ]
+    for row in rows:
+        if len(row) != len(columns):
+            raise ValueError(f"{name}: row of {len(row)} values, expected {len(columns)}")
+        lines.append("    {" + ", ".join(_fmt(v) for v in row) + "},")
+    lines.append("};")
+    return "\n".join(lines) + "\n"
+
+
+def wrap_rows(rng: np.random.Generator) -> list[list[float]]:
+    special = [0.0, math.pi, -math.pi, 0.5 * math.pi, -0.5 * math.pi, 1.5 * math.pi, 1e-6]
+    rows = [[a, float(wrap_to_pi(a))] for a in special]
+    while len(rows) < 200:
+        a = float(rng.uniform(-20.0, 20.0))
+        # skip the +-pi seam, where float and double may disagree about the side
+        if abs(abs(wrap_angle(a)) - math.pi) < 1e-4:
+            continue
+        rows.append([a, float(wrap_to_pi(a))])
+    return rows
+
+
+def odometry_rows(rng: np.random.Generator) -> list[list[float]]:
+    thesis_mpt = 2.0 * math.pi * 0.019 / 20
+    rows: list[list[float]] = []
+
+    def add(x: float, y: float, th: float, tl: float, tr: float, mpt: float, sep: float) -> None:
+        for method in (0, 1):
+            out = odometry_increment(x, y, th, tl, tr, mpt, sep, method)
+            rows.append([x, y, th, tl, tr, mpt, sep, float(method), *out])
+
+    # one test per code path: straight, pure rotation, arc, tiny turn (series branch), none
+    add(0.0, 0.0, 0.0, 20.0, 20.0, thesis_mpt, 0.099)
+    add(0.0, 0.0, 0.0, -7.0, 7.0, thesis_mpt, 0.099)
+    add(0.1, -0.2, 1.0, 3.0, 9.0, thesis_mpt, 0.099)
+    add(0.0, 0.0, 0.3, 10.0, 10.001, thesis_mpt, 0.099)
+    add(0.5, 0.5, -2.0, 0.0, 0.0, thesis_mpt, 0.099)
+    while len(rows) < 300:
+        x, y = (float(v) for v in rng.uniform(-2.0, 2.0, 2))
+        th = float(rng.uniform(-math.pi, math.pi))
+        if rng.random() < 0.7:
+            tl, tr = (float(v) for v in rng.integers(-30, 31, 2))
+        else:
+            tl = float(rng.uniform(-30.0, 30.0))
+            tr = tl + float(rng.choice([1e-4, -3e-3, 0.02, 1.7]))
+        mpt = thesis_mpt if rng.random() < 0.5 else float(rng.uniform(1e-3, 2e-2))
+        sep = 0.099 if rng.random() < 0.5 else float(rng.uniform(0.05, 0.5))
+        add(x, y, th, tl, tr, mpt, sep)
+    return rows
+
+
+def cartesian_rows(rng: np.random.Generator) -> list[list[float]]:
+    rows: list[list[float]] = []
+    configs = [CartesianConfig(), CartesianConfig(k_s=0.3, k_theta=1.0, stop_radius=0.04)]
+    while len(configs) < 12:
+        k_s = float(rng.uniform(0.1, 1.0))
+        configs.append(
+            CartesianConfig(
+                k_s=k_s,
+                k_theta=k_s + float(rng.uniform(0.1, 2.0)),
+                v_max=float(rng.choice([math.inf, 0.1, 0.3])),
+                omega_max=float(rng.choice([math.inf, 1.0, 2.5])),
+                stop_radius=float(rng.choice([0.0, 0.04])),
+                singular_radius=float(rng.choice([1e-3, 0.05])),
+            )
+        )
+    for i in range(400):
+        cfg = configs[i % len(configs)]
+        params = cfg.pack()
+        x, y = (float(v) for v in rng.uniform(-2.0, 2.0, 2))
+        th = float(rng.uniform(-4.0, 4.0))
+        if i % 4 == 0:  # near the goal: the stop and singular branches
+            r = float(rng.uniform(0.0, 0.07))
+            a = float(rng.uniform(-math.pi, math.pi))
+            gx, gy = x + r * math.cos(a), y + r * math.sin(a)
+        else:
+            gx, gy = (float(v) for v in rng.uniform(-2.0, 2.0, 2))
+        d = math.hypot(gx - x, gy - y)
+        if min(abs(d - cfg.stop_radius), abs(d - cfg.singular_radius)) < 1e-4:
+            continue
+        e = wrap_angle(math.atan2(gy - y, gx - x) - th)
+        if abs(abs(e) - math.pi) < 1e-3:
+            continue
+        v, omega = cartesian_command(params, x, y, th, gx, gy)
+        rows.append([*(float(p) for p in params), x, y, th, gx, gy, v, omega])
+    return rows
+
+
+SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[list[float]]]]] = [
+    ("wrap", ["angle", "wrapped"], wrap_rows),
+    (
+        "odometry",
+        "x y theta ticks_l ticks_r m_per_tick sep method x_out y_out theta_out".split(),
+        odometry_rows,
+    ),
+    (
+        "cartesian",
+        "k_s k_theta v_max omega_max stop_r singular_r x y theta gx gy v omega".split(),
+        cartesian_rows,
+    ),
+]
+
+
+def render() -> str:
+    """Return the text of the vectors header."""
+    rng = np.random.default_rng(SEED)
+    parts = [
+        "/* Golden vectors for the firmware host tests.",
+        " * Generated by tools/gen_vectors.py from the Python implementations; do not edit.",
+        f" * Compare with |c - ref| <= DDC_VEC_ATOL + DDC_VEC_RTOL * |ref|. Seed {SEED}. */",
+        "#ifndef DDC_VECTORS_H",
+        "#define DDC_VECTORS_H",
+        "",
+        "#include <math.h>",
+        "",
+        f"#define DDC_VEC_ATOL {ATOL!r}",
+        f"#define DDC_VEC_RTOL {RTOL!r}",
+        "",
+    ]
+    for name, columns, make in SECTIONS:
+        parts.append(_table(name, columns, make(rng)))
+    parts.append("#endif /* DDC_VECTORS_H */")
+    return "\n".join(parts) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="fail if the header is stale")
+    args = parser.parse_args(argv)
+    text = render()
+    if args.check:
+        if not HEADER.exists() or HEADER.read_text() != text:
+            print(f"{HEADER} is stale: run python tools/gen_vectors.py", file=sys.stderr)
+            return 1
+        return 0
+    HEADER.parent.mkdir(parents=True, exist_ok=True)
+    HEADER.write_text(text)
+    print(f"wrote {HEADER.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
