@@ -39,7 +39,7 @@ class SimConfig:
         Heading error [rad] also required when the goal has a heading; ``None`` ignores it.
     stop_at_goal : bool
         End the run when the goal is reached (otherwise run the full duration).
-    feedback : {"true", "odometry"}
+    feedback : {"truth", "odometry"}
         Which pose the controller sees: the true pose (as the thesis's simulations) or the
         odometry estimate (as the robot's firmware).
     odometry : {"euler", "arc"}
@@ -55,7 +55,7 @@ class SimConfig:
     goal_tolerance: float = 0.01
     heading_tolerance: float | None = None
     stop_at_goal: bool = True
-    feedback: Literal["true", "odometry"] = "true"
+    feedback: Literal["truth", "odometry"] = "truth"
     odometry: Literal["euler", "arc"] = "arc"
 
     def __post_init__(self) -> None:
@@ -80,8 +80,8 @@ class SimConfig:
                     f"control_period ({self.control_period} s) must be a whole number of "
                     f"plant steps dt ({self.dt} s)"
                 )
-        if self.feedback not in ("true", "odometry"):
-            raise ParameterError(f"feedback must be 'true' or 'odometry', got {self.feedback!r}")
+        if self.feedback not in ("truth", "odometry"):
+            raise ParameterError(f"feedback must be 'truth' or 'odometry', got {self.feedback!r}")
         if self.odometry not in ("euler", "arc"):
             raise ParameterError(f"odometry must be 'euler' or 'arc', got {self.odometry!r}")
         if not isinstance(self.stop_at_goal, bool):

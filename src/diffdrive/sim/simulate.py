@@ -59,7 +59,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_GTOL] = s.goal_tolerance
     p[K.P_HTOL] = math.inf if s.heading_tolerance is None else s.heading_tolerance
     p[K.P_ODOM] = INTEGRATORS[s.odometry]
-    p[K.P_FEEDBACK] = 0.0 if s.feedback == "true" else 1.0
+    p[K.P_FEEDBACK] = 0.0 if s.feedback == "truth" else 1.0
     p[K.P_RADIUS] = r.footprint_radius
     p[K.P_DCGAIN] = r.motor.dc_gain
     p[K.P_STOP] = 1.0 if s.stop_at_goal else 0.0

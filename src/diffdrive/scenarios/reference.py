@@ -1,0 +1,146 @@
+"""The scenario-file reference, generated from the parameter classes' docstrings.
+
+``python -m diffdrive.scenarios.reference`` prints it as Markdown;
+``--write README.md`` replaces the README's section between the markers
+``<!-- scenario-reference:start -->`` and ``<!-- scenario-reference:end -->``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import inspect
+import math
+import re
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["MARKERS", "attribute_docs", "scenario_reference", "update_file"]
+
+MARKERS = ("<!-- scenario-reference:start -->", "<!-- scenario-reference:end -->")
+
+
+def attribute_docs(cls: type) -> dict[str, str]:
+    """Map field names to their text in the numpydoc ``Attributes`` section of ``cls``."""
+    doc = inspect.getdoc(cls) or ""
+    m = re.search(r"^Attributes\n-+\n(.*?)(?:\n\S[^\n]*\n-+\n|\Z)", doc, re.S | re.M)
+    if not m:
+        return {}
+    out: dict[str, str] = {}
+    name: str | None = None
+    lines: list[str] = []
+    for line in m.group(1).splitlines():
+        head = re.match(r"^(\w+)\s*:", line)
+        if head and not line.startswith(" "):
+            if name:
+                out[name] = " ".join(lines).strip()
+            name, lines = head.group(1), []
+        elif name is not None:
+            lines.append(line.strip())
+    if name:
+        out[name] = " ".join(lines).strip()
+    return out
+
+
+def _default(field: dataclasses.Field[Any]) -> str:
+    if field.default is not dataclasses.MISSING:
+        value = field.default
+    elif field.default_factory is not dataclasses.MISSING:
+        value = field.default_factory()
+        if dataclasses.is_dataclass(value):
+            return "(see below)"
+    else:
+        return "required"
+    if isinstance(value, float) and math.isinf(value):
+        return "no limit"
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, tuple):
+        return "[" + ", ".join(f"{v:g}" for v in value) + "]"
+    return f"{value!r}".replace("'", "")
+
+
+def _table(cls: type, skip: tuple[str, ...] = ()) -> list[str]:
+    docs = attribute_docs(cls)
+    rows = ["| key | default | meaning |", "| --- | --- | --- |"]
+    for f in dataclasses.fields(cls):  # type: ignore[arg-type]
+        if f.name in skip:
+            continue
+        text = docs.get(f.name, "").replace("|", "\\|").replace("``", "`")
+        rows.append(f"| `{f.name}` | {_default(f)} | {text} |")
+    return rows
+
+
+def scenario_reference() -> str:
+    """The whole reference as Markdown."""
+    from ..controllers import registered
+    from ..motors import MotorParams
+    from ..robot import Robot
+    from ..sim.config import Faults, SimConfig
+    from .loader import TOP_LEVEL_KEYS
+
+    out = [
+        "Top-level keys: " + ", ".join(f"`{k}`" for k in TOP_LEVEL_KEYS) + ". "
+        "`start` is `[x, y, theta]` [m, m, rad] (default `[0, 0, 0]`); `goal` is `[x, y]` or "
+        "`[x, y, theta]` (default `[1, 1]`); `name` defaults to the file's name. Unknown keys, "
+        "duplicated keys and non-finite numbers are errors.",
+        "",
+        "### `robot`",
+        "",
+        *_table(Robot),
+        "",
+        "### `robot.motor`",
+        "",
+        *_table(MotorParams),
+        "",
+        "### `simulation`",
+        "",
+        *_table(SimConfig),
+        "",
+        "### `simulation.faults`",
+        "",
+        *_table(Faults),
+        "",
+        "### `controller`",
+        "",
+        "`type` picks one of the registered controllers; the other keys are its parameters.",
+        "",
+    ]
+    for name, spec in sorted(registered().items()):
+        out += [f"#### `type: {name}`: {spec.summary}", "", *_table(spec.config_cls), ""]
+    return "\n".join(out).rstrip() + "\n"
+
+
+def update_file(path: Path) -> bool:
+    """Replace the marked section of ``path`` with the reference; return whether it changed."""
+    text = path.read_text(encoding="utf-8")
+    start, end = MARKERS
+    if start not in text or end not in text:
+        raise ValueError(f"{path}: markers {start} ... {end} not found")
+    head, rest = text.split(start, 1)
+    _, tail = rest.split(end, 1)
+    new = f"{head}{start}\n{scenario_reference()}{end}{tail}"
+    if new != text:
+        path.write_text(new, encoding="utf-8")
+        return True
+    return False
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the reference, or write it into a file's marked section."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--write", type=Path, help="file whose marked section to replace")
+    args = parser.parse_args(argv)
+    if args.write:
+        changed = update_file(args.write)
+        print(f"{args.write}: {'updated' if changed else 'already up to date'}")
+    else:
+        sys.stdout.write(scenario_reference())
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
