@@ -66,7 +66,7 @@ def _default(field: dataclasses.Field[Any]) -> str:
 def _table(cls: type, skip: tuple[str, ...] = ()) -> list[str]:
     docs = attribute_docs(cls)
     rows = ["| key | default | meaning |", "| --- | --- | --- |"]
-    for f in dataclasses.fields(cls):  # type: ignore[arg-type]
+    for f in dataclasses.fields(cls):
         if f.name in skip:
             continue
         text = docs.get(f.name, "").replace("|", "\\|").replace("``", "`")
