@@ -26,7 +26,11 @@ from pathlib import Path
 import numpy as np
 
 from diffdrive.angles import wrap_angle, wrap_to_pi
+from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
 from diffdrive.controllers.cartesian import CartesianConfig, cartesian_command
+from diffdrive.controllers.path import PathConfig, path_command
+from diffdrive.controllers.posture import REVERSE_HYSTERESIS, PostureConfig, posture_command
+from diffdrive.controllers.wheel_pi import FirmwarePIConfig, wheel_pi_step
 from diffdrive.odometry import odometry_increment
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -142,6 +146,110 @@ def cartesian_rows(rng: np.random.Generator) -> list[list[float]]:
     return rows
 
 
+def wheel_pi_rows(rng: np.random.Generator) -> list[list[float]]:
+    rows: list[list[float]] = []
+    configs = [FirmwarePIConfig(), FirmwarePIConfig(signed=False)]
+    configs += [
+        FirmwarePIConfig(
+            kp=float(rng.uniform(1.0, 80.0)),
+            ki=float(rng.uniform(0.1, 10.0)),
+            pwm_max=float(rng.choice([100.0, 255.0])),
+            signed=bool(rng.random() < 0.5),
+        )
+        for _ in range(6)
+    ]
+    for i in range(300):
+        cfg = configs[i % len(configs)]
+        params = cfg.pack()
+        lo = -cfg.pwm_max if cfg.signed else 0.0
+        state = np.zeros(4)
+        state[0] = float(rng.uniform(lo, cfg.pwm_max)) if i % 3 else 0.0
+        state[1] = float(rng.uniform(-4.0, 4.0)) if i % 3 else 0.0
+        if i % 7 == 0:
+            state[0] = cfg.pwm_max  # sitting on the limit
+        u_in, e_in = state[0], state[1]
+        ref = float(rng.uniform(-5.0, 8.0))
+        meas = float(rng.integers(0, 7)) if not cfg.signed else float(rng.integers(-6, 7))
+        out = wheel_pi_step(params, state, ref, meas, 0.1)
+        signed = 1.0 if cfg.signed else 0.0
+        rows.append([cfg.kp, cfg.ki, cfg.pwm_max, signed, u_in, e_in, ref, meas, out, state[1]])
+    return rows
+
+
+def posture_rows(rng: np.random.Generator) -> list[list[float]]:
+    rows: list[list[float]] = []
+    configs = [
+        PostureConfig(),
+        PostureConfig(allow_reverse=False, v_max=0.1, stop_radius=0.04),
+        PostureConfig(k_s=0.3, k_theta=0.9, omega_max=2.0, singular_radius=0.05),
+    ]
+    edges = (0.5 * math.pi, 0.5 * math.pi + REVERSE_HYSTERESIS, 0.5 * math.pi - REVERSE_HYSTERESIS)
+    while len(rows) < 400:
+        cfg = configs[len(rows) % len(configs)]
+        params = cfg.pack()
+        x, y = (float(v) for v in rng.uniform(-2.0, 2.0, 2))
+        th = float(rng.uniform(-math.pi, math.pi))
+        if rng.random() < 0.2:
+            r, a = float(rng.uniform(0.0, 0.07)), float(rng.uniform(-math.pi, math.pi))
+            gx, gy = x + r * math.cos(a), y + r * math.sin(a)
+        else:
+            gx, gy = (float(v) for v in rng.uniform(-2.0, 2.0, 2))
+        gth = float(rng.uniform(-math.pi, math.pi))
+        has = 0.0 if rng.random() < 0.2 else 1.0
+        direction = float(rng.choice([0.0, 1.0, -1.0]))
+        d = math.hypot(gx - x, gy - y)
+        beta = math.atan2(gy - y, gx - x)
+        th_ref = gth if has else beta
+        alpha_d = abs(wrap_angle(beta - th_ref))
+        e = wrap_angle(2.0 * beta - th_ref - th)
+        # skip the law's seams, where float and double may pick different sides
+        if min(abs(d - cfg.stop_radius), abs(d - cfg.singular_radius)) < 1e-4:
+            continue
+        if min(abs(alpha_d - t) for t in edges) < 1e-3 or abs(abs(e) - math.pi) < 1e-3:
+            continue
+        if abs(abs(wrap_angle(gth - th)) - math.pi) < 1e-3:
+            continue
+        state = np.zeros(CONTROLLER_STATE_SIZE)
+        state[0] = direction
+        goal = np.array([gx, gy, gth, has])
+        v, omega = posture_command(params, state, x, y, th, goal)
+        row = [*(float(p) for p in params), direction, x, y, th, gx, gy, gth, has]
+        row.extend([state[0], state[-1], v, omega])
+        rows.append(row)
+    return rows
+
+
+#: The thesis's square (Fig 4.29) in metres, with its look-ahead and gains.
+SQUARE = ((1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0))
+
+
+def path_rows(rng: np.random.Generator) -> list[list[float]]:
+    cfg = PathConfig(waypoints=SQUARE, lookahead=0.1, k_s=0.2, k_theta=1.0, stop_radius=0.04)
+    params = cfg.pack()
+    rows: list[list[float]] = []
+    while len(rows) < 200:
+        index = float(rng.integers(0, len(SQUARE)))
+        if rng.random() < 0.5:  # near a waypoint, to exercise the hand-over
+            wx, wy = SQUARE[int(rng.integers(0, len(SQUARE)))]
+            x, y = wx + float(rng.uniform(-0.15, 0.15)), wy + float(rng.uniform(-0.15, 0.15))
+        else:
+            x, y = (float(v) for v in rng.uniform(-0.5, 1.5, 2))
+        th = float(rng.uniform(-math.pi, math.pi))
+        near_seam = any(abs(math.hypot(wx - x, wy - y) - cfg.lookahead) < 1e-4 for wx, wy in SQUARE)
+        if near_seam:
+            continue
+        state = np.zeros(CONTROLLER_STATE_SIZE)
+        state[0] = index
+        v, omega = path_command(params, state, x, y, th)
+        gx, gy = SQUARE[int(state[0])]
+        d = math.hypot(gx - x, gy - y)
+        e = wrap_angle(math.atan2(gy - y, gx - x) - th)
+        if abs(abs(e) - math.pi) < 1e-3 or abs(d - cfg.stop_radius) < 1e-4:
+            continue
+        rows.append([index, x, y, th, state[0], v, omega])
+    return rows
+
+
 SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[list[float]]]]] = [
     ("wrap", ["angle", "wrapped"], wrap_rows),
     (
@@ -153,6 +261,22 @@ SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[li
         "cartesian",
         "k_s k_theta v_max omega_max stop_r singular_r x y theta gx gy v omega".split(),
         cartesian_rows,
+    ),
+    (
+        "wheel_pi",
+        "kp ki pwm_max signed u_in e_in reference measured u_out e_out".split(),
+        wheel_pi_rows,
+    ),
+    (
+        "posture",
+        "k_s k_theta v_max omega_max stop_r singular_r allow_reverse direction_in".split()
+        + "x y theta gx gy gtheta has_theta direction_out mode v omega".split(),
+        posture_rows,
+    ),
+    (
+        "path",
+        "index_in x y theta index_out v omega".split(),
+        path_rows,
     ),
 ]
 
@@ -168,6 +292,12 @@ def render() -> str:
         "#define DDC_VECTORS_H",
         "",
         "#include <math.h>",
+        "",
+        "/* the square of Fig 4.29 [m], lookahead 0.1 m, k_s 0.2, k_theta 1, stop radius 0.04 */",
+        f"#define DDC_VEC_SQUARE_N {len(SQUARE)}",
+        "static const double ddc_vec_square[DDC_VEC_SQUARE_N][2] = {"
+        + ", ".join(f"{{{_fmt(a)}, {_fmt(b)}}}" for a, b in SQUARE)
+        + "};",
         "",
         f"#define DDC_VEC_ATOL {ATOL!r}",
         f"#define DDC_VEC_RTOL {RTOL!r}",

@@ -13,6 +13,8 @@
 #include "ddc_drive.h"
 #include "ddc_limiter.h"
 #include "ddc_odometry.h"
+#include "ddc_path.h"
+#include "ddc_posture.h"
 #include "ddc_types.h"
 #include "ddc_wheel_pi.h"
 

@@ -32,6 +32,14 @@ uint16_t ddc_abi_struct_size(uint8_t id)
         return (uint16_t)sizeof(ddc_drive_config_t);
     case DDC_ABI_DRIVE:
         return (uint16_t)sizeof(ddc_drive_t);
+    case DDC_ABI_POSTURE_CONFIG:
+        return (uint16_t)sizeof(ddc_posture_config_t);
+    case DDC_ABI_POSTURE:
+        return (uint16_t)sizeof(ddc_posture_t);
+    case DDC_ABI_PATH_CONFIG:
+        return (uint16_t)sizeof(ddc_path_config_t);
+    case DDC_ABI_PATH:
+        return (uint16_t)sizeof(ddc_path_t);
     default:
         return 0;
     }

@@ -29,7 +29,11 @@ extern "C" {
 #define DDC_ABI_CARTESIAN_CONFIG 8
 #define DDC_ABI_DRIVE_CONFIG 9
 #define DDC_ABI_DRIVE 10
-#define DDC_ABI_STRUCT_COUNT 11
+#define DDC_ABI_POSTURE_CONFIG 11
+#define DDC_ABI_POSTURE 12
+#define DDC_ABI_PATH_CONFIG 13
+#define DDC_ABI_PATH 14
+#define DDC_ABI_STRUCT_COUNT 15
 
 uint16_t ddc_abi_version(void);
 

@@ -17,8 +17,13 @@ void ddc_wheel_pi_reset(ddc_wheel_pi_t *state)
 float ddc_wheel_pi_step(const ddc_wheel_pi_config_t *config, ddc_wheel_pi_t *state,
                         float target_ticks, float measured_ticks)
 {
-    float error = target_ticks - measured_ticks;
-    float u = state->output + config->kp * (error - state->last_error)
+    float error;
+    float u;
+    if (config->out_min >= 0.0f && target_ticks < 0.0f) {
+        target_ticks = 0.0f; /* unsigned: the wheel cannot be asked to reverse */
+    }
+    error = target_ticks - measured_ticks;
+    u = state->output + config->kp * (error - state->last_error)
               + config->ki * state->last_error;
     u = ddc_clampf(u, config->out_min, config->out_max);
     state->output = u;

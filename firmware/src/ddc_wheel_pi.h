@@ -11,7 +11,8 @@
  *
  * out_min = -out_max gives a signed PWM command for encoders that sense direction;
  * out_min = 0 gives the unsigned command that single-channel encoders need (the
- * thesis robot: the wheel can only be driven forward).
+ * thesis robot: the wheel can only be driven forward); with out_min >= 0 a negative
+ * target is treated as zero. This is diffdrive.controllers.wheel_pi's firmware form.
  */
 #ifndef DDC_WHEEL_PI_H
 #define DDC_WHEEL_PI_H

@@ -62,3 +62,105 @@ void test_cartesian_vectors(void)
         CHECK_CLOSE(cmd.omega, r[12], DDC_VEC_ATOL, DDC_VEC_RTOL);
     }
 }
+
+void test_wheel_pi_vectors(void)
+{
+    int i;
+    for (i = 0; i < DDC_VEC_WHEEL_PI_N; ++i) {
+        const double *r = ddc_vec_wheel_pi[i];
+        ddc_wheel_pi_config_t cfg;
+        ddc_wheel_pi_t st;
+        float u;
+        cfg.kp = (float)r[0];
+        cfg.ki = (float)r[1];
+        cfg.out_max = (float)r[2];
+        cfg.out_min = r[3] != 0.0 ? -(float)r[2] : 0.0f;
+        st.output = (float)r[4];
+        st.last_error = (float)r[5];
+        u = ddc_wheel_pi_step(&cfg, &st, (float)r[6], (float)r[7]);
+        /* PWM counts: scale the tolerance to the output range */
+        CHECK_CLOSE(u, r[8], DDC_VEC_ATOL * r[2], DDC_VEC_RTOL);
+        CHECK_CLOSE(st.output, r[8], DDC_VEC_ATOL * r[2], DDC_VEC_RTOL);
+        CHECK_CLOSE(st.last_error, r[9], DDC_VEC_ATOL, DDC_VEC_RTOL);
+    }
+}
+
+void test_posture_vectors(void)
+{
+    int i;
+    for (i = 0; i < DDC_VEC_POSTURE_N; ++i) {
+        const double *r = ddc_vec_posture[i];
+        ddc_posture_config_t cfg;
+        ddc_posture_t st;
+        ddc_pose_t pose;
+        ddc_pose_t goal;
+        ddc_twist_t cmd;
+        uint8_t mode;
+        cfg.k_s = (float)r[0];
+        cfg.k_theta = (float)r[1];
+        cfg.v_max = (float)r[2];
+        cfg.omega_max = (float)r[3];
+        cfg.stop_radius = (float)r[4];
+        cfg.singular_radius = (float)r[5];
+        cfg.allow_reverse = (uint8_t)(r[6] != 0.0);
+        st.direction = (int8_t)r[7];
+        st.mode = 0;
+        pose.x = (float)r[8];
+        pose.y = (float)r[9];
+        pose.theta = (float)r[10];
+        goal.x = (float)r[11];
+        goal.y = (float)r[12];
+        goal.theta = (float)r[13];
+        mode = ddc_posture_step(&cfg, &st, &pose, &goal, (uint8_t)(r[14] != 0.0), &cmd);
+        /* the direction is only decided (and stored) outside the final turn and the stop */
+        CHECK(mode == (uint8_t)r[16]);
+        CHECK(mode == st.mode);
+        CHECK((double)st.direction == r[15]);
+        CHECK_CLOSE(cmd.v, r[17], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        {
+            /* the pointing angle comes from a difference of coordinates: with float inputs
+             * its error grows like eps * |coordinates| / distance near the goal (twice, as
+             * the law uses 2 beta) */
+            double d = hypot(r[11] - r[8], r[12] - r[9]);
+            double mag = fabs(r[8]) + fabs(r[9]) + fabs(r[11]) + fabs(r[12]);
+            double angle_tol = DDC_VEC_ATOL + 2.0 * 1.2e-7 * mag / d;
+            CHECK_CLOSE(cmd.omega, r[18], r[1] * angle_tol, DDC_VEC_RTOL);
+        }
+    }
+}
+
+void test_path_vectors(void)
+{
+    ddc_point_t square[DDC_VEC_SQUARE_N];
+    ddc_path_config_t cfg;
+    int i;
+    for (i = 0; i < DDC_VEC_SQUARE_N; ++i) {
+        square[i].x = (float)ddc_vec_square[i][0];
+        square[i].y = (float)ddc_vec_square[i][1];
+    }
+    cfg.law.k_s = 0.2f;
+    cfg.law.k_theta = 1.0f;
+    cfg.law.v_max = INFINITY;
+    cfg.law.omega_max = INFINITY;
+    cfg.law.stop_radius = 0.04f;
+    cfg.law.singular_radius = 1e-3f;
+    cfg.lookahead = 0.1f;
+    cfg.waypoints = square;
+    cfg.count = DDC_VEC_SQUARE_N;
+    for (i = 0; i < DDC_VEC_PATH_N; ++i) {
+        const double *r = ddc_vec_path[i];
+        ddc_path_t st;
+        ddc_pose_t pose;
+        ddc_twist_t cmd;
+        uint8_t index;
+        st.index = (uint8_t)r[0];
+        pose.x = (float)r[1];
+        pose.y = (float)r[2];
+        pose.theta = (float)r[3];
+        index = ddc_path_step(&cfg, &st, &pose, &cmd);
+        CHECK((double)index == r[4]);
+        CHECK(st.index == index);
+        CHECK_CLOSE(cmd.v, r[5], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(cmd.omega, r[6], DDC_VEC_ATOL, DDC_VEC_RTOL);
+    }
+}

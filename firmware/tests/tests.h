@@ -17,6 +17,9 @@
     X(test_limiter_unlimited)                                                              \
     X(test_cartesian_branches)                                                             \
     X(test_cartesian_vectors)                                                              \
+    X(test_wheel_pi_vectors)                                                               \
+    X(test_posture_vectors)                                                                \
+    X(test_path_vectors)                                                                   \
     X(test_wheel_map_roundtrip)                                                            \
     X(test_drive_unsigned_clamps_reverse)
 

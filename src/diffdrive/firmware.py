@@ -32,6 +32,8 @@ __all__ = [
     "c_arc_increment",
     "c_cartesian_command",
     "c_odometry_increment",
+    "c_path_command",
+    "c_posture_command",
     "c_twist_to_wheels",
     "c_wrap_to_pi",
     "default_library_path",
@@ -137,6 +139,43 @@ class DriveState(ctypes.Structure):
     _fields_ = (("wheel", WheelPIState * 2),)
 
 
+class PostureConfigC(ctypes.Structure):
+    """``ddc_posture_config_t``, fields in ``PostureConfig.pack()`` order."""
+
+    _fields_ = (
+        ("k_s", ctypes.c_float),
+        ("k_theta", ctypes.c_float),
+        ("v_max", ctypes.c_float),
+        ("omega_max", ctypes.c_float),
+        ("stop_radius", ctypes.c_float),
+        ("singular_radius", ctypes.c_float),
+        ("allow_reverse", ctypes.c_uint8),
+    )
+
+
+class PostureState(ctypes.Structure):
+    """``ddc_posture_t``: driving direction (0, +1, -1) and mode code."""
+
+    _fields_ = (("direction", ctypes.c_int8), ("mode", ctypes.c_uint8))
+
+
+class PathConfigC(ctypes.Structure):
+    """``ddc_path_config_t``; ``waypoints`` points at memory the caller keeps alive."""
+
+    _fields_ = (
+        ("law", CartesianConfigC),
+        ("lookahead", ctypes.c_float),
+        ("waypoints", ctypes.POINTER(Point)),
+        ("count", ctypes.c_uint8),
+    )
+
+
+class PathState(ctypes.Structure):
+    """``ddc_path_t``: index of the current waypoint."""
+
+    _fields_ = (("index", ctypes.c_uint8),)
+
+
 # struct id in ddc_abi.h -> the mirror declared here
 _STRUCTS: dict[int, type[ctypes.Structure]] = {
     0: Pose,
@@ -150,6 +189,10 @@ _STRUCTS: dict[int, type[ctypes.Structure]] = {
     8: CartesianConfigC,
     9: DriveConfig,
     10: DriveState,
+    11: PostureConfigC,
+    12: PostureState,
+    13: PathConfigC,
+    14: PathState,
 }
 
 _P = ctypes.POINTER
@@ -169,6 +212,13 @@ _SIGNATURES: dict[str, tuple[object, list[object]]] = {
     "ddc_limiter_reset": (None, [_P(LimiterState), _F]),
     "ddc_limiter_step": (_F, [_P(LimiterConfig), _P(LimiterState), _F, _F]),
     "ddc_twist_to_wheels": (None, [_P(Twist), _F, _F, _P(_F)]),
+    "ddc_posture_reset": (None, [_P(PostureState)]),
+    "ddc_posture_step": (
+        ctypes.c_uint8,
+        [_P(PostureConfigC), _P(PostureState), _P(Pose), _P(Pose), ctypes.c_uint8, _P(Twist)],
+    ),
+    "ddc_path_reset": (None, [_P(PathState)]),
+    "ddc_path_step": (ctypes.c_uint8, [_P(PathConfigC), _P(PathState), _P(Pose), _P(Twist)]),
     "ddc_drive_reset": (None, [_P(DriveState)]),
     "ddc_drive_step": (None, [_P(DriveConfig), _P(DriveState), _P(Twist), _P(_F), _F, _P(_F)]),
 }
@@ -300,6 +350,67 @@ def c_twist_to_wheels(
     out = (_F * 2)()
     load().ddc_twist_to_wheels(ctypes.byref(Twist(v, omega)), wheel_radius, wheel_separation, out)
     return out[0], out[1]
+
+
+def c_posture_command(
+    params: Sequence[float],
+    direction: int,
+    x: float,
+    y: float,
+    theta: float,
+    goal: Sequence[float],
+) -> tuple[float, float, int, int]:
+    """C ``ddc_posture_step`` for ``PostureConfig(...).pack()`` and a packed goal.
+
+    Parameters
+    ----------
+    params : sequence of float
+        ``PostureConfig.pack()`` (7 values).
+    direction : int
+        The remembered driving direction: 0 (undecided), +1 or -1.
+    x, y, theta : float
+        Pose [m, m, rad].
+    goal : sequence of float
+        ``[x, y, theta, has_theta]`` as ``dispatch.goal_vector`` packs it.
+
+    Returns
+    -------
+    tuple
+        ``(v, omega, direction, mode)`` after the step.
+    """
+    if len(params) != 7:
+        raise ValueError(f"params must be PostureConfig.pack() (7 values), got {len(params)}")
+    p = [float(v) for v in params]
+    cfg = PostureConfigC(*p[:6], 1 if p[6] != 0.0 else 0)
+    state = PostureState(int(direction), 0)
+    cmd = Twist()
+    mode = load().ddc_posture_step(
+        ctypes.byref(cfg),
+        ctypes.byref(state),
+        ctypes.byref(Pose(x, y, theta)),
+        ctypes.byref(Pose(goal[0], goal[1], goal[2])),
+        1 if goal[3] != 0.0 else 0,
+        ctypes.byref(cmd),
+    )
+    return cmd.v, cmd.omega, int(state.direction), int(mode)
+
+
+def c_path_command(
+    params: Sequence[float], index: int, x: float, y: float, theta: float
+) -> tuple[float, float, int]:
+    """C ``ddc_path_step`` for ``PathConfig(...).pack()``; returns ``(v, omega, index)``."""
+    p = [float(v) for v in params]
+    n = int(p[7])
+    if n < 1 or len(p) != 8 + 2 * n or n > 255:
+        raise ValueError("params must be PathConfig.pack() with 1 to 255 waypoints")
+    points = (Point * n)(*(Point(p[8 + 2 * i], p[9 + 2 * i]) for i in range(n)))
+    cfg = PathConfigC(CartesianConfigC(*p[:6]), p[6], points, n)
+    state = PathState(int(index))
+    cmd = Twist()
+    out = load().ddc_path_step(
+        ctypes.byref(cfg), ctypes.byref(state), ctypes.byref(Pose(x, y, theta)), ctypes.byref(cmd)
+    )
+    return cmd.v, cmd.omega, int(out)
 
 
 class WheelPIC:

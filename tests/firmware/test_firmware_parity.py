@@ -139,3 +139,69 @@ def test_limiter_rate_and_cap(fw):
     lim = fw.LimiterC(max_value=0.1, max_rate=0.5)
     out = [lim.step(1.0, 0.1) for _ in range(4)]
     assert out == pytest.approx([0.05, 0.1, 0.1, 0.1])
+
+
+@pytest.mark.parametrize("signed", [True, False])
+def test_wheel_pi_sequence_matches_python(fw, rng, signed):
+    from diffdrive.controllers.wheel_pi import FirmwarePIConfig, WheelPI
+
+    py = WheelPI(FirmwarePIConfig(signed=signed))
+    c = fw.WheelPIC(out_min=-255.0 if signed else 0.0)
+    for _ in range(400):
+        ref = float(rng.uniform(-4.0, 8.0))
+        meas = float(rng.integers(-5 if signed else 0, 8))
+        assert close(c.step(ref, meas), py(ref, meas, 0.1), atol=1e-3)
+
+
+def test_posture_matches_python(fw, rng):
+    from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
+    from diffdrive.controllers.posture import REVERSE_HYSTERESIS, PostureConfig, posture_command
+
+    configs = [PostureConfig(), PostureConfig(allow_reverse=False, v_max=0.1, stop_radius=0.04)]
+    edges = (0.5 * math.pi, 0.5 * math.pi + REVERSE_HYSTERESIS, 0.5 * math.pi - REVERSE_HYSTERESIS)
+    n = 0
+    for i in range(600):
+        params = configs[i % 2].pack()
+        x, y, gx, gy = (float(v) for v in rng.uniform(-2.0, 2.0, 4))
+        th, gth = (float(v) for v in rng.uniform(-math.pi, math.pi, 2))
+        direction = int(rng.choice([0, 1, -1]))
+        beta = math.atan2(gy - y, gx - x)
+        alpha_d = abs(wrap_angle(beta - gth))
+        e = wrap_angle(2.0 * beta - gth - th)
+        if min(abs(alpha_d - t) for t in edges) < 1e-3 or abs(abs(e) - math.pi) < 1e-3:
+            continue
+        state = np.zeros(CONTROLLER_STATE_SIZE)
+        state[0] = direction
+        goal = np.array([gx, gy, gth, 1.0])
+        v, omega = posture_command(params, state, x, y, th, goal)
+        cv, comega, cdir, cmode = fw.c_posture_command(params, direction, x, y, th, goal)
+        assert close(cv, v)
+        assert close(comega, omega, atol=1e-4)
+        assert cdir == int(state[0])
+        assert cmode == int(state[-1])
+        n += 1
+    assert n > 500
+
+
+def test_path_matches_python(fw, rng):
+    from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
+    from diffdrive.controllers.path import PathConfig, path_command
+
+    square = [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]
+    params = PathConfig(waypoints=square, lookahead=0.1, k_s=0.2, k_theta=1.0).pack()
+    for _ in range(300):
+        x, y = (float(v) for v in rng.uniform(-0.3, 1.3, 2))
+        th = float(rng.uniform(-math.pi, math.pi))
+        index = int(rng.integers(0, 4))
+        if any(abs(math.hypot(wx - x, wy - y) - 0.1) < 1e-4 for wx, wy in square):
+            continue
+        state = np.zeros(CONTROLLER_STATE_SIZE)
+        state[0] = index
+        v, omega = path_command(params, state, x, y, th)
+        gx, gy = square[int(state[0])]
+        if abs(abs(wrap_angle(math.atan2(gy - y, gx - x) - th)) - math.pi) < 1e-3:
+            continue
+        cv, comega, cindex = fw.c_path_command(params, index, x, y, th)
+        assert cindex == int(state[0])
+        assert close(cv, v)
+        assert close(comega, omega)
