@@ -150,3 +150,23 @@ def test_defaults_are_the_thesis_robot(tmp_path):
     assert sc.robot.ticks_per_rev == 20
     assert sc.name == "s"
     assert math.isinf(sc.controller.config.omega) is False
+
+
+def test_wheel_loop_types(tmp_path):
+    base = "controller: {type: constant, v: 0.1}\nrobot:\n  model: dynamic\n"
+    sc = load_scenario(write(tmp_path, base + "  wheel_loop: {type: firmware_pi, kp: 40}\n"))
+    assert sc.robot.wheel_loop.kp == 40
+    assert sc.robot.wheel_loop.signed is False  # single-channel encoders by default
+    sc = load_scenario(
+        write(tmp_path, base + "  encoder: quadrature\n  wheel_loop: {type: firmware_pi}\n")
+    )
+    assert sc.robot.wheel_loop.signed is True
+    sc = load_scenario(write(tmp_path, base + "  wheel_loop: {type: continuous_pi, g: 5, z: 5}\n"))
+    assert (sc.robot.wheel_loop.g, sc.robot.wheel_loop.z) == (5.0, 5.0)
+    assert (
+        load_scenario(write(tmp_path, base + "  wheel_loop: {type: p}\n")).robot.wheel_loop is None
+    )
+    with pytest.raises(ScenarioError, match="did you mean 'firmware_pi'"):
+        load_scenario(write(tmp_path, base + "  wheel_loop: {type: firmware_p}\n"))
+    with pytest.raises(ScenarioError, match=r"robot\.wheel_loop\.kq"):
+        load_scenario(write(tmp_path, base + "  wheel_loop: {type: firmware_pi, kq: 1}\n"))

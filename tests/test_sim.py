@@ -277,3 +277,50 @@ def test_bad_scenario_fields(cartesian):
         Scenario(42)  # type: ignore[arg-type]
     with pytest.raises(ParameterError, match="Scenario"):
         simulate("go-to-point")  # type: ignore[arg-type]
+
+
+def _step_response(wheel_loop, duration=6.0, control_period=None):
+    from diffdrive.controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig  # noqa: F401
+
+    sc = Scenario(
+        constant(0.05, 0.0),
+        goal=(10.0, 0.0),
+        robot=Robot(model="dynamic", wheel_loop=wheel_loop, encoder="quadrature"),
+        sim=SimConfig(
+            duration=duration,
+            record_dt=0.001 if control_period is None else None,
+            control_period=control_period,
+        ),
+    )
+    return simulate(sc)
+
+
+def test_firmware_wheel_pi_holds_integer_pwm_between_samples():
+    from diffdrive.controllers.wheel_pi import FirmwarePIConfig
+
+    tr = _step_response(FirmwarePIConfig(signed=True), duration=20.0, control_period=0.1)
+    pwm = tr.pwm[1:-1]
+    assert np.all(pwm == np.round(pwm))
+    # 0.05 m/s = 2.63 rad/s = 0.84 ticks per 100 ms sample: the loop settles around it
+    assert np.mean(tr.wheel_speed[-50:, 0]) == pytest.approx(0.05 / 0.019, rel=0.15)
+
+
+def test_single_channel_firmware_pi_cannot_reverse():
+    from diffdrive.controllers.wheel_pi import FirmwarePIConfig
+
+    sc = Scenario(
+        constant(-0.05, 0.0),
+        goal=(10.0, 0.0),
+        robot=Robot(model="dynamic", wheel_loop=FirmwarePIConfig(signed=False)),
+        sim=SimConfig(duration=5.0, control_period=0.1),
+    )
+    tr = simulate(sc)
+    assert np.all(tr.pwm >= 0)
+    assert tr.final_pose[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_continuous_wheel_pi_removes_the_steady_state_error():
+    from diffdrive.controllers.wheel_pi import ContinuousPIConfig
+
+    tr = _step_response(ContinuousPIConfig(g=7.5, z=1.0), duration=15.0)
+    assert tr.wheel_speed[-1, 0] == pytest.approx(0.05 / 0.019, rel=0.01)

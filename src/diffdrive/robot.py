@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from .controllers.base import ParameterError, check_nonnegative, check_positive
+from .controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from .motors import MotorParams
 
 __all__ = ["PLANT_MODELS", "PlantModel", "Robot"]
@@ -48,6 +49,12 @@ class Robot:
         loop adds a feed-forward ``reference / dc_gain``, so 0 runs it open loop.
     motor : MotorParams
         The drive motors (both the same), Table 3.1 by default.
+    wheel_loop : FirmwarePIConfig or ContinuousPIConfig or None
+        The dynamic model's wheel-speed loop. ``None``: feed-forward plus ``wheel_kp``.
+        ``{type: firmware_pi, kp, ki}``: the firmware's velocity-form PI on ticks per control
+        sample, its PWM held between samples (unsigned on single-channel encoders, so the
+        wheels never reverse). ``{type: continuous_pi, g, z}``: eq 4.2 discretised at the
+        plant step, volts out, limited to the supply.
     """
 
     wheel_radius: float = 0.019
@@ -58,6 +65,7 @@ class Robot:
     radius: float | None = None
     wheel_kp: float = 2.0
     motor: MotorParams = field(default_factory=MotorParams)
+    wheel_loop: FirmwarePIConfig | ContinuousPIConfig | None = None
 
     def __post_init__(self) -> None:
         check_positive(self, "wheel_radius", "wheel_separation")
@@ -73,6 +81,10 @@ class Robot:
             check_positive(self, "radius")
         if not isinstance(self.motor, MotorParams):
             raise ParameterError("motor must be a MotorParams")
+        if self.wheel_loop is not None and not isinstance(
+            self.wheel_loop, FirmwarePIConfig | ContinuousPIConfig
+        ):
+            raise ParameterError("wheel_loop must be a FirmwarePIConfig or ContinuousPIConfig")
 
     @property
     def footprint_radius(self) -> float:

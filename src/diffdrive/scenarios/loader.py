@@ -26,6 +26,7 @@ from typing import Any
 import yaml
 
 from ..controllers.base import Controller, ParameterError, did_you_mean, get_controller
+from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..motors import MotorParams
 from ..robot import Robot
 from ..sim.config import Faults, SimConfig
@@ -229,7 +230,34 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     def faults(raw: Any, path: str) -> Faults:
         return build_config(Faults, raw, source, path, {})
 
-    robot = build_config(Robot, data.get("robot"), source, "robot", {"motor": motor})
+    def wheel_loop(raw: Any, path: str) -> Any:
+        if raw is None:
+            return None
+        kinds = {"firmware_pi": FirmwarePIConfig, "continuous_pi": ContinuousPIConfig}
+        if not isinstance(raw, Mapping) or raw.get("type") not in (*kinds, "p"):
+            got = raw.get("type") if isinstance(raw, Mapping) else raw
+            hint = did_you_mean(str(got), [*kinds, "p"])
+            raise _fail(
+                source,
+                f"{path}.type",
+                f"got {got!r}{hint}; expected p, firmware_pi or "
+                "continuous_pi, e.g. {type: firmware_pi, kp: 50, ki: 5}",
+            )
+        params = {k: v for k, v in raw.items() if k != "type"}
+        if raw["type"] == "p":
+            if params:
+                raise _fail(source, path, "type p takes no keys; its gain is robot.wheel_kp")
+            return None
+        cls = kinds[raw["type"]]
+        if cls is FirmwarePIConfig and "signed" not in params:
+            # direction can be told only from quadrature encoders
+            robot_raw = data.get("robot") or {}
+            params["signed"] = robot_raw.get("encoder", "single") == "quadrature"
+        return build_config(cls, params, source, path, {})
+
+    robot = build_config(
+        Robot, data.get("robot"), source, "robot", {"motor": motor, "wheel_loop": wheel_loop}
+    )
     sim_raw = data.get("simulation")
     sim_map = dict(sim_raw) if isinstance(sim_raw, Mapping) else sim_raw
     fault_cfg = Faults()

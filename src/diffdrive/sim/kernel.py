@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from ..angles import wrap_angle
 from ..controllers.dispatch import control_step
+from ..controllers.wheel_pi import wheel_pi_step
 from ..kinematics import step_pose
 from ..odometry import odometry_increment
 
@@ -40,7 +41,8 @@ S_TGOAL = 24  # first time the goal was reached (nan if never)
 S_MODE = 25  # current controller mode
 S_NSWITCH = 26  # mode switches
 S_SAMPLE_TL, S_SAMPLE_TR = 27, 28  # ticks of the last sample (signed, for odometry)
-STATE_SIZE = 32
+S_WHEEL_LOOP = 32  # 32..39: the two wheel loops' states (left, then right), 4 floats each
+STATE_SIZE = 40
 
 # --- parameter layout ---------------------------------------------------------------------
 P_R, P_SEP, P_RL, P_RR, P_TPR, P_ENC, P_MODEL, P_DT, P_INTEG = 0, 1, 2, 3, 4, 5, 6, 7, 8
@@ -48,7 +50,11 @@ P_SLIP, P_MISS, P_KP, P_SUPPLY, P_GEAR = 9, 10, 11, 12, 13
 P_AD = 14  # 14..17: motor Ad row-major
 P_BD = 18  # 18..19: motor Bd
 P_GTOL, P_HTOL, P_ODOM, P_FEEDBACK, P_RADIUS, P_DCGAIN, P_STOP = 20, 21, 22, 23, 24, 25, 26
-PARAM_SIZE = 32
+P_WLOOP = 27  # wheel loop: 0 feed-forward + P, 1 firmware PI (per sample), 2 eq 4.2 (per step)
+P_CTRL_DT = 28  # controller sample time [s]
+P_WPARAMS = 32  # 32..63: the wheel loop's packed parameters (``wheel_pi.wheel_pi_step``)
+PARAM_SIZE = 64
+WHEEL_P, WHEEL_FIRMWARE, WHEEL_CONTINUOUS = 0, 1, 2
 
 STATUS_RUNNING, STATUS_GOAL, STATUS_COLLIDED, STATUS_TIMEOUT, STATUS_INVALID = 0, 1, 2, 3, 4
 
@@ -88,10 +94,33 @@ def uniform(key: np.uint64, counter: int) -> float:  # pragma: no cover - compil
 
 
 @njit(cache=True)
+def firmware_wheel_loop(
+    st: NDArray[np.float64], p: NDArray[np.float64]
+) -> None:  # pragma: no cover - compiled
+    """The firmware's PI at a control sample: ticks per sample in, held PWM duty out.
+
+    The reference is the new wheel-speed reference in ticks per sample; the measurement is the
+    count of the sample just ended, as the encoder reported it (unsigned on one channel).
+    """
+    scale = p[P_TPR] * p[P_CTRL_DT] / (2.0 * math.pi)
+    wp = p[P_WPARAMS:]
+    for side in range(2):
+        measured = st[S_SAMPLE_TL + side]
+        if p[P_ENC] == 0.0:
+            measured = abs(measured)
+        ws = st[S_WHEEL_LOOP + 4 * side : S_WHEEL_LOOP + 4 * side + 4]
+        out = wheel_pi_step(wp, ws, st[S_REFL + side] * scale, measured, 0.0)
+        st[S_PWL + side] = float(int(out))  # analogWrite takes an integer duty
+
+
+@njit(cache=True)
 def set_command(
     st: NDArray[np.float64], p: NDArray[np.float64], v: float, omega: float
 ) -> None:  # pragma: no cover - compiled
-    """Hold a new command and the wheel-speed references it implies (eq 4.5)."""
+    """Hold a new command and the wheel-speed references it implies (eq 4.5).
+
+    With the firmware's wheel loop, its PI runs here too: it is sampled with the controller.
+    """
     if not (math.isfinite(v) and math.isfinite(omega)):
         st[S_STATUS] = STATUS_INVALID
         v, omega = 0.0, 0.0
@@ -100,6 +129,8 @@ def set_command(
     half = 0.5 * p[P_SEP] * omega
     st[S_REFL] = (v - half) / p[P_R]
     st[S_REFR] = (v + half) / p[P_R]
+    if p[P_WLOOP] == WHEEL_FIRMWARE:
+        firmware_wheel_loop(st, p)
 
 
 @njit(cache=True)
@@ -174,12 +205,20 @@ def plant_step(
         wl, wr = st[S_REFL], st[S_REFR]
         st[S_PWL] = _pwm(wl / p[P_DCGAIN], p[P_SUPPLY])
         st[S_PWR] = _pwm(wr / p[P_DCGAIN], p[P_SUPPLY])
-    else:  # dynamic: feed-forward + P wheel loop -> PWM -> armature voltage -> motor
+    else:  # dynamic: wheel loop -> PWM -> armature voltage -> motor
         for side in range(2):
             iw, ii, iref, ipwm = S_WL + side, S_IL + side, S_REFL + side, S_PWL + side
             ref = st[iref]
-            volts = ref / p[P_DCGAIN] + p[P_KP] * (ref - st[iw])
-            duty = _pwm(volts, p[P_SUPPLY])
+            loop = p[P_WLOOP]
+            if loop == WHEEL_FIRMWARE:  # held since the last control sample
+                duty = st[ipwm]
+            elif loop == WHEEL_CONTINUOUS:  # eq 4.2 at the plant rate, volts out
+                ws = st[S_WHEEL_LOOP + 4 * side : S_WHEEL_LOOP + 4 * side + 4]
+                volts = wheel_pi_step(p[P_WPARAMS:], ws, ref, st[iw], dt)
+                duty = _pwm(volts, p[P_SUPPLY])
+            else:  # feed-forward from the motor's DC gain plus a proportional correction
+                volts = ref / p[P_DCGAIN] + p[P_KP] * (ref - st[iw])
+                duty = _pwm(volts, p[P_SUPPLY])
             st[ipwm] = duty
             ea = duty / 255.0 * p[P_SUPPLY]
             wm = st[iw] / p[P_GEAR]

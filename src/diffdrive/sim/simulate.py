@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -11,6 +12,7 @@ from numpy.typing import NDArray
 
 from ..controllers.base import CONTROLLER_STATE_SIZE, Controller, ParameterError
 from ..controllers.dispatch import goal_vector
+from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..kinematics import INTEGRATORS
 from ..motors import motor_discrete
 from ..robot import PLANT_MODELS
@@ -63,6 +65,21 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_RADIUS] = r.footprint_radius
     p[K.P_DCGAIN] = r.motor.dc_gain
     p[K.P_STOP] = 1.0 if s.stop_at_goal else 0.0
+    p[K.P_CTRL_DT] = s.dt * s.control_every
+    wl = r.wheel_loop
+    if isinstance(wl, FirmwarePIConfig):
+        p[K.P_WLOOP] = K.WHEEL_FIRMWARE
+        packed = wl.pack()
+    elif isinstance(wl, ContinuousPIConfig):
+        p[K.P_WLOOP] = K.WHEEL_CONTINUOUS
+        # run the design at the plant step, limited to the supply voltage
+        packed = replace(wl, sample_time=s.dt, u_max=r.motor.supply_voltage).pack()
+    else:
+        p[K.P_WLOOP] = K.WHEEL_P
+        packed = np.zeros(0)
+    if len(packed) > K.PARAM_SIZE - K.P_WPARAMS:
+        raise ParameterError("wheel loop has too many parameters for the kernel")
+    p[K.P_WPARAMS : K.P_WPARAMS + len(packed)] = packed
     return p
 
 
