@@ -131,3 +131,29 @@ def test_console_script_is_installed():
     proc = subprocess.run([exe, "--version"], capture_output=True, text=True)
     assert proc.returncode == 0
     assert "diffdrive" in proc.stdout
+
+
+def test_analyze_json_has_table_4_1(capsys):
+    assert main(["analyze", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    rows = data["table_4_1"]
+    assert len(rows) == 3
+    keys = {
+        "g",
+        "z",
+        "settling_time_s",
+        "overshoot_pct",
+        "thesis_settling_time_s",
+        "thesis_overshoot_pct",
+    }
+    for row in rows:
+        assert keys <= set(row)
+    assert [(r["g"], r["z"]) for r in rows] == [(7.5, 1.0), (5.0, 5.0), (9.0, 5.5)]
+
+
+def test_analyze_text_and_out(tmp_path, capsys):
+    assert main(["analyze"]) == 0
+    assert "Table 4.1" in capsys.readouterr().out
+    out = tmp_path / "a.json"
+    assert main(["analyze", "--json", "--out", str(out)]) == 0
+    assert "table_4_1" in json.loads(out.read_text())

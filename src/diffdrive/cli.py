@@ -118,6 +118,29 @@ def cmd_check(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_analyze(args: argparse.Namespace) -> int:
+    """Print the Chapter 4 analysis tables, or write them as JSON."""
+    from .analysis.report import analyze, format_text
+    from .sim.trajectory import atomic_write_text
+
+    result = analyze()
+    if args.json:
+        text = json.dumps(result, indent=2, allow_nan=False) + "\n"
+        if args.out:
+            path = atomic_write_text(Path(args.out), text)
+            print(f"wrote {path}", file=sys.stderr)
+        else:
+            sys.stdout.write(text)
+    else:
+        text = format_text(result)
+        if args.out:
+            path = atomic_write_text(Path(args.out), text)
+            print(f"wrote {path}", file=sys.stderr)
+        else:
+            sys.stdout.write(text if text.endswith("\n") else text + "\n")
+    return EXIT_OK
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
@@ -141,6 +164,11 @@ def _build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("scenarios", help="list the packaged scenarios")
     p.set_defaults(func=cmd_scenarios)
+
+    p = sub.add_parser("analyze", help="Chapter 4 analysis: plants, Table 4.1, margins, stability")
+    p.add_argument("--json", action="store_true", help="write JSON instead of text tables")
+    p.add_argument("--out", help="write to this file instead of standard output")
+    p.set_defaults(func=cmd_analyze)
 
     p = sub.add_parser("check", help="validate a scenario file")
     p.add_argument("scenario")
