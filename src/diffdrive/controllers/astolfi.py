@@ -155,7 +155,7 @@ def astolfi_command(
     ex, ey = goal[0] - x, goal[1] - y
     rho = math.sqrt(ex * ex + ey * ey)
     has_theta = goal[3] != 0.0
-    if rho <= params[5]:
+    if rho < params[5]:
         state[mode_slot] = 3.0
         return 0.0, 0.0
     pointing = math.atan2(ey, ex)

@@ -147,7 +147,7 @@ def posture_command(
     ex, ey = goal[0] - x, goal[1] - y
     d = math.sqrt(ex * ex + ey * ey)
     has_theta = goal[3] != 0.0
-    if d <= params[4]:
+    if d < params[4]:
         state[mode_slot] = 3.0
         return 0.0, 0.0
     beta = math.atan2(ey, ex)
