@@ -12,9 +12,11 @@
 #include "ddc_cartesian.h"
 #include "ddc_drive.h"
 #include "ddc_limiter.h"
+#include "ddc_ir.h"
 #include "ddc_odometry.h"
 #include "ddc_path.h"
 #include "ddc_posture.h"
+#include "ddc_switching.h"
 #include "ddc_types.h"
 #include "ddc_wheel_pi.h"
 

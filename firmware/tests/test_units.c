@@ -261,3 +261,76 @@ void test_drive_unsigned_clamps_reverse(void)
     CHECK(pwm[DDC_LEFT] < 0.0f);
     CHECK_CLOSE(pwm[DDC_LEFT], -pwm[DDC_RIGHT], TOL, 0.0);
 }
+
+void test_ir_flags(void)
+{
+    ddc_ir_config_t cfg;
+    float d;
+    ddc_ir_config_sharp(&cfg);
+    /* 1023 counts ~ 5 V: above the 20 cm voltage */
+    CHECK(ddc_ir_distance(&cfg, 1023, &d) == DDC_IR_TOO_CLOSE);
+    CHECK_CLOSE(d, 0.2, TOL, 0.0);
+    CHECK(ddc_ir_distance(&cfg, 0, &d) == DDC_IR_OUT_OF_RANGE);
+    CHECK_CLOSE(d, 1.5, TOL, 0.0);
+    /* the thesis's threshold of 400 counts (1.96 V) lies between 25 and 30 cm */
+    CHECK(ddc_ir_distance(&cfg, 400, &d) == DDC_IR_OK);
+    CHECK(d > 0.25f && d < 0.30f);
+}
+
+static ddc_switching_config_t switching_config(void)
+{
+    ddc_switching_config_t cfg;
+    cfg.goal_law.k_s = 0.3f;
+    cfg.goal_law.k_theta = 1.0f;
+    cfg.goal_law.v_max = 0.1f;
+    cfg.goal_law.omega_max = INFINITY;
+    cfg.goal_law.stop_radius = 0.04f;
+    cfg.goal_law.singular_radius = 0.001f;
+    cfg.k_do = 0.3f;
+    cfg.k_theta_o = 1.0f;
+    cfg.avoid_distance = 0.2f;
+    cfg.hysteresis = 0.05f;
+    return cfg;
+}
+
+void test_switching_modes(void)
+{
+    ddc_switching_config_t cfg = switching_config();
+    ddc_switching_t st;
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t goal = {1.0f, 0.0f};
+    ddc_point_t obstacle;
+    ddc_twist_t cmd;
+    uint8_t switched;
+    ddc_switching_reset(&st);
+    /* nothing seen: go to goal */
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, 0, &cmd, &switched)
+          == DDC_SWITCHING_GO_TO_GOAL);
+    CHECK(switched == 0);
+    CHECK_CLOSE(cmd.v, 0.1, TOL, 0.0);
+    /* an obstacle 0.15 m ahead: avoid, heading away (e = pi -> omega = pi, wrapped) */
+    ddc_obstacle_ahead(&pose, 0.15f, &obstacle);
+    CHECK_CLOSE(obstacle.x, 0.15, TOL, 0.0);
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &obstacle, &cmd, &switched)
+          == DDC_SWITCHING_AVOID);
+    CHECK(switched == 1);
+    CHECK_CLOSE(cmd.v, 0.3 * 0.15, TOL, 0.0);
+    CHECK_CLOSE(fabs((double)cmd.omega), M_PI_D, 1e-5, 0.0);
+    /* remembered obstacle, robot moved to 0.22 m away: inside the hysteresis band, still
+     * avoiding */
+    pose.x = -0.07f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, 0, &cmd, &switched)
+          == DDC_SWITCHING_AVOID);
+    CHECK(switched == 0);
+    /* 0.3 m away: back to the goal */
+    pose.x = -0.15f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, 0, &cmd, &switched)
+          == DDC_SWITCHING_GO_TO_GOAL);
+    CHECK(switched == 1);
+    /* at the goal: stopped */
+    pose.x = 0.99f;
+    st.has_obstacle = 0;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, 0, &cmd, &switched)
+          == DDC_SWITCHING_STOPPED);
+    CHECK_CLOSE(cmd.v, 0.0, 0.0, 0.0);
+}

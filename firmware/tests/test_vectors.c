@@ -164,3 +164,17 @@ void test_path_vectors(void)
         CHECK_CLOSE(cmd.omega, r[6], DDC_VEC_ATOL, DDC_VEC_RTOL);
     }
 }
+
+void test_ir_vectors(void)
+{
+    ddc_ir_config_t cfg;
+    int i;
+    ddc_ir_config_sharp(&cfg);
+    for (i = 0; i < DDC_VEC_IR_N; ++i) {
+        const double *r = ddc_vec_ir[i];
+        float d = -1.0f;
+        uint8_t flag = ddc_ir_distance(&cfg, (uint16_t)r[0], &d);
+        CHECK((double)flag == r[2]);
+        CHECK_CLOSE(d, r[1], DDC_VEC_ATOL, DDC_VEC_RTOL);
+    }
+}

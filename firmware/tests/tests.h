@@ -21,7 +21,10 @@
     X(test_posture_vectors)                                                                \
     X(test_path_vectors)                                                                   \
     X(test_wheel_map_roundtrip)                                                            \
-    X(test_drive_unsigned_clamps_reverse)
+    X(test_drive_unsigned_clamps_reverse)                                                  \
+    X(test_ir_flags)                                                                       \
+    X(test_ir_vectors)                                                                     \
+    X(test_switching_modes)
 
 #define DDC_DECLARE_TEST(name) void name(void);
 DDC_TEST_CASES(DDC_DECLARE_TEST)

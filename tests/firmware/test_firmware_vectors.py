@@ -54,3 +54,9 @@ def test_vectors_cover_every_branch(gen_vectors):
     rows = gen_vectors.cartesian_rows(__import__("numpy").random.default_rng(gen_vectors.SEED))
     assert any(r[-2] == 0.0 and r[-1] == 0.0 for r in rows)
     assert any(r[-1] != 0.0 for r in rows)
+
+
+def test_sharp_table_is_current(gen_vectors):
+    assert gen_vectors.SHARP_HEADER.read_text() == gen_vectors.render_sharp_table(), (
+        "firmware/src/ddc_sharp_table.h is stale: run python tools/gen_vectors.py"
+    )

@@ -1,0 +1,36 @@
+#include "ddc_ir.h"
+
+#include "ddc_sharp_table.h"
+
+void ddc_ir_config_sharp(ddc_ir_config_t *config)
+{
+    config->voltage = ddc_sharp_voltage;
+    config->distance = ddc_sharp_distance;
+    config->count = DDC_SHARP_TABLE_N;
+    config->vref = 5.0f;
+    config->bits = 10;
+}
+
+uint8_t ddc_ir_distance(const ddc_ir_config_t *config, uint16_t adc, float *distance)
+{
+    const float *vs = config->voltage;
+    const float *ds = config->distance;
+    uint8_t n = config->count;
+    uint8_t k = 1;
+    float v = ((float)adc + 0.5f) * config->vref / (float)(1UL << config->bits);
+    float f;
+    if (v > vs[n - 1]) {
+        *distance = ds[n - 1];
+        return DDC_IR_TOO_CLOSE;
+    }
+    if (v < vs[0]) {
+        *distance = ds[0];
+        return DDC_IR_OUT_OF_RANGE;
+    }
+    while (k < n - 1 && vs[k] < v) {
+        ++k;
+    }
+    f = (v - vs[k - 1]) / (vs[k] - vs[k - 1]);
+    *distance = ds[k - 1] + f * (ds[k] - ds[k - 1]);
+    return DDC_IR_OK;
+}
