@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(BIN)/diffdrive run go-to-point --out $(OUT)/go-to-point
 
-test: lint typecheck pytest
+test: lint typecheck pytest firmware
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench tools
@@ -27,6 +27,11 @@ typecheck: $(STAMP)
 
 pytest: $(STAMP)
 	$(BIN)/python -m pytest
+
+# the C controllers: host tests (plain and sanitised), AVR builds and their size budget
+firmware: $(STAMP)
+	sh firmware/install-deps.sh
+	$(MAKE) -C firmware check PYTHON=$(abspath $(BIN)/python)
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py

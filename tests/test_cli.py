@@ -157,3 +157,27 @@ def test_analyze_text_and_out(tmp_path, capsys):
     out = tmp_path / "a.json"
     assert main(["analyze", "--json", "--out", str(out)]) == 0
     assert "table_4_1" in json.loads(out.read_text())
+
+
+def test_run_a_sweep_writes_one_folder_per_run(tmp_path):
+    out = tmp_path / "sweep"
+    assert (
+        main(
+            [
+                "run",
+                "thesis/fig4.16",
+                "--out",
+                str(out),
+                "--quiet",
+                "--set",
+                "simulation.duration=20",
+            ]
+        )
+        == 0
+    )
+    summaries = json.loads((out / "summary.json").read_text())
+    assert len(summaries) == 4
+    for ks in ("0.1", "0.3", "0.5", "0.7"):
+        assert (out / f"k_s={ks}" / "trajectory.csv").exists()
+    assert (out / "trajectory.png").exists()
+    assert main(["check", "thesis/fig4.16"]) == 0

@@ -170,3 +170,29 @@ def test_wheel_loop_types(tmp_path):
         load_scenario(write(tmp_path, base + "  wheel_loop: {type: firmware_p}\n"))
     with pytest.raises(ScenarioError, match=r"robot\.wheel_loop\.kq"):
         load_scenario(write(tmp_path, base + "  wheel_loop: {type: firmware_pi, kq: 1}\n"))
+
+
+def test_sweep_expands_and_overrides_pick_one(tmp_path):
+    from diffdrive.scenarios import load_scenarios
+
+    text = GOOD + "sweep:\n  controller.k_s: [0.1, 0.2]\n  simulation.seed: [1, 2, 3]\n"
+    path = write(tmp_path, text)
+    scs = load_scenarios(path)
+    assert len(scs) == 6  # the cartesian product, first key slowest
+    assert [sc.controller.config.k_s for sc in scs] == [0.1, 0.1, 0.1, 0.2, 0.2, 0.2]
+    assert [sc.sim.seed for sc in scs] == [1, 2, 3, 1, 2, 3]
+    assert scs[4].name == "my-run[k_s=0.2, seed=2]"
+    picked = load_scenarios(path, ["controller.k_s=0.3"])
+    assert len(picked) == 3
+    assert {sc.controller.config.k_s for sc in picked} == {0.3}
+    one = load_scenario(path, ["controller.k_s=0.3", "simulation.seed=7"])
+    assert one.sim.seed == 7
+    with pytest.raises(ScenarioError, match="a sweep of 6 runs"):
+        load_scenario(path)
+
+
+def test_bad_sweep(tmp_path):
+    with pytest.raises(ScenarioError, match=r"sweep\.controller\.k_s: expected a non-empty list"):
+        load_scenario(write(tmp_path, GOOD + "sweep:\n  controller.k_s: 0.1\n"))
+    with pytest.raises(ScenarioError, match="did you mean 'k_s'"):
+        load_scenario(write(tmp_path, GOOD + "sweep:\n  controller.k_z: [0.1, 0.2]\n"), [])

@@ -36,12 +36,6 @@ def _console(stderr: bool = False) -> Any:
     return Console(stderr=stderr, highlight=False, soft_wrap=True)
 
 
-def _load(scenario: str, overrides: list[str] | None) -> Any:
-    from .scenarios import load_scenario
-
-    return load_scenario(scenario, overrides or [])
-
-
 def _default_out(name: str) -> Path:
     return Path("out") / name
 
@@ -56,18 +50,21 @@ def _fmt(value: Any) -> str:
     return str(value)
 
 
-def cmd_run(args: argparse.Namespace) -> int:
-    """Run one scenario and write its trajectory, summary and figure."""
-    from .sim import simulate
+def _label(scenario: Any) -> str:
+    """The folder name of one run of a sweep: the part of its name in brackets."""
+    name = scenario.name
+    if "[" in name and name.endswith("]"):
+        name = name[name.index("[") + 1 : -1]
+    return "".join(c if c.isalnum() or c in "=.-_," else "_" for c in name).replace(",", "_")
+
+
+def _write_run(traj: Any, out: Path, plot: bool) -> list[Path]:
     from .sim.trajectory import atomic_write_text
 
-    scenario = _load(args.scenario, args.set)
-    out = Path(args.out) if args.out else _default_out(scenario.name)
-    traj = simulate(scenario)
     written = [traj.to_csv(out / "trajectory.csv")]
-    summary = traj.summary()
-    written.append(atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n"))
-    if not args.no_plot:
+    text = json.dumps(traj.summary(), indent=2) + "\n"
+    written.append(atomic_write_text(out / "summary.json", text))
+    if plot:
         from .plotting.trajectory import save_figure
 
         ax = traj.plot()
@@ -75,45 +72,93 @@ def cmd_run(args: argparse.Namespace) -> int:
         save_figure(ax.figure, tmp)
         tmp.replace(out / "trajectory.png")
         written.append(out / "trajectory.png")
+    return written
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """Run a scenario (or each run of a sweep) and write trajectory, summary and figure."""
+    from .controllers.base import Controller
+    from .scenarios import load_scenarios
+    from .sim import simulate, simulate_batch
+    from .sim.trajectory import atomic_write_text
+
+    scenarios = load_scenarios(args.scenario, args.set or [])
+    base_name = scenarios[0].name.split("[", 1)[0]
+    out = Path(args.out) if args.out else _default_out(base_name)
+    if len(scenarios) == 1:
+        trajs = [simulate(scenarios[0])]
+    elif all(isinstance(sc.controller, Controller) for sc in scenarios):
+        try:
+            trajs = simulate_batch(scenarios)
+        except ValueError:  # runs that cannot share a batch run one by one
+            trajs = [simulate(sc) for sc in scenarios]
+    else:
+        trajs = [simulate(sc) for sc in scenarios]
+    written: list[Path] = []
+    if len(trajs) == 1:
+        written += _write_run(trajs[0], out, not args.no_plot)
+    else:
+        for sc, traj in zip(scenarios, trajs, strict=True):
+            written += _write_run(traj, out / _label(sc), False)
+        summaries = [t.summary() for t in trajs]
+        text = json.dumps(summaries, indent=2) + "\n"
+        written.append(atomic_write_text(out / "summary.json", text))
+        if not args.no_plot:
+            from .plotting.trajectory import new_figure, save_figure
+
+            ax = new_figure().add_subplot()
+            for sc, traj in zip(scenarios, trajs, strict=True):
+                ax.plot(traj.pose[:, 0], traj.pose[:, 1], label=_label(sc))
+            ax.plot(trajs[0].goal[0], trajs[0].goal[1], "*", color="k", ms=12, label="goal")
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("y [m]")
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.legend(fontsize="small")
+            ax.set_title(base_name)
+            save_figure(ax.figure, out / "trajectory.png")
+            written.append(out / "trajectory.png")
     if not args.quiet:
         from rich.table import Table
 
-        table = Table(title=f"{scenario.name}", show_header=False)
-        for key in (
-            "status",
-            "reached_goal",
-            "time_to_goal",
-            "final_pose",
-            "final_distance",
-            "path_length",
-            "odometry_error",
-            "collided",
-            "mode_switches",
-        ):
-            table.add_row(key, _fmt(summary[key]))
+        keys = ("status", "time_to_goal", "final_distance", "path_length", "odometry_error")
+        table = Table(title=base_name)
+        table.add_column("run")
+        for key in keys:
+            table.add_column(key)
+        for sc, traj in zip(scenarios, trajs, strict=True):
+            summ = traj.summary()
+            table.add_row(_label(sc) if len(trajs) > 1 else sc.name, *(_fmt(summ[k]) for k in keys))
         con = _console()
         con.print(table)
-        con.print(f"wrote {', '.join(str(p) for p in written)}")
+        con.print(f"wrote {len(written)} files under {out}")
     return EXIT_OK
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
     """List the packaged scenarios, one line each."""
-    from .scenarios import list_packaged, load_scenario
+    from .scenarios import list_packaged, load_scenarios
 
     for name in list_packaged():
-        sc = load_scenario(name)
+        scs = load_scenarios(name)
+        sc = scs[0]
         ctrl = getattr(sc.controller, "name", "python")
-        print(f"{name}\t{ctrl}\tstart {list(sc.start)} -> goal {list(sc.goal)}")
+        runs = f"{len(scs)} runs" if len(scs) > 1 else "1 run"
+        text = sc.description.strip().splitlines()[0] if sc.description.strip() else ""
+        print(f"{name}\t{ctrl}\t{runs}\t{text}")
     return EXIT_OK
 
 
 def cmd_check(args: argparse.Namespace) -> int:
     """Validate a scenario file; print what is wrong, or that it is valid."""
-    sc = _load(args.scenario, args.set)
+    from .scenarios import load_scenarios
+
+    scs = load_scenarios(args.scenario, args.set or [])
+    sc = scs[0]
+    runs = f", a sweep of {len(scs)} runs" if len(scs) > 1 else ""
     print(
-        f"{args.scenario}: ok ({sc.name}: {getattr(sc.controller, 'name', 'python')}, "
-        f"{sc.robot.model} model, {sc.sim.duration:g} s)"
+        f"{args.scenario}: ok ({sc.name.split('[', 1)[0]}: "
+        f"{getattr(sc.controller, 'name', 'python')}, {sc.robot.model} model, "
+        f"{sc.sim.duration:g} s{runs})"
     )
     return EXIT_OK
 
@@ -188,8 +233,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     from .controllers.base import ParameterError
     from .scenarios import ScenarioError
 
+    import warnings
+
+    def _show(message: Any, category: Any, *_: Any, **__: Any) -> None:
+        print(f"diffdrive: warning: {message}", file=sys.stderr)
+
     try:
-        return func(args)
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            warnings.showwarning = _show
+            return func(args)
     except (ScenarioError, ParameterError, UsageError) as exc:
         print(f"diffdrive: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -4,8 +4,10 @@ from .loader import (
     TOP_LEVEL_KEYS,
     ScenarioError,
     apply_overrides,
+    expand_sweep,
     list_packaged,
     load_scenario,
+    load_scenarios,
     parse_scenario,
     resolve_scenario,
 )
@@ -14,8 +16,10 @@ __all__ = [
     "TOP_LEVEL_KEYS",
     "ScenarioError",
     "apply_overrides",
+    "expand_sweep",
     "list_packaged",
     "load_scenario",
+    "load_scenarios",
     "parse_scenario",
     "resolve_scenario",
 ]

@@ -36,13 +36,25 @@ __all__ = [
     "TOP_LEVEL_KEYS",
     "ScenarioError",
     "apply_overrides",
+    "expand_sweep",
     "list_packaged",
     "load_scenario",
+    "load_scenarios",
     "parse_scenario",
     "resolve_scenario",
 ]
 
-TOP_LEVEL_KEYS = ("name", "robot", "start", "goal", "controller", "simulation", "obstacles")
+TOP_LEVEL_KEYS = (
+    "name",
+    "description",
+    "robot",
+    "start",
+    "goal",
+    "controller",
+    "simulation",
+    "obstacles",
+    "sweep",
+)
 _PACKAGED = "packaged"
 
 
@@ -223,6 +235,9 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     name = data.get("name", Path(source).stem)
     if not isinstance(name, str) or not name:
         raise _fail(source, "name", f"expected a non-empty string, got {name!r}")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise _fail(source, "description", f"expected text, got {description!r}")
 
     def motor(raw: Any, path: str) -> MotorParams:
         return build_config(MotorParams, raw, source, path, {})
@@ -280,6 +295,7 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
             faults=fault_cfg,
             name=name,
             obstacles=tuple(obstacles),
+            description=description,
         )
     except ParameterError as exc:
         msg = str(exc)
@@ -364,8 +380,82 @@ def resolve_scenario(name_or_path: str) -> tuple[str, str]:
     )
 
 
+def _format_value(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, list):
+        return "[" + ",".join(_format_value(v) for v in value) + "]"
+    return str(value)
+
+
+def expand_sweep(data: Any, source: str, overrides: list[str] | None = None) -> list[Any]:
+    """Expand a scenario's ``sweep`` into one plain-data scenario per combination.
+
+    ``sweep`` maps key paths to lists of values (``controller.k_s: [0.1, 0.3]``); several
+    keys make their cartesian product, in the order written. An override of a swept key
+    removes that key from the sweep. Each variant's ``name`` gets a ``[key=value, ...]``
+    suffix.
+    """
+    import copy
+    import itertools
+
+    if not isinstance(data, Mapping):
+        return [data]
+    sweep = data.get("sweep")
+    base = {k: v for k, v in data.items() if k != "sweep"}
+    overridden = {o.partition("=")[0].strip() for o in overrides or []}
+    if overrides:
+        base = apply_overrides(base, overrides, source)
+    if sweep is None:
+        return [base]
+    if not isinstance(sweep, Mapping) or not sweep:
+        raise _fail(source, "sweep", f"expected a mapping of key.path: [values], got {sweep!r}")
+    axes = []
+    for key, values in sweep.items():
+        if not isinstance(values, list) or not values:
+            raise _fail(source, f"sweep.{key}", f"expected a non-empty list, got {values!r}")
+        if key not in overridden:
+            axes.append((str(key), values))
+    if not axes:
+        return [base]
+    out = []
+    for combo in itertools.product(*(vals for _, vals in axes)):
+        sets = [
+            f"{k}={json_value}" for (k, _), json_value in zip(axes, _as_yaml(combo), strict=True)
+        ]
+        variant = apply_overrides(copy.deepcopy(base), sets, source)
+        label = ", ".join(
+            f"{k.rsplit('.', 1)[-1]}={_format_value(v)}"
+            for (k, _), v in zip(axes, combo, strict=True)
+        )
+        variant["name"] = f"{base.get('name', Path(source).stem)}[{label}]"
+        out.append(variant)
+    return out
+
+
+def _as_yaml(values: tuple[Any, ...]) -> list[str]:
+    import json
+
+    return [json.dumps(v) for v in values]  # JSON is valid YAML flow syntax
+
+
+def load_scenarios(name_or_path: str, overrides: list[str] | None = None) -> list[Scenario]:
+    """Load a scenario file or packaged scenario, expanding its ``sweep`` into a list.
+
+    Examples
+    --------
+    >>> [sc.name for sc in load_scenarios("go-to-point")]
+    ['go-to-point']
+    """
+    source, text = resolve_scenario(name_or_path)
+    data = _read_yaml(text, source)
+    return [parse_scenario(v, source) for v in expand_sweep(data, source, overrides)]
+
+
 def load_scenario(name_or_path: str, overrides: list[str] | None = None) -> Scenario:
-    """Load and validate a scenario file or packaged scenario, with optional overrides.
+    """Load and validate one scenario (a file or packaged name), with optional overrides.
+
+    A sweep must be narrowed to one run with overrides of its swept keys.
 
     Examples
     --------
@@ -373,8 +463,10 @@ def load_scenario(name_or_path: str, overrides: list[str] | None = None) -> Scen
     >>> sc.controller.config.k_s
     0.3
     """
-    source, text = resolve_scenario(name_or_path)
-    data = _read_yaml(text, source)
-    if overrides:
-        data = apply_overrides(data, overrides, source)
-    return parse_scenario(data, source)
+    scenarios = load_scenarios(name_or_path, overrides)
+    if len(scenarios) != 1:
+        raise ScenarioError(
+            f"{name_or_path}: a sweep of {len(scenarios)} runs; pick one with --set on each "
+            "swept key, or load it with load_scenarios()"
+        )
+    return scenarios[0]

@@ -52,6 +52,8 @@ class Scenario:
         Shown in results and used for default output folders.
     obstacles : tuple
         Obstacle descriptions (see the world module); empty for free space.
+    description : str
+        Free text: what the scenario shows (a figure's caption, a claim to check).
     """
 
     controller: Controller | PythonController
@@ -62,6 +64,7 @@ class Scenario:
     faults: Faults = field(default_factory=Faults)
     name: str = "scenario"
     obstacles: tuple[Any, ...] = ()
+    description: str = ""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", _vector("start", self.start, (3,)))
