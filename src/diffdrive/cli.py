@@ -230,10 +230,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if func is None:
         parser.print_help(sys.stderr)
         return EXIT_BAD_INPUT
+    import warnings
+
     from .controllers.base import ParameterError
     from .scenarios import ScenarioError
-
-    import warnings
 
     def _show(message: Any, category: Any, *_: Any, **__: Any) -> None:
         print(f"diffdrive: warning: {message}", file=sys.stderr)

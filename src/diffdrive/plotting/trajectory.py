@@ -32,9 +32,7 @@ def plot_trajectory(traj: Trajectory, ax: Any = None, *, odometry: bool = True) 
         ax = new_figure().add_subplot()
     ax.plot(traj.pose[:, 0], traj.pose[:, 1], color="C0", label="true path")
     if odometry:
-        ax.plot(
-            traj.pose_odom[:, 0], traj.pose_odom[:, 1], color="C1", ls="--", label="odometry"
-        )
+        ax.plot(traj.pose_odom[:, 0], traj.pose_odom[:, 1], color="C1", ls="--", label="odometry")
     ax.plot(traj.pose[0, 0], traj.pose[0, 1], "o", color="k", label="start")
     ax.plot(traj.goal[0], traj.goal[1], "*", color="C3", ms=12, label="goal")
     ax.set_xlabel("x [m]")
