@@ -1,0 +1,1 @@
+"""The reproduction report: figure jobs, the runner, results.json and index.html."""
