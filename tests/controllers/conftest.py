@@ -11,7 +11,9 @@ from diffdrive.controllers.dispatch import control_step, goal_vector
 from diffdrive.kinematics import step_pose
 
 
-@njit(cache=True)
+# Not cached: numba's cache does not notice changes in the functions a kernel calls from other
+# modules (numba issue #1833), and this loop calls every built-in controller.
+@njit
 def _loop(kind, params, state, x, y, theta, goal, dt, n_steps):
     out = np.empty((n_steps + 1, 5))
     out[0, 0], out[0, 1], out[0, 2] = x, y, theta

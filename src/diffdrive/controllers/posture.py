@@ -73,13 +73,13 @@ class PostureConfig(LimitsMixin):
         near the goal.
     k_theta : float
         Heading gain [1/s], > 0. At or below ``k_s`` the angle dynamics of eq 4.52 are unstable
-        (a warning names eq 4.53): the robot spirals instead of lining up with the approach
-        heading. Close to ``k_s`` they are barely damped; ``k_theta`` of two to three times
-        ``k_s`` gives a well-damped approach.
+        (a warning names eq 4.53): the pointing and approach errors grow instead of dying
+        out. Just above ``k_s`` they are barely damped (damping ratio
+        ``(k_theta - k_s) / (2 sqrt(k_s k_theta))``: 0.58 at ``k_theta = 3 k_s``).
     allow_reverse : bool
-        Drive backwards when the robot is in front of the goal. Without it a robot ahead of the
-        goal and facing away from it is driven away (see the module notes), and one that can
-        only roll forwards (the thesis firmware) loops round the goal.
+        Drive backwards when the robot is in front of the goal. Without it (the thesis's law)
+        a robot on the ray ahead of the goal and facing away from it is driven away for ever
+        (see the module notes), and one that starts near that ray makes a long detour first.
     v_max : float
         Speed limit [m/s], > 0; ``inf`` (the default) means no limit.
     omega_max : float

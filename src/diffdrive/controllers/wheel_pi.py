@@ -132,8 +132,9 @@ class ContinuousPIConfig:
         Sample time [s], > 0, at which the difference equation runs; the step must be called
         with this ``dt``.
     method : {"tustin", "zoh"}
-        Tustin (bilinear) keeps stability and the frequency response near the band of
-        interest; a zero-order hold reproduces step responses exactly at the samples.
+        Tustin (bilinear) maps the stable region onto itself and keeps the frequency response
+        well below ``pi / sample_time``, but sees a step half a sample early; a zero-order hold
+        is exact at the samples for inputs held constant between them.
     u_max : float
         Output limit [output units], > 0; ``inf`` (the default) means no limit. With a limit,
         the state is held while the output is saturated in the direction of the error.
