@@ -23,6 +23,7 @@ __all__ = [
     "ControllerSpec",
     "LimitsMixin",
     "ParameterError",
+    "build_controller",
     "check_nonnegative",
     "check_positive",
     "config_from_mapping",
@@ -94,24 +95,42 @@ class ConfigLike(Protocol):
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """A registered controller: its name, config class and compiled-kernel id."""
+    """A registered controller: its name, config class and compiled-kernel id.
+
+    A controller written in Python (or calling C through ctypes) has ``kind = -1`` and a
+    ``factory(config)`` that returns a callable ``f(t, pose, goal) -> (v, omega)`` with a
+    ``reset()``; the simulator runs it through its Python path.
+    """
 
     name: str
     config_cls: type
     kind: int
     summary: str
+    factory: Callable[[Any], Any] | None = None
 
 
 _REGISTRY: dict[str, ControllerSpec] = {}
 
 
-def register(name: str, config_cls: type, kind: int, summary: str) -> ControllerSpec:
-    """Register a controller under ``name``; a second registration of a name is an error."""
+def register(
+    name: str,
+    config_cls: type,
+    kind: int,
+    summary: str,
+    factory: Callable[[Any], Any] | None = None,
+) -> ControllerSpec:
+    """Register a controller under ``name``; a second registration of a name is an error.
+
+    Compiled controllers give their kernel id ``kind >= 0``; Python-side ones give
+    ``kind = -1`` and a ``factory``.
+    """
     if name in _REGISTRY:
         raise ValueError(f"controller {name!r} is already registered")
-    if any(s.kind == kind for s in _REGISTRY.values()):
+    if kind >= 0 and any(s.kind == kind for s in _REGISTRY.values()):
         raise ValueError(f"kernel id {kind} is already used")
-    spec = ControllerSpec(name, config_cls, kind, summary)
+    if (kind < 0) != (factory is not None):
+        raise ValueError("a Python-side controller (kind -1) needs a factory, and only it")
+    spec = ControllerSpec(name, config_cls, kind, summary, factory)
     _REGISTRY[name] = spec
     return spec
 
@@ -200,12 +219,27 @@ class Controller:
         return f"Controller({self.spec.name!r}, {self.config!r})"
 
 
-def make_controller(name: str, **params: Any) -> Controller:
-    """Build a registered controller by name with keyword parameters."""
+def make_controller(name: str, **params: Any) -> Any:
+    """Build a registered controller by name with keyword parameters.
+
+    Returns a :class:`Controller` for a compiled controller, or what the spec's factory
+    builds (a callable with ``reset()``) for a Python-side one.
+    """
     from . import dispatch  # noqa: F401  (registers the built-ins)
 
-    spec = get_controller(name)
-    return Controller(spec, config_from_mapping(spec.config_cls, params))
+    return build_controller(get_controller(name), params)
+
+
+def build_controller(spec: ControllerSpec, params: Mapping[str, Any] | Any) -> Any:
+    """Build the controller of ``spec`` from a mapping of parameters or a config object."""
+    config: Any
+    if isinstance(params, spec.config_cls):
+        config = params
+    else:
+        config = config_from_mapping(spec.config_cls, params)
+    if spec.factory is not None:
+        return spec.factory(config)
+    return Controller(spec, config)
 
 
 PythonController = Callable[[float, NDArray[np.float64], NDArray[np.float64]], tuple[float, float]]

@@ -25,7 +25,7 @@ from typing import Any
 
 import yaml
 
-from ..controllers.base import Controller, ParameterError, did_you_mean, get_controller
+from ..controllers.base import ParameterError, build_controller, did_you_mean, get_controller
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..motors import MotorParams
 from ..robot import Robot
@@ -197,7 +197,7 @@ def build_config(cls: type, raw: Any, source: str, path: str, nested: Mapping[st
         raise _fail(source, path, msg) from None
 
 
-def _controller(raw: Any, source: str) -> Controller:
+def _controller(raw: Any, source: str) -> Any:
     if not isinstance(raw, Mapping) or "type" not in raw:
         raise _fail(
             source,
@@ -210,7 +210,10 @@ def _controller(raw: Any, source: str) -> Controller:
     except ParameterError as exc:
         raise _fail(source, "controller.type", str(exc)) from None
     config = build_config(spec.config_cls, params, source, "controller", {})
-    return Controller(spec, config)
+    try:
+        return build_controller(spec, config)
+    except (ParameterError, ValueError, OSError) as exc:
+        raise _fail(source, "controller", str(exc)) from None
 
 
 def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
