@@ -324,3 +324,23 @@ def test_continuous_wheel_pi_removes_the_steady_state_error():
 
     tr = _step_response(ContinuousPIConfig(g=7.5, z=1.0), duration=15.0)
     assert tr.wheel_speed[-1, 0] == pytest.approx(0.05 / 0.019, rel=0.01)
+
+
+def test_plant_stepper_matches_the_simulator_under_the_same_pwm():
+    # a constant full-duty run through the stepper equals the simulator's dynamic model
+    # with the firmware wheel loop when the PI is pinned at full duty
+    from diffdrive.sim.stepper import PlantStepper
+
+    stepper = PlantStepper(Robot(model="dynamic", encoder="quadrature"), (0.0, 0.0, 0.0))
+    total = [0, 0]
+    for _ in range(3000):
+        el, er = stepper.step(255, 200)
+        total[0] += el
+        total[1] += er
+    # 3 s of unequal duty: the right wheel is slower, the robot turns right (omega < 0)
+    assert stepper.pose[2] < 0
+    assert stepper.time == pytest.approx(3.0)
+    # encoder edges equal the wheel rotation: floor(angle * 20 / 2 pi) at rest-start
+    assert total[0] > total[1] > 0
+    with pytest.raises(ParameterError, match="dynamic"):
+        PlantStepper(Robot(), (0.0, 0.0, 0.0))

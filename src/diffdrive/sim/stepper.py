@@ -1,0 +1,109 @@
+"""Step the simulated robot from outside: PWM in, encoder edges and pose out.
+
+For hardware-in-the-loop runs an emulated microcontroller (or anything else) drives the
+motors: each call to :meth:`PlantStepper.step` applies the given PWM duties for one plant
+step ``dt`` through the same compiled dynamic plant the simulator uses, and returns the
+encoder edges that step produced. One model, whoever closes the loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..controllers.base import ParameterError
+from ..robot import Robot
+from . import kernel as K
+from .config import Faults, SimConfig
+from .scenario import Scenario
+from .simulate import pack_params, run_key
+
+__all__ = ["PlantStepper"]
+
+
+class PlantStepper:
+    """The dynamic plant of one robot, advanced one step at a time by external PWM.
+
+    Parameters
+    ----------
+    robot : Robot
+        Must use the dynamic model.
+    start : sequence of float
+        ``[x, y, theta]`` [m, m, rad].
+    dt : float
+        Plant step [s].
+    faults : Faults, optional
+        Injected faults (seeded by ``seed``).
+    seed : int
+        Seed of the noise.
+
+    Examples
+    --------
+    >>> st = PlantStepper(Robot(model="dynamic"), (0.0, 0.0, 0.0), dt=0.001)
+    >>> edges = [st.step(255, 255) for _ in range(2000)]
+    >>> bool(st.pose[0] > 0.0), sum(e[0] for e in edges) > 0
+    (True, True)
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        start: tuple[float, float, float] | list[float] = (0.0, 0.0, 0.0),
+        *,
+        dt: float = 0.001,
+        faults: Faults | None = None,
+        seed: int = 0,
+    ) -> None:
+        if robot.model != "dynamic":
+            raise ParameterError("PlantStepper needs robot.model = 'dynamic' (PWM drives it)")
+        from ..controllers.wheel_pi import FirmwarePIConfig
+
+        # the firmware wheel-loop mode makes the plant apply the held PWM as it is
+        robot = Robot(**{**robot.__dict__, "wheel_loop": FirmwarePIConfig()})
+        sc = Scenario(
+            lambda t, p, g: (0.0, 0.0),
+            start=tuple(start),
+            goal=(0.0, 0.0),
+            robot=robot,
+            sim=SimConfig(dt=dt, seed=seed),
+            faults=faults or Faults(),
+        )
+        self.dt = dt
+        self._p = pack_params(sc)
+        self._st = np.zeros(K.STATE_SIZE)
+        K.init_state(self._st, np.asarray(sc.start, dtype=float))
+        self._key = run_key(seed)
+        self._k = 0
+
+    def step(self, pwm_left: float, pwm_right: float) -> tuple[int, int]:
+        """Apply signed PWM duties (-255..255) for one step; return the encoder edges.
+
+        The edges are as the encoders report them: unsigned on single-channel encoders.
+        """
+        st = self._st
+        st[K.S_PWL] = max(-255.0, min(255.0, float(pwm_left)))
+        st[K.S_PWR] = max(-255.0, min(255.0, float(pwm_right)))
+        nl, nr = st[K.S_NL], st[K.S_NR]
+        K.plant_step(st, self._p, self._k, self._key)
+        self._k += 1
+        return int(st[K.S_NL] - nl), int(st[K.S_NR] - nr)
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return float(self._st[K.S_T])
+
+    @property
+    def pose(self) -> NDArray[np.float64]:
+        """True pose ``[x, y, theta]``."""
+        return self._st[K.S_X : K.S_TH + 1].copy()
+
+    @property
+    def wheel_speed(self) -> NDArray[np.float64]:
+        """Wheel speeds ``(left, right)`` [rad/s]."""
+        return self._st[K.S_WL : K.S_WR + 1].copy()
+
+    @property
+    def path_length(self) -> float:
+        """Distance driven [m]."""
+        return float(self._st[K.S_PATH])
