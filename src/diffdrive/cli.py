@@ -58,7 +58,7 @@ def _label(scenario: Any) -> str:
     return "".join(c if c.isalnum() or c in "=.-_," else "_" for c in name).replace(",", "_")
 
 
-def _write_run(traj: Any, out: Path, plot: bool) -> list[Path]:
+def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path]:
     from .sim.trajectory import atomic_write_text
 
     written = [traj.to_csv(out / "trajectory.csv")]
@@ -67,7 +67,7 @@ def _write_run(traj: Any, out: Path, plot: bool) -> list[Path]:
     if plot:
         from .plotting.trajectory import save_figure
 
-        ax = traj.plot()
+        ax = traj.plot(world=world)
         tmp = out / ".trajectory.tmp.png"
         save_figure(ax.figure, tmp)
         tmp.replace(out / "trajectory.png")
@@ -96,7 +96,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         trajs = [simulate(sc) for sc in scenarios]
     written: list[Path] = []
     if len(trajs) == 1:
-        written += _write_run(trajs[0], out, not args.no_plot)
+        written += _write_run(trajs[0], out, not args.no_plot, scenarios[0].world)
     else:
         for sc, traj in zip(scenarios, trajs, strict=True):
             written += _write_run(traj, out / _label(sc), False)
@@ -104,9 +104,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         text = json.dumps(summaries, indent=2) + "\n"
         written.append(atomic_write_text(out / "summary.json", text))
         if not args.no_plot:
-            from .plotting.trajectory import new_figure, save_figure
+            from .plotting.trajectory import draw_world, new_figure, save_figure
 
             ax = new_figure().add_subplot()
+            draw_world(ax, scenarios[0].world)
             for sc, traj in zip(scenarios, trajs, strict=True):
                 ax.plot(traj.pose[:, 0], traj.pose[:, 1], label=_label(sc))
             ax.plot(trajs[0].goal[0], trajs[0].goal[1], "*", color="k", ms=12, label="goal")

@@ -9,6 +9,7 @@ from numba import njit
 from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
 from diffdrive.controllers.dispatch import control_step, goal_vector
 from diffdrive.kinematics import step_pose
+from diffdrive.observation import OBS_SIZE
 
 
 # Not cached: numba's cache does not notice changes in the functions a kernel calls from other
@@ -16,9 +17,10 @@ from diffdrive.kinematics import step_pose
 @njit
 def _loop(kind, params, state, x, y, theta, goal, dt, n_steps):
     out = np.empty((n_steps + 1, 5))
+    obs = np.zeros(OBS_SIZE)
     out[0, 0], out[0, 1], out[0, 2] = x, y, theta
     for k in range(n_steps):
-        v, omega = control_step(kind, params, state, x, y, theta, goal, k * dt, dt)
+        v, omega = control_step(kind, params, state, x, y, theta, goal, k * dt, dt, obs)
         out[k, 3], out[k, 4] = v, omega
         x, y, theta = step_pose(x, y, theta, v, omega, dt, 1)  # exact arc
         out[k + 1, 0], out[k + 1, 1], out[k + 1, 2] = x, y, theta

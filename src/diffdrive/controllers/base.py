@@ -205,14 +205,24 @@ class Controller:
         self.state[:] = 0.0
 
     def __call__(
-        self, t: float, pose: ArrayLike, goal: ArrayLike, dt: float
+        self,
+        t: float,
+        pose: ArrayLike,
+        goal: ArrayLike,
+        dt: float,
+        obs: ArrayLike | None = None,
     ) -> tuple[float, float]:
-        """Return the command ``(v [m/s], omega [rad/s])`` for ``pose`` and ``goal``."""
+        """Return the command ``(v [m/s], omega [rad/s])`` for ``pose`` and ``goal``.
+
+        ``obs`` is an observation array (:mod:`diffdrive.observation`); none by default.
+        """
+        from ..observation import OBS_SIZE
         from .dispatch import control_step, goal_vector
 
         p = np.asarray(pose, dtype=float)
+        o = np.zeros(OBS_SIZE) if obs is None else np.asarray(obs, dtype=float)
         return control_step(
-            self.spec.kind, self.params, self.state, p[0], p[1], p[2], goal_vector(goal), t, dt
+            self.spec.kind, self.params, self.state, p[0], p[1], p[2], goal_vector(goal), t, dt, o
         )
 
     def __repr__(self) -> str:

@@ -12,6 +12,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from ..behaviours.dispatch import BEHAVIOUR_KIND_BASE, behaviour_step
 from .astolfi import ASTOLFI_KIND, AstolfiConfig, astolfi_command
 from .base import register
 from .cartesian import CARTESIAN_KIND, CartesianConfig, cartesian_command
@@ -51,8 +52,15 @@ def control_step(
     goal: NDArray[np.float64],
     t: float,
     dt: float,
+    obs: NDArray[np.float64],
 ) -> tuple[float, float]:  # pragma: no cover - compiled
-    """Return ``(v, omega)`` of built-in controller ``kind``; may update ``state`` in place."""
+    """Return ``(v, omega)`` of built-in controller ``kind``; may update ``state`` in place.
+
+    ``obs`` holds the control sample's range readings (layout in :mod:`diffdrive.observation`);
+    the go-to-goal controllers ignore it.
+    """
+    if kind >= BEHAVIOUR_KIND_BASE:
+        return behaviour_step(kind, params, state, x, y, theta, goal, t, dt, obs)
     if kind == CONSTANT_KIND:
         return params[0], params[1]
     if kind == CARTESIAN_KIND:

@@ -29,6 +29,7 @@ from ..controllers.base import ParameterError, build_controller, did_you_mean, g
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..motors import MotorParams
 from ..robot import Robot
+from ..sensors import sensor_from_spec
 from ..sim.config import Faults, SimConfig
 from ..sim.scenario import Scenario
 
@@ -53,6 +54,8 @@ TOP_LEVEL_KEYS = (
     "controller",
     "simulation",
     "obstacles",
+    "bounds",
+    "sensors",
     "sweep",
 )
 _PACKAGED = "packaged"
@@ -157,7 +160,12 @@ def _coerce(tp: Any, value: Any, source: str, path: str) -> Any:
             raise bad
         return value
     if origin is tuple:
-        if not isinstance(value, list | tuple) or not all(_is_number(v) for v in value):
+        args = typing.get_args(tp)
+        if not isinstance(value, list | tuple):
+            raise bad
+        if args and typing.get_origin(args[0]) is tuple:  # nested, e.g. waypoints
+            return value  # the config class checks the shape itself
+        if not all(_is_number(v) for v in value):
             raise bad
         return tuple(float(v) for v in value)
     return value
@@ -286,8 +294,18 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     obstacles = data.get("obstacles") or []
     if not isinstance(obstacles, list):
         raise _fail(source, "obstacles", f"expected a list, got {obstacles!r}")
-    if obstacles:
-        raise _fail(source, "obstacles", "obstacle worlds are not supported yet; use []")
+    bounds = data.get("bounds")
+    if bounds is not None:
+        bounds = _coerce(tuple[float, ...], bounds, source, "bounds")
+    sensors_raw = data.get("sensors") or []
+    if not isinstance(sensors_raw, list):
+        raise _fail(source, "sensors", f"expected a list of sensors, got {sensors_raw!r}")
+    sensors = []
+    for i, spec in enumerate(sensors_raw):
+        try:
+            sensors.append(sensor_from_spec(spec))
+        except (ParameterError, ValueError, TypeError) as exc:
+            raise _fail(source, f"sensors[{i}]", str(exc)) from None
     try:
         return Scenario(
             controller=controller,
@@ -299,10 +317,15 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
             name=name,
             obstacles=tuple(obstacles),
             description=description,
+            bounds=bounds,
+            sensors=tuple(sensors),
         )
     except ParameterError as exc:
         msg = str(exc)
-        key = msg.split(" ", 1)[0] if msg.split(" ", 1)[0] in ("start", "goal") else ""
+        first = msg.split(" ", 1)[0].rstrip(":")
+        key = first if first in ("start", "goal", "obstacles") else ""
+        if key == "obstacles":
+            msg = msg.split(" ", 1)[1]
         raise _fail(source, key, msg) from None
 
 

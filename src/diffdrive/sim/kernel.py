@@ -21,7 +21,12 @@ from ..angles import wrap_angle
 from ..controllers.dispatch import control_step
 from ..controllers.wheel_pi import wheel_pi_step
 from ..kinematics import step_pose
+from ..observation import READING_FIELDS
 from ..odometry import odometry_increment
+from ..world.queries import world_distance_kernel
+from ..world.world import WorldArrays
+from .noise import uniform
+from .sensing import sense_all
 
 # --- state layout -------------------------------------------------------------------------
 S_X, S_Y, S_TH = 0, 1, 2  # true pose
@@ -75,22 +80,9 @@ REC_COLUMNS = (
     "pwm_right",
     "mode",
 )
-N_REC = len(REC_COLUMNS)
+N_REC = len(REC_COLUMNS)  # then one column per range reading: range_0, range_1, ...
+SENSE_COUNTER = 1 << 40  # counter space of the sensor noise (the plant uses k * 16 + ...)
 MAX_EVENTS = 4096
-
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_M1 = np.uint64(0xBF58476D1CE4E5B9)
-_M2 = np.uint64(0x94D049BB133111EB)
-
-
-@njit(cache=True)
-def uniform(key: np.uint64, counter: int) -> float:  # pragma: no cover - compiled
-    """A uniform number in [0, 1) from SplitMix64 of ``key`` and ``counter``."""
-    z = key + np.uint64(counter) * _GOLDEN
-    z = (z ^ (z >> np.uint64(30))) * _M1
-    z = (z ^ (z >> np.uint64(27))) * _M2
-    z = z ^ (z >> np.uint64(31))
-    return float(z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
 @njit(cache=True)
@@ -266,9 +258,9 @@ def check_goal(
 
 @njit(cache=True)
 def record_row(
-    st: NDArray[np.float64], rec: NDArray[np.float64], row: int
+    st: NDArray[np.float64], rec: NDArray[np.float64], row: int, obs: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
-    """Write the recorded columns (``REC_COLUMNS``) of the current state into ``rec[row]``."""
+    """Write the recorded columns (``REC_COLUMNS``, then the ranges) into ``rec[row]``."""
     rec[row, 0] = st[S_T]
     rec[row, 1] = st[S_X]
     rec[row, 2] = st[S_Y]
@@ -283,6 +275,8 @@ def record_row(
     rec[row, 11] = st[S_PWL]
     rec[row, 12] = st[S_PWR]
     rec[row, 13] = st[S_MODE]
+    for i in range(rec.shape[1] - N_REC):
+        rec[row, N_REC + i] = obs[1 + READING_FIELDS * i]
 
 
 @njit(cache=True)
@@ -317,6 +311,9 @@ def advance(
     rec: NDArray[np.float64],
     row: int,
     events: NDArray[np.float64],
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
 ) -> tuple[int, int]:  # pragma: no cover - compiled
     """Run plant steps ``k0 .. k1 - 1``; return ``(next step, next record row)``.
 
@@ -328,14 +325,19 @@ def advance(
     n_rows = rec.shape[0]
     k = k0
     dt = p[P_DT]
+    has_world = w.segments.shape[0] + w.circles.shape[0] > 0 or math.isfinite(w.bounds[0])
     while k < k1:
         if kind >= 0 and k % control_every == 0:
+            if sensors.shape[0] > 0:
+                sense_all(w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, obs)
             sample_odometry(st, p)
             if p[P_FEEDBACK] == 0.0:
                 x, y, th = st[S_X], st[S_Y], st[S_TH]
             else:
                 x, y, th = st[S_XO], st[S_YO], st[S_THO]
-            v, om = control_step(kind, cparams, cstate, x, y, th, goal, k * dt, dt * control_every)
+            v, om = control_step(
+                kind, cparams, cstate, x, y, th, goal, k * dt, dt * control_every, obs
+            )
             set_command(st, p, v, om)
             mode = cstate[cstate.shape[0] - 1]
             if mode != st[S_MODE]:
@@ -347,10 +349,17 @@ def advance(
                 st[S_NSWITCH] = ne + 1
                 st[S_MODE] = mode
         if k % record_every == 0 and row < n_rows:
-            record_row(st, rec, row)
+            record_row(st, rec, row, obs)
             row += 1
         plant_step(st, p, k, key)
         k += 1
+        if has_world:
+            clearance = world_distance_kernel(w, st[S_X], st[S_Y])[0] - p[P_RADIUS]
+            if clearance < st[S_MINCLR]:
+                st[S_MINCLR] = clearance
+            if clearance <= 0.0:
+                st[S_STATUS] = STATUS_COLLIDED
+                break
         reached = check_goal(st, p, goal)
         if st[S_STATUS] != STATUS_RUNNING:
             break
@@ -362,13 +371,18 @@ def advance(
 
 @njit(cache=True)
 def finish(
-    st: NDArray[np.float64], n_steps: int, k: int, rec: NDArray[np.float64], row: int
+    st: NDArray[np.float64],
+    n_steps: int,
+    k: int,
+    rec: NDArray[np.float64],
+    row: int,
+    obs: NDArray[np.float64],
 ) -> int:  # pragma: no cover - compiled
     """Close a run: timeout status and a final recorded row; return the rows used."""
     if st[S_STATUS] == STATUS_RUNNING and k >= n_steps:
         st[S_STATUS] = STATUS_TIMEOUT if math.isnan(st[S_TGOAL]) else STATUS_GOAL
     if row < rec.shape[0] and (row == 0 or rec[row - 1, 0] != st[S_T]):
-        record_row(st, rec, row)
+        record_row(st, rec, row, obs)
         row += 1
     return row
 
@@ -388,9 +402,13 @@ def run_one(
     key: np.uint64,
     rec: NDArray[np.float64],
     events: NDArray[np.float64],
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
 ) -> int:  # pragma: no cover - compiled
     """Run one robot with a built-in controller from rest to the end; return rows recorded."""
     init_state(st, start)
+    obs[0] = 0.0
     k, row = advance(
         st,
         p,
@@ -406,8 +424,11 @@ def run_one(
         rec,
         0,
         events,
+        w,
+        sensors,
+        obs,
     )
-    return finish(st, n_steps, k, rec, row)
+    return finish(st, n_steps, k, rec, row, obs)
 
 
 @njit(cache=True, parallel=True)
@@ -426,8 +447,11 @@ def run_batch(
     rec: NDArray[np.float64],
     events: NDArray[np.float64],
     rows: NDArray[np.int64],
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
 ) -> None:  # pragma: no cover - compiled
-    """Run N robots (leading axis of every array) in parallel; ``rows[i]`` gets rows used."""
+    """Run N robots (leading axis of every array but the shared world and sensors)."""
     for i in prange(st.shape[0]):
         rows[i] = run_one(
             st[i],
@@ -443,4 +467,7 @@ def run_batch(
             keys[i],
             rec[i],
             events[i],
+            w,
+            sensors,
+            obs[i],
         )

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from ..controllers.base import Controller, ParameterError
 from ..robot import Robot
+from ..world import World, WorldError, check_free
 from .config import Faults, SimConfig
 
 __all__ = ["PythonController", "Scenario"]
@@ -50,10 +51,18 @@ class Scenario:
         The robot, the simulation settings and the injected faults.
     name : str
         Shown in results and used for default output folders.
-    obstacles : tuple
-        Obstacle descriptions (see the world module); empty for free space.
+    obstacles : tuple of dict
+        Obstacle descriptions (``{segment: ...}``, ``{polygon: ...}``, ... as in
+        :meth:`diffdrive.world.World.from_spec`); empty for free space.
     description : str
         Free text: what the scenario shows (a figure's caption, a claim to check).
+    bounds : tuple of float or None
+        ``[xmin, ymin, xmax, ymax]`` [m] walls around the world, or none.
+    sensors : tuple
+        Range sensors on the robot (:mod:`diffdrive.sensors` configs); their readings reach
+        the controller at each control sample.
+    world : World
+        Built from ``obstacles`` and ``bounds`` (pass one to skip the build).
     """
 
     controller: Controller | PythonController
@@ -65,6 +74,9 @@ class Scenario:
     name: str = "scenario"
     obstacles: tuple[Any, ...] = ()
     description: str = ""
+    bounds: tuple[float, ...] | None = None
+    sensors: tuple[Any, ...] = ()
+    world: World | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", _vector("start", self.start, (3,)))
@@ -78,6 +90,22 @@ class Scenario:
             pass  # a heading tolerance without a goal heading is simply unused
         if not math.isfinite(sum(self.start)):
             raise ParameterError("start must be finite")
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
+        object.__setattr__(self, "sensors", tuple(self.sensors))
+        if self.world is None:
+            try:
+                world = World.from_spec(list(self.obstacles), bounds=self.bounds)
+            except WorldError as exc:
+                raise ParameterError(f"obstacles: {exc}") from None
+            object.__setattr__(self, "world", world)
+        if self.obstacles or self.bounds is not None:
+            radius = self.robot.footprint_radius
+            assert self.world is not None
+            try:
+                check_free(self.world, self.start[:2], radius, what="start")
+                check_free(self.world, self.goal[:2], 0.0, what="goal")
+            except WorldError as exc:
+                raise ParameterError(str(exc)) from None
 
     def replace(self, **changes: Any) -> Scenario:
         """A copy with some fields changed (validated again)."""

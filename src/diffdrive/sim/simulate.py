@@ -15,9 +15,11 @@ from ..controllers.dispatch import goal_vector
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..kinematics import INTEGRATORS
 from ..motors import motor_discrete
+from ..observation import OBS_SIZE
 from ..robot import PLANT_MODELS
 from . import kernel as K
 from .scenario import Scenario
+from .sensing import pack_sensors, sense_all
 from .trajectory import Trajectory
 
 __all__ = ["pack_params", "run_key", "simulate", "simulate_batch"]
@@ -87,6 +89,11 @@ def _n_rows(scenario: Scenario) -> int:
     return scenario.sim.n_steps // scenario.sim.record_every + 2
 
 
+def _world_and_sensors(scenario: Scenario) -> tuple[Any, NDArray[np.float64]]:
+    assert scenario.world is not None  # built in Scenario.__post_init__
+    return scenario.world.arrays, pack_sensors(scenario.sensors)
+
+
 def _trajectory(
     scenario: Scenario,
     st: NDArray[np.float64],
@@ -137,8 +144,11 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     p = pack_params(scenario)
     s = scenario.sim
     n_steps, ce, re = s.n_steps, s.control_every, s.record_every
-    rec = np.zeros((_n_rows(scenario) if record else 0, K.N_REC))
+    w, sensors = _world_and_sensors(scenario)
+    width = K.N_REC + sensors.shape[0]
+    rec = np.zeros((_n_rows(scenario) if record else 0, width))
     events = np.zeros((K.MAX_EVENTS, 3))
+    obs = np.zeros(OBS_SIZE)
     st = np.zeros(K.STATE_SIZE)
     goal = goal_vector(scenario.goal)
     start = np.array(scenario.start)
@@ -160,12 +170,17 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
             key,
             rec,
             events,
+            w,
+            sensors,
+            obs,
         )
     else:
-        rows = _run_python(ctrl, scenario, st, p, goal, start, n_steps, ce, re, key, rec, events)
+        rows = _run_python(
+            ctrl, scenario, st, p, goal, start, n_steps, ce, re, key, rec, events, w, sensors, obs
+        )
     if not record:
-        rec = np.zeros((2, K.N_REC))
-        K.record_row(st, rec, 1)
+        rec = np.zeros((2, width))
+        K.record_row(st, rec, 1, obs)
         rec[0, 0], rec[0, 1:4], rec[0, 4:7] = 0.0, start, start
         rows = 2
     return _trajectory(scenario, st, rec, rows, events)
@@ -184,7 +199,15 @@ def _run_python(
     key: np.uint64,
     rec: NDArray[np.float64],
     events: NDArray[np.float64],
+    w: Any,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
 ) -> int:
+    """The loop for a Python controller: one compiled call per control sample.
+
+    A controller that accepts a fourth argument gets the observation array too:
+    ``f(t, pose, goal, obs)``.
+    """
     if hasattr(ctrl, "reset"):
         ctrl.reset()
     empty = np.zeros(1)
@@ -195,9 +218,18 @@ def _run_python(
     k, row = 0, 0
     lo = K.S_XO if feedback_odom else K.S_X
     advance, sample, set_command = K.advance, K.sample_odometry, K.set_command
+    with_obs = _takes_obs(ctrl)
+    sensing = sensors.shape[0] > 0
     while k < n_steps:
+        if sensing:
+            sense_all(
+                w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, obs
+            )
         sample(st, p)
-        out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user)
+        if with_obs:
+            out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user, obs.copy())
+        else:
+            out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user)
         try:
             v, omega = float(out[0]), float(out[1])
         except (TypeError, IndexError, ValueError):
@@ -206,11 +238,40 @@ def _run_python(
             ) from None
         set_command(st, p, v, omega)
         k, row = advance(
-            st, p, -1, empty, empty, goal, k, min(k + ce, n_steps), ce, re, key, rec, row, events
+            st,
+            p,
+            -1,
+            empty,
+            empty,
+            goal,
+            k,
+            min(k + ce, n_steps),
+            ce,
+            re,
+            key,
+            rec,
+            row,
+            events,
+            w,
+            sensors,
+            obs,
         )
         if st[K.S_STATUS] != K.STATUS_RUNNING:
             break
-    return int(K.finish(st, n_steps, k, rec, row))
+    return int(K.finish(st, n_steps, k, rec, row, obs))
+
+
+def _takes_obs(ctrl: Any) -> bool:
+    import inspect
+
+    try:
+        sig = inspect.signature(ctrl)
+    except (TypeError, ValueError):
+        return False
+    params = [
+        q for q in sig.parameters.values() if q.kind in (q.POSITIONAL_ONLY, q.POSITIONAL_OR_KEYWORD)
+    ]
+    return len(params) >= 4 or any(q.kind == q.VAR_POSITIONAL for q in sig.parameters.values())
 
 
 def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> list[Trajectory]:
@@ -256,8 +317,22 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     goals = np.stack([goal_vector(sc.goal) for sc in items])
     starts = np.array([sc.start for sc in items])
     keys = np.array([run_key(sc.sim.seed) for sc in items], dtype=np.uint64)
+    w, sensors = _world_and_sensors(items[0])
+    for i, sc in enumerate(items):
+        same = (sc.obstacles, sc.bounds, sc.sensors) == (
+            items[0].obstacles,
+            items[0].bounds,
+            items[0].sensors,
+        )
+        if not same and sc.world is not items[0].world:
+            raise ParameterError(
+                f"scenario {i} ({sc.name}) has other obstacles or sensors than scenario 0; "
+                "a batch shares its world and sensors"
+            )
+    width = K.N_REC + sensors.shape[0]
     rows_per = _n_rows(items[0]) if record else 0
-    rec = np.zeros((n, rows_per, K.N_REC))
+    rec = np.zeros((n, rows_per, width))
+    obs = np.zeros((n, OBS_SIZE))
     events = np.zeros((n, K.MAX_EVENTS if record else 64, 3))
     st = np.zeros((n, K.STATE_SIZE))
     cstate = np.zeros((n, CONTROLLER_STATE_SIZE))
@@ -277,14 +352,17 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
         rec,
         events,
         rows,
+        w,
+        sensors,
+        obs,
     )
     out = []
     for i, sc in enumerate(items):
         if record:
             out.append(_trajectory(sc, st[i], rec[i], int(rows[i]), events[i]))
         else:
-            r = np.zeros((2, K.N_REC))
+            r = np.zeros((2, width))
             r[0, 1:4], r[0, 4:7] = sc.start, sc.start
-            K.record_row(st[i], r, 1)
+            K.record_row(st[i], r, 1, obs[i])
             out.append(_trajectory(sc, st[i], r, 2, events[i]))
     return out

@@ -47,7 +47,8 @@ class Trajectory:
     Arrays have one row per recorded sample (``time`` [s]); poses are ``(n, 3)``
     ``x`` [m], ``y`` [m], ``theta`` [rad] (unwrapped); ``command`` is ``(n, 2)`` ``v`` [m/s],
     ``omega`` [rad/s]; ``wheel_speed`` ``(n, 2)`` ``(left, right)`` [rad/s]; ``pwm``
-    ``(n, 2)`` signed duty; ``mode`` ``(n,)`` the controller's mode code.
+    ``(n, 2)`` signed duty; ``mode`` ``(n,)`` the controller's mode code; ``ranges``
+    ``(n, k)`` the range readings [m] of the k sensors (``inf``: nothing seen).
 
     ``status`` is ``"goal"``, ``"collided"``, ``"timeout"`` or ``"invalid"`` (the controller
     returned a non-finite command). Goal reached, collision and timeout are fields, never
@@ -72,6 +73,7 @@ class Trajectory:
     seed: int
     scenario: str
     mode_names: tuple[str, ...] = ()
+    ranges: NDArray[np.float64] | None = None
 
     @classmethod
     def from_record(
@@ -95,6 +97,7 @@ class Trajectory:
             pwm=_frozen(rec[:, 11:13]),
             mode=_frozen(rec[:, 13]),
             events=ev,
+            ranges=_frozen(rec[:, len(REC_COLUMNS) :]),
             **fields,
         )
 
@@ -153,23 +156,30 @@ class Trajectory:
         }
 
     # ---- export ----------------------------------------------------------------------
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """Names of the columns of :meth:`to_array` (and of the CSV)."""
+        n = 0 if self.ranges is None else self.ranges.shape[1]
+        return REC_COLUMNS + tuple(f"range_{i}" for i in range(n))
+
     def to_array(self) -> NDArray[np.float64]:
-        """All recorded columns as one ``(n, len(REC_COLUMNS))`` array."""
-        return np.column_stack(
-            [
-                self.time,
-                self.pose,
-                self.pose_odom,
-                self.command,
-                self.wheel_speed,
-                self.pwm,
-                self.mode,
-            ]
-        )
+        """All recorded columns as one array (columns :attr:`columns`)."""
+        parts = [
+            self.time,
+            self.pose,
+            self.pose_odom,
+            self.command,
+            self.wheel_speed,
+            self.pwm,
+            self.mode,
+        ]
+        if self.ranges is not None and self.ranges.shape[1]:
+            parts.append(self.ranges)
+        return np.column_stack(parts)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
         """Write the recorded samples as CSV with a header row; returns the path."""
-        lines = [",".join(REC_COLUMNS)]
+        lines = [",".join(self.columns)]
         lines.extend(",".join(f"{v:.9g}" for v in row) for row in self.to_array())
         return atomic_write_text(path, "\n".join(lines) + "\n")
 
@@ -180,7 +190,7 @@ class Trajectory:
         tmp = target.with_name(f".{target.name}.tmp.npz")
         np.savez_compressed(
             tmp,
-            columns=np.array(REC_COLUMNS),
+            columns=np.array(self.columns),
             data=self.to_array(),
             events=np.array(self.events, dtype=float).reshape(-1, 3),
             summary=np.array(json.dumps(self.summary())),
@@ -189,7 +199,10 @@ class Trajectory:
         return target
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw the path (true and odometry) and the goal; returns the matplotlib Axes."""
+        """Draw the path (true and odometry) and the goal; returns the matplotlib Axes.
+
+        Pass ``world=`` to draw the obstacles too.
+        """
         from ..plotting.trajectory import plot_trajectory
 
         return plot_trajectory(self, ax=ax, **kwargs)

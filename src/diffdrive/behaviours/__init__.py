@@ -1,0 +1,4 @@
+"""Obstacle-avoidance behaviours.
+
+Go-to-goal, avoid, switching, blending, boundary following, VFH and bug2.
+"""

@@ -1,0 +1,94 @@
+"""What a controller sees of the world: the range readings of one control sample.
+
+The simulator fills one float64 array per robot at every control sample and hands it to
+the controller's compiled step. Layout (``OBS_SIZE`` floats):
+
+``obs[0]``
+    ``n``, the number of readings (0 without sensors).
+``obs[1 + READING_FIELDS * i : ...]``, ``i < n``
+    reading ``i``: ``range`` [m] (``inf`` when nothing is seen), ``angle`` [rad] the beam's
+    direction in the robot's frame, ``mount_x``, ``mount_y`` [m] the sensor's position in
+    the robot's frame, and ``flag`` (0 valid, 1 too close — the range is then the sensor's
+    minimum —, 2 nothing in range or no echo).
+
+A controller turns reading ``i`` into an obstacle point in the world with its own pose
+estimate, as the firmware does (``x_o = x + d cos(theta + a)``, plus the mount offset):
+:func:`reading_point`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+__all__ = [
+    "FLAG_NONE",
+    "FLAG_TOO_CLOSE",
+    "FLAG_VALID",
+    "MAX_READINGS",
+    "OBS_SIZE",
+    "READING_FIELDS",
+    "make_observation",
+    "nearest_reading",
+    "reading_point",
+]
+
+MAX_READINGS = 32
+READING_FIELDS = 5
+OBS_SIZE = 1 + READING_FIELDS * MAX_READINGS
+FLAG_VALID, FLAG_TOO_CLOSE, FLAG_NONE = 0, 1, 2
+
+
+def make_observation(
+    readings: Sequence[tuple[float, float] | tuple[float, float, float, float, int]],
+) -> NDArray[np.float64]:
+    """Pack readings ``(range, angle[, mount_x, mount_y, flag])`` into an observation array.
+
+    Examples
+    --------
+    >>> obs = make_observation([(0.5, 0.0), (math.inf, 1.0)])
+    >>> int(obs[0]), float(obs[1]), float(obs[6 + 4])
+    (2, 0.5, 2.0)
+    """
+    if len(readings) > MAX_READINGS:
+        raise ValueError(f"at most {MAX_READINGS} readings, got {len(readings)}")
+    obs = np.zeros(OBS_SIZE)
+    obs[0] = len(readings)
+    for i, r in enumerate(readings):
+        full = (*r, 0.0, 0.0, -1)[:5] if len(r) == 2 else r
+        rng, ang, mx, my, flag = full
+        if flag == -1:
+            flag = FLAG_NONE if not math.isfinite(rng) else FLAG_VALID
+        obs[1 + READING_FIELDS * i : 1 + READING_FIELDS * (i + 1)] = (rng, ang, mx, my, flag)
+    return obs
+
+
+@njit(cache=True)
+def reading_point(
+    obs: NDArray[np.float64], i: int, x: float, y: float, theta: float
+) -> tuple[float, float]:  # pragma: no cover - compiled
+    """World point of reading ``i`` seen from pose ``(x, y, theta)`` (``inf`` if none)."""
+    base = 1 + READING_FIELDS * i
+    r = obs[base]
+    if not r < math.inf:
+        return math.inf, math.inf
+    c, s = math.cos(theta), math.sin(theta)
+    ox = x + c * obs[base + 2] - s * obs[base + 3]
+    oy = y + s * obs[base + 2] + c * obs[base + 3]
+    a = theta + obs[base + 1]
+    return ox + r * math.cos(a), oy + r * math.sin(a)
+
+
+@njit(cache=True)
+def nearest_reading(obs: NDArray[np.float64]) -> int:  # pragma: no cover - compiled
+    """Index of the shortest finite reading, or -1 when nothing is seen."""
+    best, best_r = -1, math.inf
+    for i in range(int(obs[0])):
+        r = obs[1 + READING_FIELDS * i]
+        if r < best_r:
+            best, best_r = i, r
+    return best
