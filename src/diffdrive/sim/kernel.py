@@ -57,6 +57,7 @@ P_BD = 18  # 18..19: motor Bd
 P_GTOL, P_HTOL, P_ODOM, P_FEEDBACK, P_RADIUS, P_DCGAIN, P_STOP = 20, 21, 22, 23, 24, 25, 26
 P_WLOOP = 27  # wheel loop: 0 feed-forward + P, 1 firmware PI (per sample), 2 eq 4.2 (per step)
 P_CTRL_DT = 28  # controller sample time [s]
+P_TICKS_PER_RAD, P_INV_R, P_INV_SEP = 29, 30, 31  # derived: N / (2 pi), 1 / R, 1 / L
 P_WPARAMS = 32  # 32..63: the wheel loop's packed parameters (``wheel_pi.wheel_pi_step``)
 PARAM_SIZE = 64
 WHEEL_P, WHEEL_FIRMWARE, WHEEL_CONTINUOUS = 0, 1, 2
@@ -85,7 +86,17 @@ SENSE_COUNTER = 1 << 40  # counter space of the sensor noise (the plant uses k *
 MAX_EVENTS = 4096
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
+def _pwm(volts: float, supply: float) -> float:  # pragma: no cover - compiled
+    duty = math.floor(volts / supply * 255.0 + 0.5)
+    if duty > 255.0:
+        return 255.0
+    if duty < -255.0:
+        return -255.0
+    return duty
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def firmware_wheel_loop(
     st: NDArray[np.float64], p: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
@@ -105,7 +116,7 @@ def firmware_wheel_loop(
         st[S_PWL + side] = float(int(out))  # analogWrite takes an integer duty
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def set_command(
     st: NDArray[np.float64], p: NDArray[np.float64], v: float, omega: float
 ) -> None:  # pragma: no cover - compiled
@@ -119,13 +130,16 @@ def set_command(
     st[S_V] = v
     st[S_OM] = omega
     half = 0.5 * p[P_SEP] * omega
-    st[S_REFL] = (v - half) / p[P_R]
-    st[S_REFR] = (v + half) / p[P_R]
-    if p[P_WLOOP] == WHEEL_FIRMWARE:
+    st[S_REFL] = (v - half) * p[P_INV_R]
+    st[S_REFR] = (v + half) * p[P_INV_R]
+    if p[P_MODEL] == 0.0:  # kinematic: the duty the motors would need (for the record)
+        st[S_PWL] = _pwm(st[S_REFL] / p[P_DCGAIN], p[P_SUPPLY])
+        st[S_PWR] = _pwm(st[S_REFR] / p[P_DCGAIN], p[P_SUPPLY])
+    elif p[P_WLOOP] == WHEEL_FIRMWARE:
         firmware_wheel_loop(st, p)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def sample_odometry(
     st: NDArray[np.float64], p: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
@@ -138,6 +152,8 @@ def sample_odometry(
             nr = -nr
     st[S_SAMPLE_TL] = nl
     st[S_SAMPLE_TR] = nr
+    if nl == 0.0 and nr == 0.0:  # nothing moved: the update would add exact zeros
+        return
     mpt = 2.0 * math.pi * p[P_R] / p[P_TPR]
     x, y, th = odometry_increment(
         st[S_XO], st[S_YO], st[S_THO], nl, nr, mpt, p[P_SEP], int(p[P_ODOM])
@@ -149,17 +165,7 @@ def sample_odometry(
     st[S_NR] = 0.0
 
 
-@njit(cache=True)
-def _pwm(volts: float, supply: float) -> float:  # pragma: no cover - compiled
-    duty = round(volts / supply * 255.0)
-    if duty > 255.0:
-        return 255.0
-    if duty < -255.0:
-        return -255.0
-    return duty
-
-
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def _encoder(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -169,12 +175,14 @@ def _encoder(
     key: np.uint64,
     counter: int,
 ) -> None:  # pragma: no cover - compiled
-    old = st[idx_pos]
-    new = old + dangle * p[P_TPR] / (2.0 * math.pi)
-    st[idx_pos] = new
-    n = int(math.floor(new) - math.floor(old))
-    if n == 0:
+    # the position is kept as its fraction of a tick in [0, 1): whole ticks leave as edges
+    frac = st[idx_pos] + dangle * p[P_TICKS_PER_RAD]
+    if 0.0 <= frac < 1.0:
+        st[idx_pos] = frac
         return
+    whole = math.floor(frac)
+    st[idx_pos] = frac - whole
+    n = int(whole)
     if p[P_MISS] > 0.0:
         kept = 0
         for j in range(abs(n)):
@@ -187,7 +195,7 @@ def _encoder(
         st[idx_count] += n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def plant_step(
     st: NDArray[np.float64], p: NDArray[np.float64], k: int, key: np.uint64
 ) -> None:  # pragma: no cover - compiled
@@ -195,8 +203,6 @@ def plant_step(
     dt = p[P_DT]
     if p[P_MODEL] == 0.0:  # kinematic: the wheels follow their references at once
         wl, wr = st[S_REFL], st[S_REFR]
-        st[S_PWL] = _pwm(wl / p[P_DCGAIN], p[P_SUPPLY])
-        st[S_PWR] = _pwm(wr / p[P_DCGAIN], p[P_SUPPLY])
     else:  # dynamic: wheel loop -> PWM -> armature voltage -> motor
         for side in range(2):
             iw, ii, iref, ipwm = S_WL + side, S_IL + side, S_REFL + side, S_PWL + side
@@ -232,7 +238,7 @@ def plant_step(
     sl = gl * p[P_RL] * wl
     sr = gr * p[P_RR] * wr
     v = 0.5 * (sl + sr)
-    omega = (sr - sl) / p[P_SEP]
+    omega = (sr - sl) * p[P_INV_SEP]
     x0, y0 = st[S_X], st[S_Y]
     x, y, th = step_pose(x0, y0, st[S_TH], v, omega, dt, int(p[P_INTEG]))
     st[S_X] = x
@@ -242,7 +248,7 @@ def plant_step(
     st[S_T] = (k + 1) * dt
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def check_goal(
     st: NDArray[np.float64], p: NDArray[np.float64], goal: NDArray[np.float64]
 ) -> bool:  # pragma: no cover - compiled
@@ -256,7 +262,7 @@ def check_goal(
     return ok
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def record_row(
     st: NDArray[np.float64], rec: NDArray[np.float64], row: int, obs: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
@@ -279,7 +285,7 @@ def record_row(
         rec[row, N_REC + i] = obs[1 + READING_FIELDS * i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def init_state(
     st: NDArray[np.float64], start: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
@@ -295,7 +301,7 @@ def init_state(
     st[S_TGOAL] = math.nan
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def advance(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -326,8 +332,9 @@ def advance(
     k = k0
     dt = p[P_DT]
     has_world = w.segments.shape[0] + w.circles.shape[0] > 0 or math.isfinite(w.bounds[0])
+    next_record = k0 + (-k0) % record_every  # the first multiple of record_every >= k0
     while k < k1:
-        if kind >= 0 and k % control_every == 0:
+        if kind >= 0 and (control_every == 1 or k % control_every == 0):
             if sensors.shape[0] > 0:
                 sense_all(w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, obs)
             sample_odometry(st, p)
@@ -348,9 +355,11 @@ def advance(
                     events[ne, 2] = mode
                 st[S_NSWITCH] = ne + 1
                 st[S_MODE] = mode
-        if k % record_every == 0 and row < n_rows:
-            record_row(st, rec, row, obs)
-            row += 1
+        if k == next_record:
+            next_record += record_every
+            if row < n_rows:
+                record_row(st, rec, row, obs)
+                row += 1
         plant_step(st, p, k, key)
         k += 1
         if has_world:
@@ -369,7 +378,7 @@ def advance(
     return k, row
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def finish(
     st: NDArray[np.float64],
     n_steps: int,
@@ -387,7 +396,7 @@ def finish(
     return row
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def run_one(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -431,7 +440,7 @@ def run_one(
     return finish(st, n_steps, k, rec, row, obs)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def run_batch(
     st: NDArray[np.float64],
     p: NDArray[np.float64],

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import replace
@@ -14,7 +15,7 @@ from ..controllers.base import CONTROLLER_STATE_SIZE, Controller, ParameterError
 from ..controllers.dispatch import goal_vector
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..kinematics import INTEGRATORS
-from ..motors import motor_discrete
+from ..motors import MotorParams, motor_discrete
 from ..observation import OBS_SIZE
 from ..robot import PLANT_MODELS
 from . import kernel as K
@@ -39,6 +40,14 @@ def run_key(seed: int) -> np.uint64:
     return np.uint64(rng.integers(0, 2**63 - 1, dtype=np.int64))
 
 
+@functools.lru_cache(maxsize=64)
+def _motor_discrete(
+    motor: MotorParams, dt: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    # one matrix exponential per (motor, dt), not one per scenario of a batch
+    return motor_discrete(motor, dt)
+
+
 def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     """The plant parameter vector (layout ``kernel.P_*``) of a scenario."""
     r, s, f = scenario.robot, scenario.sim, scenario.faults
@@ -57,7 +66,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_KP] = r.wheel_kp
     p[K.P_SUPPLY] = r.motor.supply_voltage
     p[K.P_GEAR] = r.motor.gear_ratio
-    ad, bd = motor_discrete(r.motor, s.dt)
+    ad, bd = _motor_discrete(r.motor, s.dt)
     p[K.P_AD : K.P_AD + 4] = ad.ravel()
     p[K.P_BD : K.P_BD + 2] = bd
     p[K.P_GTOL] = s.goal_tolerance
@@ -68,6 +77,9 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_DCGAIN] = r.motor.dc_gain
     p[K.P_STOP] = 1.0 if s.stop_at_goal else 0.0
     p[K.P_CTRL_DT] = s.dt * s.control_every
+    p[K.P_TICKS_PER_RAD] = r.ticks_per_rev / (2.0 * math.pi)
+    p[K.P_INV_R] = 1.0 / r.wheel_radius
+    p[K.P_INV_SEP] = 1.0 / r.wheel_separation
     wl = r.wheel_loop
     if isinstance(wl, FirmwarePIConfig):
         p[K.P_WLOOP] = K.WHEEL_FIRMWARE
