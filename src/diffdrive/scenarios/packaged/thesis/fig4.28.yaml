@@ -8,8 +8,9 @@ description: |
   20-tick single-channel encoders; the firmware wheel PI (Kp = 50, Ki = 5) on the dynamic
   motor model. The law is ours with those gains; sketch A.2 computes its speed from a running
   reference with cos where sin is meant, and uses R = 2 cm, L = 10 cm for odometry where the
-  robot has 1.9 cm and 9.9 cm (we use the robot's values throughout). The run ends when the true position comes within 0.05 m of the goal: the
-  firmware stops inside 0.04 m by its odometry, which is off by a centimetre or two by then.
+  robot has 1.9 cm and 9.9 cm (we use the robot's values throughout). The run ends when the
+  true position comes within 0.05 m of the goal: the firmware stops inside 0.04 m by its
+  odometry, which is off by a centimetre or two by then.
 robot:
   wheel_radius: 0.019
   wheel_separation: 0.099
