@@ -20,14 +20,17 @@ import ctypes
 import functools
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 __all__ = [
     "ABI_VERSION",
     "ENV_VAR",
+    "CartesianC",
     "FirmwareError",
     "LimiterC",
+    "PathC",
+    "PostureC",
     "WheelPIC",
     "c_arc_increment",
     "c_cartesian_command",
@@ -48,8 +51,12 @@ ENV_VAR = "DIFFDRIVE_LIBDDC"
 _BUILD_HINT = "build it with `make -C firmware shared` from the repository root"
 
 
-class FirmwareError(RuntimeError):
-    """The firmware library is missing, cannot be loaded, or does not match this module."""
+class FirmwareError(RuntimeError, OSError):
+    """The firmware library is missing, cannot be loaded, or does not match this module.
+
+    It is an :class:`OSError` too, so that the scenario loader reports it as a scenario error
+    (naming the file and the fix) when a scenario asks for a ``firmware.*`` controller.
+    """
 
 
 class Pose(ctypes.Structure):
@@ -475,3 +482,133 @@ class LimiterC:
                 ctypes.byref(self.config), ctypes.byref(self.state), target, dt
             )
         )
+
+
+def _floats(params: Iterable[float], count: int, what: str) -> list[float]:
+    p = [float(v) for v in params]
+    if len(p) != count:
+        raise ValueError(f"params must be {what}.pack() ({count} values), got {len(p)}")
+    return p
+
+
+class CartesianC:
+    """The C cartesian law (``ddc_cartesian_step``) with its configuration held in C form.
+
+    The law has no state; the object keeps the C structs so that a call in the simulator's
+    loop allocates nothing on the C side.
+
+    Parameters
+    ----------
+    params : sequence of float
+        ``CartesianConfig(...).pack()`` (6 values).
+    """
+
+    def __init__(self, params: Iterable[float]) -> None:
+        self._lib = load()
+        self.config = CartesianConfigC(*_floats(params, 6, "CartesianConfig"))
+        self._pose, self._goal, self._cmd = Pose(), Point(), Twist()
+
+    def reset(self) -> None:
+        """Nothing to clear: the cartesian law is memoryless."""
+
+    def step(self, x: float, y: float, theta: float, gx: float, gy: float) -> tuple[float, float]:
+        """Return ``(v [m/s], omega [rad/s])`` for pose ``(x, y, theta)`` and goal ``(gx, gy)``."""
+        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
+        self._goal.x, self._goal.y = gx, gy
+        self._lib.ddc_cartesian_step(
+            ctypes.byref(self.config),
+            ctypes.byref(self._pose),
+            ctypes.byref(self._goal),
+            ctypes.byref(self._cmd),
+        )
+        return self._cmd.v, self._cmd.omega
+
+
+class PostureC:
+    """The C running-reference posture law (``ddc_posture_step``) with its own state.
+
+    Parameters
+    ----------
+    params : sequence of float
+        ``PostureConfig(...).pack()`` (7 values; the last is ``allow_reverse``).
+    """
+
+    def __init__(self, params: Iterable[float]) -> None:
+        p = _floats(params, 7, "PostureConfig")
+        self._lib = load()
+        self.config = PostureConfigC(*p[:6], 1 if p[6] != 0.0 else 0)
+        self.state = PostureState()
+        self._pose, self._goal, self._cmd = Pose(), Pose(), Twist()
+        self.reset()
+
+    @property
+    def direction(self) -> int:
+        """Driving direction: 0 before the first decision, +1 forwards, -1 backwards."""
+        return int(self.state.direction)
+
+    @property
+    def mode(self) -> int:
+        """Mode of the last step (``posture.POSTURE_MODES`` codes)."""
+        return int(self.state.mode)
+
+    def reset(self) -> None:
+        """Forget the driving direction; gains are kept."""
+        self._lib.ddc_posture_reset(ctypes.byref(self.state))
+
+    def step(self, x: float, y: float, theta: float, goal: Sequence[float]) -> tuple[float, float]:
+        """Return ``(v, omega)`` for the pose and a goal packed as ``[x, y, theta, has_theta]``."""
+        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
+        self._goal.x, self._goal.y, self._goal.theta = goal[0], goal[1], goal[2]
+        self._lib.ddc_posture_step(
+            ctypes.byref(self.config),
+            ctypes.byref(self.state),
+            ctypes.byref(self._pose),
+            ctypes.byref(self._goal),
+            1 if goal[3] != 0.0 else 0,
+            ctypes.byref(self._cmd),
+        )
+        return self._cmd.v, self._cmd.omega
+
+
+class PathC:
+    """The C waypoint tracker (``ddc_path_step``) with its waypoints and state.
+
+    Parameters
+    ----------
+    params : sequence of float
+        ``PathConfig(...).pack()``: the six cartesian values, the look-ahead, the waypoint
+        count ``n`` (1 to 255) and ``n`` pairs ``x, y``.
+    """
+
+    def __init__(self, params: Iterable[float]) -> None:
+        p = [float(v) for v in params]
+        n = int(p[7]) if len(p) > 7 else 0
+        if n < 1 or n > 255 or len(p) != 8 + 2 * n:
+            raise ValueError("params must be PathConfig.pack() with 1 to 255 waypoints")
+        self._lib = load()
+        # the C config points into this array: it lives as long as the object
+        self._points = (Point * n)(*(Point(p[8 + 2 * i], p[9 + 2 * i]) for i in range(n)))
+        self.config = PathConfigC(CartesianConfigC(*p[:6]), p[6], self._points, n)
+        self.state = PathState()
+        self._pose, self._cmd = Pose(), Twist()
+        self.reset()
+
+    @property
+    def index(self) -> int:
+        """Index of the waypoint now driven to."""
+        return int(self.state.index)
+
+    def reset(self) -> None:
+        """Start again from the first waypoint."""
+        self._lib.ddc_path_reset(ctypes.byref(self.state))
+
+    def step(self, x: float, y: float, theta: float) -> tuple[float, float]:
+        """Return ``(v, omega)`` towards the current waypoint, advancing it when within reach."""
+        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
+        self._lib.ddc_path_step(
+            ctypes.byref(self.config),
+            ctypes.byref(self.state),
+            ctypes.byref(self._pose),
+            ctypes.byref(self._cmd),
+        )
+        return self._cmd.v, self._cmd.omega

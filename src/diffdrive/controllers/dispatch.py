@@ -85,3 +85,6 @@ register("astolfi", AstolfiConfig, ASTOLFI_KIND, "go to a pose in polar coordina
 register("path", PathConfig, PATH_KIND, "waypoints as cartesian goals with a look-ahead (4.5)")
 register("pure_pursuit", PurePursuitConfig, PURE_PURSUIT_KIND, "pure pursuit along waypoints")
 register("cruise", CruiseConfig, CRUISE_KIND, "commanded speed and heading (eq 4.10)")
+
+# the firmware C controllers in the loop (the library loads when one is built)
+from . import sil as _sil  # noqa: E402, F401

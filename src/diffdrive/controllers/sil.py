@@ -1,0 +1,164 @@
+"""Software in the loop: the firmware's C controllers as registered controllers.
+
+``firmware.cartesian``, ``firmware.posture`` and ``firmware.path`` take exactly the keys of
+``cartesian``, ``posture`` and ``path`` (they share the config classes) and compute each command
+with the C core of ``firmware/`` loaded from the host shared library (:mod:`diffdrive.firmware`),
+in single precision as on the robot. The simulator runs them through its Python path, one call
+per control sample, so a scenario can swap ``type: cartesian`` for ``type: firmware.cartesian``
+and compare the two closed loops.
+
+The library is loaded when a controller is built, never when this module is imported; a
+missing or mismatched library raises :class:`~diffdrive.firmware.FirmwareError` then, whose
+message names the fix (``make -C firmware shared``).
+
+The heading is wrapped to (-pi, pi] in double precision before it reaches the C code, as the
+firmware's odometry keeps it: the simulator's heading is continuous and, in float, would lose
+precision as the robot turns round and round.
+
+Each object mirrors its state into ``state`` (8 floats) the way the compiled controller keeps
+it, so the conformance check and the mode codes read the same: for ``posture`` the driving
+direction in ``state[0]`` and the mode code in ``state[-1]``, for ``path`` the waypoint index in
+both.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import firmware
+from ..angles import wrap_angle
+from .base import CONTROLLER_STATE_SIZE, ControllerSpec, get_controller, register
+from .cartesian import CartesianConfig
+from .dispatch import goal_vector
+from .path import PathConfig
+from .posture import PostureConfig
+
+__all__ = ["FirmwareCartesian", "FirmwareController", "FirmwarePath", "FirmwarePosture"]
+
+
+class FirmwareController:
+    """A C controller of the firmware behind the interface of a built-in one.
+
+    Calling it as ``controller(t, pose, goal)`` returns ``(v [m/s], omega [rad/s])``; a fourth
+    positional argument (the simulator's observation array, or a sample time) is accepted and
+    ignored, since the go-to-goal laws use neither. ``reset()`` clears the state, never the
+    gains.
+
+    Parameters
+    ----------
+    spec : ControllerSpec
+        The registry entry.
+    config : object
+        The validated configuration (the Python controller's config class).
+
+    Raises
+    ------
+    diffdrive.firmware.FirmwareError
+        If the firmware library is missing or does not match; the message names the fix.
+    """
+
+    def __init__(self, spec: ControllerSpec, config: Any) -> None:
+        self.spec = spec
+        self.config = config
+        self.params: NDArray[np.float64] = np.ascontiguousarray(config.pack(), dtype=np.float64)
+        self.state: NDArray[np.float64] = np.zeros(CONTROLLER_STATE_SIZE)
+        self._setup()
+
+    def _setup(self) -> None:
+        raise NotImplementedError
+
+    @property
+    def name(self) -> str:
+        """The registered name."""
+        return self.spec.name
+
+    def reset(self) -> None:
+        """Clear the controller's state; the configuration is kept."""
+        self.state[:] = 0.0
+
+    def __call__(
+        self, t: float, pose: ArrayLike, goal: ArrayLike, *_: object
+    ) -> tuple[float, float]:
+        """Return the command ``(v, omega)`` for ``pose`` ``[x, y, theta]`` and ``goal``."""
+        p = np.asarray(pose, dtype=float)
+        return self._step(float(p[0]), float(p[1]), wrap_angle(float(p[2])), goal_vector(goal))
+
+    def _step(
+        self, x: float, y: float, theta: float, goal: NDArray[np.float64]
+    ) -> tuple[float, float]:
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.spec.name!r}, {self.config!r})"
+
+
+class FirmwareCartesian(FirmwareController):
+    """``firmware.cartesian``: the C cartesian law (``ddc_cartesian_step``)."""
+
+    def _setup(self) -> None:
+        self._c = firmware.CartesianC(self.params)
+
+    def _step(
+        self, x: float, y: float, theta: float, goal: NDArray[np.float64]
+    ) -> tuple[float, float]:
+        return self._c.step(x, y, theta, float(goal[0]), float(goal[1]))
+
+
+class FirmwarePosture(FirmwareController):
+    """``firmware.posture``: the C running-reference posture law (``ddc_posture_step``)."""
+
+    def _setup(self) -> None:
+        self._c = firmware.PostureC(self.params)
+
+    def reset(self) -> None:
+        """Forget the driving direction; the configuration is kept."""
+        super().reset()
+        self._c.reset()
+
+    def _step(
+        self, x: float, y: float, theta: float, goal: NDArray[np.float64]
+    ) -> tuple[float, float]:
+        command = self._c.step(x, y, theta, [float(g) for g in goal])
+        self.state[0] = self._c.direction
+        self.state[-1] = self._c.mode
+        return command
+
+
+class FirmwarePath(FirmwareController):
+    """``firmware.path``: the C waypoint tracker (``ddc_path_step``); the goal is ignored."""
+
+    def _setup(self) -> None:
+        self._c = firmware.PathC(self.params)
+
+    def reset(self) -> None:
+        """Start again from the first waypoint; the configuration is kept."""
+        super().reset()
+        self._c.reset()
+
+    def _step(
+        self, x: float, y: float, theta: float, goal: NDArray[np.float64]
+    ) -> tuple[float, float]:
+        command = self._c.step(x, y, theta)
+        self.state[0] = self.state[-1] = self._c.index
+        return command
+
+
+def _factory(name: str, cls: type[FirmwareController]) -> Any:
+    def build(config: Any) -> FirmwareController:
+        return cls(get_controller(name), config)
+
+    build.__doc__ = f"Build ``{name}`` from its validated configuration."
+    return build
+
+
+_ENTRIES: tuple[tuple[str, type, type[FirmwareController], str], ...] = (
+    ("firmware.cartesian", CartesianConfig, FirmwareCartesian, "the C cartesian law, in the loop"),
+    ("firmware.posture", PostureConfig, FirmwarePosture, "the C posture law, in the loop"),
+    ("firmware.path", PathConfig, FirmwarePath, "the C waypoint tracker, in the loop"),
+)
+
+for _name, _config_cls, _cls, _summary in _ENTRIES:
+    register(_name, _config_cls, -1, _summary, factory=_factory(_name, _cls))
