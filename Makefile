@@ -14,7 +14,8 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/diffdrive run go-to-point --out $(OUT)/go-to-point
+	$(MAKE) -C firmware shared
+	$(BIN)/diffdrive reproduce --out $(OUT)
 
 test: lint typecheck pytest firmware
 
@@ -25,7 +26,10 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
+# pytest needs the firmware's host library (software in the loop) and Chromium (report test)
 pytest: $(STAMP)
+	$(MAKE) -C firmware shared
+	sh tools/install-browser.sh
 	$(BIN)/python -m pytest
 
 # the C controllers: host tests (plain and sanitised), AVR builds and their size budget

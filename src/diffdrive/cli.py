@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -187,6 +188,48 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    """Regenerate every figure and table of the thesis into a report."""
+    from .report.build import reproduce
+
+    out = Path(args.out)
+    quiet = args.quiet or not sys.stderr.isatty()
+    if quiet:
+        result = reproduce(out, only=args.only, n_jobs=args.jobs)
+    else:
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+        with Progress(
+            "[progress.description]{task.description}",
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            console=_console(stderr=True),
+            transient=True,
+        ) as bar:
+            task = bar.add_task("reproducing", total=None)
+
+            def tick(fig: str, done: int, total: int) -> None:
+                bar.update(task, completed=done, total=total, description=f"done {fig}")
+
+            result = reproduce(out, only=args.only, n_jobs=args.jobs, progress=tick)
+    if not args.quiet:
+        from rich.table import Table
+
+        table = Table(title=f"reproduction ({result.seconds:.1f} s)")
+        for col in ("figure", "verdict", "title", "s"):
+            table.add_column(col)
+        for fig, r in result.results.items():
+            table.add_row(fig, r["verdict"], r["title"], f"{r['seconds']:.1f}")
+        con = _console()
+        con.print(table)
+        con.print(f"wrote {out / 'index.html'} and {out / 'results.json'}")
+    for fig in result.errors:
+        first = result.results[fig]["explanation"].splitlines()[0]
+        print(f"diffdrive: error: {fig} failed: {first}", file=sys.stderr)
+    return EXIT_FAIL if result.errors else EXIT_OK
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
@@ -216,6 +259,18 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_analyze)
 
+    p = sub.add_parser("reproduce", help="regenerate the thesis's figures and tables as a report")
+    p.add_argument("--out", default="out", help="output folder (default out/)")
+    p.add_argument("--only", nargs="+", metavar="FIG", help="figure ids to run, e.g. fig4.16")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=max(1, min(4, os.cpu_count() or 1)),
+        help="worker processes (default: the CPU count, at most 4)",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    p.set_defaults(func=cmd_reproduce)
+
     p = sub.add_parser("check", help="validate a scenario file")
     p.add_argument("scenario")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
@@ -234,6 +289,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     import warnings
 
     from .controllers.base import ParameterError
+    from .report.build import ReproduceError
     from .scenarios import ScenarioError
 
     def _show(message: Any, category: Any, *_: Any, **__: Any) -> None:
@@ -244,7 +300,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.simplefilter("default")
             warnings.showwarning = _show
             return func(args)
-    except (ScenarioError, ParameterError, UsageError) as exc:
+    except (ScenarioError, ParameterError, UsageError, ReproduceError) as exc:
         print(f"diffdrive: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except OSError as exc:

@@ -1,0 +1,169 @@
+"""``diffdrive reproduce``: run every figure job, then write results.json and index.html.
+
+Jobs run in worker processes (``jobs`` at a time). A job that fails is recorded with the
+verdict ``error`` and its message; the others still run and everything else is written.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any
+
+from ..controllers.base import did_you_mean
+from ..sim.trajectory import atomic_write_text
+from .html import render_index
+from .jobs import FigureResult, jobs
+
+__all__ = ["ReproduceError", "ReproduceResult", "json_safe", "reproduce", "run_job"]
+
+
+class ReproduceError(ValueError):
+    """Bad input to :func:`reproduce` (an unknown figure id, a bad job count)."""
+
+
+@dataclass
+class ReproduceResult:
+    """What a reproduction wrote."""
+
+    out: Path
+    results: dict[str, dict[str, Any]]
+    seconds: float
+
+    @property
+    def errors(self) -> list[str]:
+        """Ids of the jobs that failed."""
+        return [k for k, r in self.results.items() if r["verdict"] == "error"]
+
+
+def run_job(fig_id: str, out: str) -> dict[str, Any]:
+    """Run one job by id into ``out``; never raises: a failure becomes an ``error`` result."""
+    import warnings
+
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    start = time.perf_counter()
+    job = jobs()[fig_id]
+    try:
+        with warnings.catch_warnings():
+            # gains outside the stability region are the point of some figures
+            warnings.simplefilter("ignore", RuntimeWarning)
+            result = job.func(Path(out))
+        if not isinstance(result, FigureResult):
+            raise TypeError(f"job {fig_id} returned {type(result).__name__}, not FigureResult")
+    except Exception as exc:  # one figure's failure must not stop the rest
+        tb = traceback.format_exc(limit=6)
+        result = FigureResult(
+            id=fig_id,
+            title=job.title,
+            verdict="error",
+            explanation=f"{type(exc).__name__}: {exc}\n\n{tb}",
+        )
+    result.seconds = round(time.perf_counter() - start, 3)
+    return json_safe(result.to_dict())
+
+
+def json_safe(obj: Any) -> Any:
+    """Turn numpy scalars and arrays into plain values, and NaN or infinity into strings."""
+    import math
+
+    import numpy as np
+
+    if isinstance(obj, dict):
+        return {str(k): json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [json_safe(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return json_safe(obj.tolist())
+    if isinstance(obj, np.generic):
+        return json_safe(obj.item())
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return "nan" if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+    return obj
+
+
+def reproduce(
+    out: str | os.PathLike[str] = "out",
+    *,
+    only: Sequence[str] | None = None,
+    n_jobs: int = 1,
+    progress: Callable[[str, int, int], None] | None = None,
+) -> ReproduceResult:
+    """Regenerate the thesis's figures and tables into ``out``.
+
+    Parameters
+    ----------
+    out : path
+        Output folder; created when missing. Existing files of other figures stay.
+    only : list of str, optional
+        Figure ids to run (``fig4.16``, ``table4.1``, ...); all when omitted.
+    n_jobs : int
+        Worker processes, >= 1.
+    progress : callable, optional
+        ``progress(fig_id, done, total)`` after each job.
+    """
+    if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1:
+        raise ReproduceError(f"--jobs must be a whole number >= 1, got {n_jobs!r}")
+    registry = jobs()
+    ids = list(registry)
+    if only:
+        for fig in only:
+            if fig not in registry:
+                raise ReproduceError(
+                    f"unknown figure {fig!r}{did_you_mean(fig, ids)}; known: {', '.join(ids)}"
+                )
+        ids = [i for i in ids if i in set(only)]
+    target = Path(out)
+    target.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    results: dict[str, dict[str, Any]] = {}
+    total = len(ids)
+    if n_jobs == 1 or total <= 1:
+        for fig in ids:
+            results[fig] = run_job(fig, str(target))
+            if progress:
+                progress(fig, len(results), total)
+    else:
+        ctx = get_context("spawn")  # numba's threads and fork do not mix
+        with ProcessPoolExecutor(max_workers=min(n_jobs, total), mp_context=ctx) as pool:
+            futures = {pool.submit(run_job, fig, str(target)): fig for fig in ids}
+            for fut in as_completed(futures):
+                fig = futures[fut]
+                try:
+                    results[fig] = fut.result()
+                except Exception as exc:  # a crashed worker is one failure
+                    results[fig] = FigureResult(
+                        id=fig,
+                        title=registry[fig].title,
+                        verdict="error",
+                        explanation=f"worker failed: {exc}",
+                    ).to_dict()
+                if progress:
+                    progress(fig, len(results), total)
+    ordered = {fig: results[fig] for fig in ids}
+    seconds = time.perf_counter() - start
+    merged = _merge_previous(target / "results.json", ordered) if only else ordered
+    atomic_write_text(target / "results.json", json.dumps(merged, indent=2, allow_nan=False) + "\n")
+    atomic_write_text(target / "index.html", render_index(merged, seconds=seconds))
+    return ReproduceResult(out=target, results=ordered, seconds=seconds)
+
+
+def _merge_previous(path: Path, new: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Keep the figures of an earlier full run when only some are redone."""
+    try:
+        old = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return new
+    if not isinstance(old, dict):
+        return new
+    merged = {**old, **new}
+    order = list(jobs())
+    return {
+        k: merged[k] for k in sorted(merged, key=lambda k: order.index(k) if k in order else 999)
+    }
