@@ -122,7 +122,7 @@ def fixed_heading_error(k_s: float, k_theta: float) -> float:
     Examples
     --------
     >>> round(fixed_heading_error(0.7, 0.5), 4)
-    0.6867
+    0.6863
     >>> fixed_heading_error(0.3, 0.5)
     0.0
     """

@@ -1,0 +1,157 @@
+"""The Chapter 4 report jobs: files written, results complete, verdicts computed."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from diffdrive.report import ch4
+from diffdrive.report.jobs import JOB_MODULES, FigureResult, jobs
+
+CH4_IDS = [
+    "fig4.3",
+    "fig4.4",
+    "fig4.5",
+    "fig4.6",
+    "fig4.9",
+    "fig4.10",
+    "fig4.11",
+    "fig4.12",
+    "table4.1",
+    "fig4.16",
+    "fig4.17",
+    "fig4.18",
+    "fig4.19",
+    "fig4.20",
+    "fig4.24",
+    "fig4.25",
+    "fig4.26",
+    "fig4.27",
+    "fig4.28",
+    "fig4.29",
+]
+SIMULATED = {f"fig4.{n}" for n in (16, 17, 18, 19, 20, 24, 25, 26, 27, 28, 29)}
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ch4")
+    registry = jobs()
+    return out, {i: registry[i].func(out) for i in CH4_IDS}
+
+
+def test_every_chapter_4_job_is_registered():
+    assert "diffdrive.report.ch4" in JOB_MODULES
+    registry = jobs()
+    assert set(CH4_IDS) <= set(registry)
+    assert all(registry[i].chapter == 4 for i in CH4_IDS)
+
+
+@pytest.mark.parametrize("fig_id", CH4_IDS)
+def test_job_writes_png_and_svg_and_a_complete_result(results, fig_id):
+    out, res = results
+    r = res[fig_id]
+    assert isinstance(r, FigureResult)
+    assert r.id == fig_id
+    assert r.files == [f"{fig_id}.png", f"{fig_id}.svg"]
+    png = (out / r.files[0]).read_bytes()
+    assert png.startswith(b"\x89PNG")
+    assert len(png) > 5000
+    assert b"<svg" in (out / r.files[1]).read_bytes()[:2000]
+    assert r.title
+    assert r.caption
+    assert r.claim
+    assert r.explanation
+    assert r.parameters
+    assert r.measured
+    assert r.verdict in {"agrees", "differs", "partly"}
+    json.dumps(r.to_dict(), allow_nan=False)  # JSON-ready, no NaN
+    if fig_id in SIMULATED:
+        assert r.scenarios
+        assert all(s.startswith("thesis/fig4.") for s in r.scenarios)
+
+
+def test_sweep_verdicts_follow_the_measured_runs(results):
+    _, res = results
+    for fig_id in ("fig4.16", "fig4.17", "fig4.18", "fig4.19", "fig4.24", "fig4.27"):
+        runs = res[fig_id].measured["runs"]
+        assert [r["k_s"] for r in runs] == [0.1, 0.3, 0.5, 0.7]
+        stable = [r["linear_stable"] for r in runs]
+        reached = [r["reached_goal"] for r in runs]
+        converge = [r["errors_converge"] for r in runs]
+        expected = "agrees" if reached == stable else "partly" if converge == stable else "differs"
+        assert res[fig_id].verdict == expected
+        for r in runs:
+            x, y, _ = r["final_pose"]
+            if r["reached_goal"]:
+                assert math.hypot(1.0 - x, 1.0 - y) < 0.011
+
+
+def test_cartesian_sweep_numbers(results):
+    _, res = results
+    runs = {r["k_s"]: r for r in res["fig4.16"].measured["runs"]}
+    # inside the region the heading error has died out by 1 cm from the goal; outside it has
+    # settled at the predicted non-zero value
+    assert runs[0.1]["heading_error_at_1cm_rad"] < 0.05
+    assert runs[0.7]["heading_error_at_1cm_rad"] == pytest.approx(
+        runs[0.7]["predicted_fixed_heading_error_rad"], abs=0.05
+    )
+    assert runs[0.7]["predicted_fixed_heading_error_rad"] == pytest.approx(
+        ch4.fixed_heading_error(0.7, 0.5)
+    )
+    assert not runs[0.7]["errors_converge"]
+    assert runs[0.3]["errors_converge"]
+    # the spiral: far more turning outside the region than inside
+    assert runs[0.7]["heading_turned_rad"] > 10 * runs[0.1]["heading_turned_rad"]
+
+
+def test_table_verdict_counts_the_cells(results):
+    _, res = results
+    t = res["table4.1"]
+    rows = t.measured["rows"]
+    cells = [r["settling_verdict"] == "agrees" for r in rows]
+    cells += [r["overshoot_verdict"] == "agrees" for r in rows]
+    expected = "agrees" if all(cells) else "partly" if any(cells) else "differs"
+    assert t.verdict == expected
+    assert [(r["g"], r["z"]) for r in rows] == [(7.5, 1.0), (5.0, 5.0), (9.0, 5.5)]
+    for s in t.measured["simulator"]:
+        assert s["within_10_pct"]
+        assert s["simulated_settling_time_s"] == pytest.approx(
+            s["predicted_settling_time_s"], rel=0.1
+        )
+
+
+def test_hardware_runs_report_odometry_and_ideal_path(results):
+    _, res = results
+    for fig_id in ("fig4.20", "fig4.28"):
+        m = res[fig_id].measured
+        assert m["reached_goal"]
+        x, y, _ = m["final_pose"]
+        xo, yo, _ = m["final_pose_odometry"]
+        assert m["final_odometry_error_m"] == pytest.approx(math.hypot(x - xo, y - yo))
+        assert m["ideal_time_to_goal_s"] < m["time_to_goal_s"]  # the dynamic robot lags
+        assert 0.0 < m["largest_deviation_from_ideal_m"] < 0.5
+        ok = m["largest_deviation_from_ideal_m"] <= ch4.PATH_DEVIATION_OK_M
+        if fig_id == "fig4.28":
+            ok = ok and m["final_heading_error_rad"] <= ch4.FINAL_HEADING_OK_RAD
+        assert res[fig_id].verdict == ("agrees" if ok else "partly")
+
+
+def test_square_path_result(results):
+    _, res = results
+    m = res["fig4.29"].measured
+    assert len(m["closest_approach_to_corners_m"]) == 4
+    assert m["corners_within_lookahead"] == all(
+        c <= 0.1 for c in m["closest_approach_to_corners_m"]
+    )
+    assert m["path_length_m"] < 4.0  # the look-ahead cuts the corners
+
+
+def test_settling_time_helper():
+    import numpy as np
+
+    t = np.arange(5.0)
+    assert ch4.settling_time(t, np.array([0.0, 0.5, 1.1, 1.0, 1.0]), 1.0, 0.2) == 2.0
+    assert ch4.settling_time(t, np.array([0.0, 0.5, 1.0, 1.0, 2.0]), 1.0, 0.2) is None
