@@ -1,4 +1,28 @@
-"""Obstacle-avoidance behaviours.
+"""Obstacle-avoidance behaviours (thesis chapter 5 and beyond).
 
-Go-to-goal, avoid, switching, blending, boundary following, VFH and bug2.
+Go to goal, avoid, switching, blending, boundary following, VFH and Bug2: each a frozen
+config, a compiled step and a registry entry, usable as ``controller.type`` in a scenario.
 """
+
+from ..controllers import dispatch as _controllers  # noqa: F401  (registers everything)
+from .boundary import BOUNDARY_MODES, BoundaryFollowingConfig, Bug2Config
+from .dispatch import BEHAVIOUR_MODES, BEHAVIOURS
+from .laws import AvoidConfig, BlendingConfig, GoToGoalConfig, blending_sigma
+from .switching import SWITCHING_MODES, SwitchingConfig
+from .vfh import VFH_MODES, VFHConfig
+
+__all__ = [
+    "BEHAVIOURS",
+    "BEHAVIOUR_MODES",
+    "BOUNDARY_MODES",
+    "SWITCHING_MODES",
+    "VFH_MODES",
+    "AvoidConfig",
+    "BlendingConfig",
+    "BoundaryFollowingConfig",
+    "Bug2Config",
+    "GoToGoalConfig",
+    "SwitchingConfig",
+    "VFHConfig",
+    "blending_sigma",
+]

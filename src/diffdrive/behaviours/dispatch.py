@@ -13,9 +13,54 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["BEHAVIOUR_KIND_BASE", "behaviour_step"]
+from ..controllers.base import register
+from .boundary import (
+    BOUNDARY_KIND,
+    BOUNDARY_MODES,
+    BUG2_KIND,
+    BoundaryFollowingConfig,
+    Bug2Config,
+    boundary_command,
+)
+from .laws import (
+    AVOID_KIND,
+    BLENDING_KIND,
+    GO_TO_GOAL_KIND,
+    AvoidConfig,
+    BlendingConfig,
+    GoToGoalConfig,
+    avoid_command,
+    blending_command,
+    go_to_goal_command,
+)
+from .switching import SWITCHING_KIND, SWITCHING_MODES, SwitchingConfig, switching_command
+from .vfh import VFH_KIND, VFH_MODES, VFHConfig, vfh_command
+
+__all__ = ["BEHAVIOURS", "BEHAVIOUR_KIND_BASE", "BEHAVIOUR_MODES", "behaviour_step"]
 
 BEHAVIOUR_KIND_BASE = 20
+
+#: Registered behaviour names, in the order the comparison lists them.
+BEHAVIOURS = (
+    "go_to_goal",
+    "avoid",
+    "switching",
+    "blending",
+    "boundary_following",
+    "vfh",
+    "bug2",
+)
+
+#: Mode names of each behaviour (the mode code is the index).
+BEHAVIOUR_MODES: dict[str, tuple[str, ...]] = {
+    "go_to_goal": ("go_to_goal",),
+    "avoid": ("avoid",),
+    "switching": SWITCHING_MODES,
+    "blending": ("blending",),
+    "boundary_following": BOUNDARY_MODES,
+    "vfh": VFH_MODES,
+    "bug2": BOUNDARY_MODES,
+}
 
 
 @njit(cache=True)
@@ -32,4 +77,30 @@ def behaviour_step(
     obs: NDArray[np.float64],
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """Return ``(v, omega)`` of behaviour ``kind`` from the pose estimate and ``obs``."""
+    if kind == GO_TO_GOAL_KIND:
+        return go_to_goal_command(params, x, y, theta, goal, obs)
+    if kind == AVOID_KIND:
+        return avoid_command(params, x, y, theta, goal, obs)
+    if kind == SWITCHING_KIND:
+        return switching_command(params, state, x, y, theta, goal, obs)
+    if kind == BLENDING_KIND:
+        return blending_command(params, x, y, theta, goal, obs)
+    if kind == BOUNDARY_KIND or kind == BUG2_KIND:
+        return boundary_command(params, state, x, y, theta, goal, obs)
+    if kind == VFH_KIND:
+        return vfh_command(params, state, x, y, theta, goal, obs)
     return math.nan, math.nan
+
+
+register("go_to_goal", GoToGoalConfig, GO_TO_GOAL_KIND, "go to goal, blind to obstacles (5.1-5.2)")
+register("avoid", AvoidConfig, AVOID_KIND, "drive away from the nearest obstacle (5.3-5.7)")
+register("switching", SwitchingConfig, SWITCHING_KIND, "go to goal or avoid, with hysteresis (5.1)")
+register("blending", BlendingConfig, BLENDING_KIND, "go to goal and avoid, blended (5.8-5.10)")
+register(
+    "boundary_following",
+    BoundaryFollowingConfig,
+    BOUNDARY_KIND,
+    "follow obstacle boundaries with the d_tau leave rule (5.3)",
+)
+register("vfh", VFHConfig, VFH_KIND, "Vector Field Histogram (VFH+ style) from range readings")
+register("bug2", Bug2Config, BUG2_KIND, "Bug2: follow boundaries, leave on the start-goal line")

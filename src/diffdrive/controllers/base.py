@@ -35,7 +35,7 @@ __all__ = [
 ]
 
 #: Floats of per-robot controller state the compiled kernels may use.
-CONTROLLER_STATE_SIZE = 8
+CONTROLLER_STATE_SIZE = 16
 
 
 class ParameterError(ValueError):
@@ -107,6 +107,7 @@ class ControllerSpec:
     kind: int
     summary: str
     factory: Callable[[Any], Any] | None = None
+    modes: tuple[str, ...] = ()
 
 
 _REGISTRY: dict[str, ControllerSpec] = {}
@@ -118,11 +119,13 @@ def register(
     kind: int,
     summary: str,
     factory: Callable[[Any], Any] | None = None,
+    modes: tuple[str, ...] = (),
 ) -> ControllerSpec:
     """Register a controller under ``name``; a second registration of a name is an error.
 
     Compiled controllers give their kernel id ``kind >= 0``; Python-side ones give
-    ``kind = -1`` and a ``factory``.
+    ``kind = -1`` and a ``factory``. ``modes`` names the mode codes the controller writes
+    to the last float of its state (code ``i`` is ``modes[i]``).
     """
     if name in _REGISTRY:
         raise ValueError(f"controller {name!r} is already registered")
@@ -130,7 +133,7 @@ def register(
         raise ValueError(f"kernel id {kind} is already used")
     if (kind < 0) != (factory is not None):
         raise ValueError("a Python-side controller (kind -1) needs a factory, and only it")
-    spec = ControllerSpec(name, config_cls, kind, summary, factory)
+    spec = ControllerSpec(name, config_cls, kind, summary, factory, tuple(modes))
     _REGISTRY[name] = spec
     return spec
 

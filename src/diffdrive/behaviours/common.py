@@ -1,0 +1,163 @@
+"""What the obstacle-avoidance behaviours share: the obstacle estimate, the guard and limits.
+
+Every behaviour's packed parameters start with the same five floats (``P_*`` below): the
+limits ``v_max``, ``omega_max``, ``stop_radius`` and the guard's ``guard_distance`` and
+``guard_gain``; its own parameters follow from :data:`P_FIRST`.
+
+Obstacle estimate
+    Each reading becomes a world point as the firmware computes it (``x_o = x + d cos(theta +
+    a)`` plus the mount offset, :func:`diffdrive.observation.reading_point`) from the pose the
+    controller is fed. A "too close" reading is put at the sensor itself (range 0): the sensor
+    can only say that something is nearer than its minimum range, and the behaviours take the
+    worst case. Readings without an echo are skipped. ``d_o`` is the distance from the
+    robot's centre to the nearest such point (eq 5.4).
+
+Guard (beyond the thesis)
+    With ``guard_distance > 0`` the forward speed is limited, for every obstacle point seen,
+    so that the robot approaches that point no faster than ``guard_gain (d - guard_distance)``
+    (and not at all inside ``guard_distance``). For a point at bearing ``a`` from the heading
+    the approach speed is ``v cos(a)``, so the limit is on ``v`` only where ``cos(a) > 0``
+    (points ahead; behind for a reversing robot). Under the kinematic model the distance to
+    the nearest point seen then cannot fall below ``guard_distance`` by more than one control
+    step's travel: a guarantee of clearance as long as the sensors see the obstacle that
+    matters (the ideal ``nearest`` sensor always does).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from ..angles import wrap_angle
+from ..controllers.base import ParameterError, check_nonnegative
+from ..observation import FLAG_NONE, FLAG_TOO_CLOSE, READING_FIELDS, reading_point
+
+__all__ = [
+    "P_FIRST",
+    "P_GUARD",
+    "P_GUARD_GAIN",
+    "P_OMEGA_MAX",
+    "P_STOP",
+    "P_V_MAX",
+    "away_error",
+    "check_guard",
+    "finish_command",
+    "guard_speed",
+    "nearest_obstacle",
+    "obstacle_point",
+    "pack_common",
+]
+
+P_V_MAX, P_OMEGA_MAX, P_STOP, P_GUARD, P_GUARD_GAIN = 0, 1, 2, 3, 4
+P_FIRST = 5
+
+
+def pack_common(config: object) -> list[float]:
+    """The five shared parameters of a behaviour config, in ``P_*`` order."""
+    return [
+        float(getattr(config, "v_max", math.inf)),
+        float(getattr(config, "omega_max", math.inf)),
+        float(getattr(config, "stop_radius", 0.0)),
+        float(getattr(config, "guard_distance", 0.0)),
+        float(getattr(config, "guard_gain", 1.0)),
+    ]
+
+
+def check_guard(config: object) -> None:
+    """Validate ``guard_distance`` (>= 0, 0 is off) and ``guard_gain`` (> 0)."""
+    check_nonnegative(config, "guard_distance")
+    gain = getattr(config, "guard_gain", 1.0)
+    if isinstance(gain, bool) or not isinstance(gain, int | float) or not gain > 0:
+        raise ParameterError(f"guard_gain must be a number > 0 [1/s], got {gain!r}")
+
+
+@njit(cache=True)
+def obstacle_point(
+    obs: NDArray[np.float64], i: int, x: float, y: float, theta: float
+) -> tuple[float, float, bool]:  # pragma: no cover - compiled
+    """World point of reading ``i`` and whether there is one (see the module notes)."""
+    base = 1 + READING_FIELDS * i
+    flag = obs[base + 4]
+    if flag == FLAG_NONE or not obs[base] < math.inf:
+        return 0.0, 0.0, False
+    if flag == FLAG_TOO_CLOSE:
+        c, s = math.cos(theta), math.sin(theta)
+        mx, my = obs[base + 2], obs[base + 3]
+        return x + c * mx - s * my, y + s * mx + c * my, True
+    px, py = reading_point(obs, i, x, y, theta)
+    return px, py, True
+
+
+@njit(cache=True)
+def nearest_obstacle(
+    obs: NDArray[np.float64], x: float, y: float, theta: float
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """``(d_o, x_o, y_o)``: the nearest obstacle point seen and its distance from the centre.
+
+    ``d_o`` is ``inf`` (and the point ``(0, 0)``) when nothing is seen.
+    """
+    best, bx, by = math.inf, 0.0, 0.0
+    for i in range(int(obs[0])):
+        px, py, ok = obstacle_point(obs, i, x, y, theta)
+        if ok:
+            d = math.hypot(px - x, py - y)
+            if d < best:
+                best, bx, by = d, px, py
+    return best, bx, by
+
+
+@njit(cache=True)
+def guard_speed(
+    params: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    x: float,
+    y: float,
+    theta: float,
+    v: float,
+) -> float:  # pragma: no cover - compiled
+    """Limit ``v`` so that no obstacle point seen is approached too fast (module notes)."""
+    d_guard = params[P_GUARD]
+    if d_guard <= 0.0:
+        return v
+    gain = params[P_GUARD_GAIN]
+    for i in range(int(obs[0])):
+        px, py, ok = obstacle_point(obs, i, x, y, theta)
+        if not ok:
+            continue
+        d = math.hypot(px - x, py - y)
+        if d < 1e-12:
+            continue
+        c = math.cos(wrap_angle(math.atan2(py - y, px - x) - theta))
+        allowed = max(0.0, gain * (d - d_guard))
+        if v * c > allowed:  # approaching faster than allowed (ahead when v > 0)
+            v = allowed / c
+    return v
+
+
+@njit(cache=True)
+def finish_command(
+    params: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    x: float,
+    y: float,
+    theta: float,
+    v: float,
+    omega: float,
+    d_goal: float,
+) -> tuple[float, float]:  # pragma: no cover - compiled
+    """Apply ``stop_radius``, ``v_max``, ``omega_max`` and then the guard to a command."""
+    if d_goal <= params[P_STOP]:
+        return 0.0, 0.0
+    vm, wm = params[P_V_MAX], params[P_OMEGA_MAX]
+    v = min(max(v, -vm), vm)
+    omega = min(max(omega, -wm), wm)
+    return guard_speed(params, obs, x, y, theta, v), omega
+
+
+@njit(cache=True)
+def away_error(x: float, y: float, theta: float, xo: float, yo: float) -> float:  # pragma: no cover
+    """Heading error to the direction pointing away from ``(xo, yo)`` (eqs 5.3, 5.5), wrapped."""
+    return wrap_angle(math.atan2(y - yo, x - xo) - theta)
