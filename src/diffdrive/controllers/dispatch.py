@@ -13,7 +13,7 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from ..behaviours.dispatch import BEHAVIOUR_KIND_BASE, behaviour_step
-from .astolfi import ASTOLFI_KIND, AstolfiConfig, astolfi_command
+from .astolfi import ASTOLFI_KIND, ASTOLFI_MODES, AstolfiConfig, astolfi_command
 from .base import register
 from .cartesian import CARTESIAN_KIND, CartesianConfig, cartesian_command
 from .constant import CONSTANT_KIND, ConstantConfig
@@ -26,7 +26,7 @@ from .path import (
     path_command,
     pure_pursuit_command,
 )
-from .posture import POSTURE_KIND, PostureConfig, posture_command
+from .posture import POSTURE_KIND, POSTURE_MODES, PostureConfig, posture_command
 
 __all__ = ["control_step", "goal_vector"]
 
@@ -80,8 +80,20 @@ def control_step(
 
 register("constant", ConstantConfig, CONSTANT_KIND, "open-loop constant v and omega")
 register("cartesian", CartesianConfig, CARTESIAN_KIND, "go to a point (eqs 4.20-4.29)")
-register("posture", PostureConfig, POSTURE_KIND, "go to a pose by a running reference (4.34-4.46)")
-register("astolfi", AstolfiConfig, ASTOLFI_KIND, "go to a pose in polar coordinates (Astolfi)")
+register(
+    "posture",
+    PostureConfig,
+    POSTURE_KIND,
+    "go to a pose by a running reference (4.34-4.46)",
+    modes=POSTURE_MODES,
+)
+register(
+    "astolfi",
+    AstolfiConfig,
+    ASTOLFI_KIND,
+    "go to a pose in polar coordinates (Astolfi)",
+    modes=ASTOLFI_MODES,
+)
 register("path", PathConfig, PATH_KIND, "waypoints as cartesian goals with a look-ahead (4.5)")
 register("pure_pursuit", PurePursuitConfig, PURE_PURSUIT_KIND, "pure pursuit along waypoints")
 register("cruise", CruiseConfig, CRUISE_KIND, "commanded speed and heading (eq 4.10)")

@@ -145,10 +145,12 @@ def sample_odometry(
 ) -> None:  # pragma: no cover - compiled
     """Turn the ticks counted since the last sample into an odometry update."""
     nl, nr = st[S_NL], st[S_NR]
-    if p[P_ENC] == 0.0:  # single channel: the count has no sign; take the commanded one
-        if st[S_REFL] < 0.0:
+    if p[P_ENC] == 0.0:
+        # single channel: the count has no sign. Take the direction the wheel is driven in:
+        # the sign of its PWM duty (what the firmware knows), or of its reference at zero duty
+        if st[S_PWL] < 0.0 or (st[S_PWL] == 0.0 and st[S_REFL] < 0.0):
             nl = -nl
-        if st[S_REFR] < 0.0:
+        if st[S_PWR] < 0.0 or (st[S_PWR] == 0.0 and st[S_REFR] < 0.0):
             nr = -nr
     st[S_SAMPLE_TL] = nl
     st[S_SAMPLE_TR] = nr

@@ -128,7 +128,15 @@ def _trajectory(
         goal=scenario.goal,
         seed=scenario.sim.seed,
         scenario=scenario.name,
+        mode_names=_mode_names(scenario),
     )
+
+
+def _mode_names(scenario: Scenario) -> tuple[str, ...]:
+    ctrl = scenario.controller
+    spec = getattr(ctrl, "spec", None)
+    modes: Any = getattr(spec, "modes", None) or getattr(ctrl, "modes", None) or ()
+    return tuple(str(m) for m in modes)
 
 
 def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:

@@ -112,6 +112,11 @@ class Trajectory:
         """Whether the footprint touched an obstacle."""
         return self.status == "collided"
 
+    def mode_name(self, code: float) -> str:
+        """The name of a mode code (``"mode N"`` when the controller names none)."""
+        i = int(code)
+        return self.mode_names[i] if 0 <= i < len(self.mode_names) else f"mode {i}"
+
     @property
     def mode_switches(self) -> int:
         """How many times the controller changed mode."""
@@ -150,6 +155,10 @@ class Trajectory:
             "min_clearance": self.min_clearance,
             "collided": self.collided,
             "mode_switches": self.mode_switches,
+            "events": [
+                {"t": t, "from": self.mode_name(a), "to": self.mode_name(b)}
+                for t, a, b in self.events
+            ],
             "duration": float(self.time[-1]) if len(self.time) else 0.0,
             "goal": list(self.goal),
             "seed": self.seed,
