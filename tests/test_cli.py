@@ -181,3 +181,23 @@ def test_run_a_sweep_writes_one_folder_per_run(tmp_path):
         assert (out / f"k_s={ks}" / "trajectory.csv").exists()
     assert (out / "trajectory.png").exists()
     assert main(["check", "thesis/fig4.16"]) == 0
+
+
+def test_compare_writes_its_tables(tmp_path, capsys):
+    out = tmp_path / "cmp"
+    assert main(["compare", "--out", str(out)]) == 0
+    header = (out / "compare.csv").read_text().splitlines()[0].split(",")
+    for col in (
+        "world",
+        "behaviour",
+        "reached_goal",
+        "time_to_goal",
+        "path_length",
+        "min_clearance",
+        "collided",
+        "mode_switches",
+        "heading_reversals",
+    ):
+        assert col in header
+    assert (out / "compare.md").read_text().startswith("|")
+    assert "time (s)" in capsys.readouterr().out

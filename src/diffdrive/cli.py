@@ -230,6 +230,36 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     return EXIT_FAIL if result.errors else EXIT_OK
 
 
+def cmd_compare(args: argparse.Namespace) -> int:
+    """Run every behaviour on every packaged world; write compare.csv and compare.md."""
+    from .compare import run_compare
+
+    out = Path(args.out)
+    rows = run_compare(out, quiet=True)
+    if not args.quiet:
+        from rich.table import Table
+
+        columns = {  # short headings so the table fits a terminal
+            "world": "world",
+            "behaviour": "behaviour",
+            "status": "status",
+            "time_to_goal": "time (s)",
+            "path_length": "path (m)",
+            "min_clearance": "clearance (m)",
+            "mode_switches": "switches",
+            "heading_reversals": "reversals",
+        }
+        table = Table(title="behaviours on worlds")
+        for heading in columns.values():
+            table.add_column(heading, overflow="fold")
+        for row in rows:
+            table.add_row(*(_fmt(row.get(k)) for k in columns))
+        con = _console()
+        con.print(table)
+        con.print(f"wrote {out / 'compare.csv'} and {out / 'compare.md'}")
+    return EXIT_OK
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
@@ -270,6 +300,11 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     p.set_defaults(func=cmd_reproduce)
+
+    p = sub.add_parser("compare", help="every behaviour on every world: compare.csv, compare.md")
+    p.add_argument("--out", default="out/compare", help="output folder (default out/compare/)")
+    p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("check", help="validate a scenario file")
     p.add_argument("scenario")
