@@ -200,4 +200,4 @@ def test_compare_writes_its_tables(tmp_path, capsys):
     ):
         assert col in header
     assert (out / "compare.md").read_text().startswith("|")
-    assert "time (s)" in capsys.readouterr().out
+    assert "wrote" in capsys.readouterr().out
