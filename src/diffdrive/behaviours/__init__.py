@@ -6,7 +6,7 @@ config, a compiled step and a registry entry, usable as ``controller.type`` in a
 
 from ..controllers import dispatch as _controllers  # noqa: F401  (registers everything)
 from .boundary import BOUNDARY_MODES, BoundaryFollowingConfig, Bug2Config
-from .dispatch import BEHAVIOUR_MODES, BEHAVIOURS
+from .dispatch import BEHAVIOUR_MODES, BEHAVIOURS, SAFE_BEHAVIOURS
 from .laws import AvoidConfig, BlendingConfig, GoToGoalConfig, blending_sigma
 from .switching import SWITCHING_MODES, SwitchingConfig
 from .vfh import VFH_MODES, VFHConfig
@@ -15,6 +15,7 @@ __all__ = [
     "BEHAVIOURS",
     "BEHAVIOUR_MODES",
     "BOUNDARY_MODES",
+    "SAFE_BEHAVIOURS",
     "SWITCHING_MODES",
     "VFH_MODES",
     "AvoidConfig",

@@ -36,7 +36,13 @@ from .laws import (
 from .switching import SWITCHING_KIND, SWITCHING_MODES, SwitchingConfig, switching_command
 from .vfh import VFH_KIND, VFH_MODES, VFHConfig, vfh_command
 
-__all__ = ["BEHAVIOURS", "BEHAVIOUR_KIND_BASE", "BEHAVIOUR_MODES", "behaviour_step"]
+__all__ = [
+    "BEHAVIOURS",
+    "BEHAVIOUR_KIND_BASE",
+    "BEHAVIOUR_MODES",
+    "SAFE_BEHAVIOURS",
+    "behaviour_step",
+]
 
 BEHAVIOUR_KIND_BASE = 20
 
@@ -92,15 +98,28 @@ def behaviour_step(
     return math.nan, math.nan
 
 
-register("go_to_goal", GoToGoalConfig, GO_TO_GOAL_KIND, "go to goal, blind to obstacles (5.1-5.2)")
-register("avoid", AvoidConfig, AVOID_KIND, "drive away from the nearest obstacle (5.3-5.7)")
-register("switching", SwitchingConfig, SWITCHING_KIND, "go to goal or avoid, with hysteresis (5.1)")
-register("blending", BlendingConfig, BLENDING_KIND, "go to goal and avoid, blended (5.8-5.10)")
-register(
-    "boundary_following",
-    BoundaryFollowingConfig,
-    BOUNDARY_KIND,
-    "follow obstacle boundaries with the d_tau leave rule (5.3)",
-)
-register("vfh", VFHConfig, VFH_KIND, "Vector Field Histogram (VFH+ style) from range readings")
-register("bug2", Bug2Config, BUG2_KIND, "Bug2: follow boundaries, leave on the start-goal line")
+#: Behaviours that claim safety: with their approach guard on (the default) and a sensor that
+#: sees the nearest obstacle, they keep the footprint off obstacles (diffdrive.behaviours.common).
+SAFE_BEHAVIOURS = ("avoid", "switching", "boundary_following", "vfh", "bug2")
+
+_SUMMARIES = {
+    "go_to_goal": "go to goal, blind to obstacles (5.1-5.2)",
+    "avoid": "drive away from the nearest obstacle (5.3-5.7)",
+    "switching": "go to goal or avoid, with hysteresis (5.1)",
+    "blending": "go to goal and avoid, blended (5.8-5.10)",
+    "boundary_following": "follow obstacle boundaries with the d_tau leave rule (5.3)",
+    "vfh": "Vector Field Histogram (VFH+ style) from range readings",
+    "bug2": "Bug2: follow boundaries, leave on the start-goal line",
+}
+_SPECS = {
+    "go_to_goal": (GoToGoalConfig, GO_TO_GOAL_KIND),
+    "avoid": (AvoidConfig, AVOID_KIND),
+    "switching": (SwitchingConfig, SWITCHING_KIND),
+    "blending": (BlendingConfig, BLENDING_KIND),
+    "boundary_following": (BoundaryFollowingConfig, BOUNDARY_KIND),
+    "vfh": (VFHConfig, VFH_KIND),
+    "bug2": (Bug2Config, BUG2_KIND),
+}
+for _name in BEHAVIOURS:
+    _cls, _kind = _SPECS[_name]
+    register(_name, _cls, _kind, _SUMMARIES[_name], modes=BEHAVIOUR_MODES[_name])

@@ -1,0 +1,280 @@
+"""Each transition of each behaviour's state machine, driven by crafted observations."""
+
+import math
+
+import numpy as np
+import pytest
+
+from diffdrive.behaviours import BOUNDARY_MODES, SWITCHING_MODES, VFH_MODES
+from diffdrive.controllers import make_controller
+from diffdrive.observation import FLAG_TOO_CLOSE, make_observation
+
+GOAL = [1.0, 0.0]
+
+
+def obstacle_at(distance, angle=0.0):
+    """One ideal reading: an obstacle point ``distance`` away at ``angle`` from the heading."""
+    return make_observation([(distance, angle)])
+
+
+def step(c, obs, pose=(0.0, 0.0, 0.0), goal=GOAL):
+    v, w = c(0.0, list(pose), goal, 0.01, obs)
+    return v, w, int(c.state[-1])
+
+
+def mode(names, name):
+    return float(names.index(name))
+
+
+# ---- switching -------------------------------------------------------------------------
+
+
+def test_switching_go_to_avoid_below_d_avoid():
+    c = make_controller("switching", d_avoid=0.1, d_clear=0.15)
+    _, _, m = step(c, obstacle_at(0.11))
+    assert m == SWITCHING_MODES.index("go_to_goal")
+    v, w, m = step(c, obstacle_at(0.09))
+    assert m == SWITCHING_MODES.index("avoid")
+    # facing the obstacle: it turns away (hard, head-on) and does not drive forward
+    assert v == 0.0
+    assert abs(w) == pytest.approx(math.pi * c.config.k_theta_o)
+
+
+def test_switching_holds_avoid_inside_the_band_then_clears():
+    c = make_controller("switching", d_avoid=0.1, d_clear=0.15)
+    c.state[-1] = mode(SWITCHING_MODES, "avoid")
+    _, _, m = step(c, obstacle_at(0.14))  # inside the band: keeps avoiding
+    assert m == SWITCHING_MODES.index("avoid")
+    _, _, m = step(c, obstacle_at(0.16))
+    assert m == SWITCHING_MODES.index("go_to_goal")
+
+
+def test_switching_avoid_clears_when_nothing_is_seen():
+    c = make_controller("switching")
+    c.state[-1] = mode(SWITCHING_MODES, "avoid")
+    _, _, m = step(c, make_observation([(math.inf, 0.0)]))
+    assert m == SWITCHING_MODES.index("go_to_goal")
+
+
+def test_switching_without_band_is_rejected_when_inverted():
+    from diffdrive.controllers.base import ParameterError
+
+    with pytest.raises(ParameterError, match="d_clear"):
+        make_controller("switching", d_avoid=0.2, d_clear=0.1)
+
+
+# ---- boundary following and bug2 --------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["boundary_following", "bug2"])
+def test_go_to_follow_records_d_tau_and_direction(name):
+    c = make_controller(name, d_avoid=0.05, d_follow=0.1)
+    # obstacle straight ahead, goal beyond it: blocked
+    _, _, m = step(c, obstacle_at(0.08))
+    assert BOUNDARY_MODES[m] == "follow"
+    assert c.state[1] == pytest.approx(1.0)  # d_tau: the goal distance at entry
+    assert c.state[0] in (1.0, -1.0)
+
+
+@pytest.mark.parametrize("name", ["boundary_following", "bug2"])
+def test_go_does_not_follow_an_obstacle_behind(name):
+    c = make_controller(name, d_avoid=0.05, d_follow=0.1)
+    _, _, m = step(c, obstacle_at(0.08, math.pi))  # behind: the goal is clear
+    assert BOUNDARY_MODES[m] == "go_to_goal"
+
+
+@pytest.mark.parametrize("name", ["boundary_following", "bug2"])
+def test_go_to_avoid_when_too_close(name):
+    c = make_controller(name, d_avoid=0.05, d_follow=0.1)
+    _, _, m = step(c, obstacle_at(0.04, math.pi))
+    assert BOUNDARY_MODES[m] == "avoid"
+    assert c.state[1] == pytest.approx(1.0)
+
+
+def test_auto_direction_takes_the_goal_side():
+    # obstacle ahead (east), goal up and to the right: the follow heading north is nearer
+    c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
+    step(c, obstacle_at(0.08), goal=[1.0, 1.0])
+    assert c.state[0] == -1.0  # clockwise: beta_ao - pi/2 = pi/2 (north)
+    c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
+    step(c, obstacle_at(0.08), goal=[1.0, -1.0])
+    assert c.state[0] == 1.0
+    c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1, direction="ccw")
+    step(c, obstacle_at(0.08), goal=[1.0, 1.0])
+    assert c.state[0] == 1.0
+
+
+def test_direction_is_kept_while_following():
+    c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
+    step(c, obstacle_at(0.08), goal=[1.0, 1.0])
+    first = c.state[0]
+    # the goal moves to the other side; the choice made at entry stands
+    step(c, obstacle_at(0.08), goal=[1.0, -1.0])
+    assert c.state[0] == first
+
+
+def test_follow_to_avoid_and_back():
+    c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
+    step(c, obstacle_at(0.08))
+    _, _, m = step(c, obstacle_at(0.04, math.pi / 2))
+    assert BOUNDARY_MODES[m] == "avoid"
+    _, _, m = step(c, obstacle_at(0.07, math.pi / 2))  # not yet past d_ref = 0.075
+    assert BOUNDARY_MODES[m] == "avoid"
+    _, _, m = step(c, obstacle_at(0.08, math.pi / 2))
+    assert BOUNDARY_MODES[m] == "follow"
+
+
+def test_follow_leaves_only_when_closer_than_d_tau_and_clear():
+    c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1, progress=0.01)
+    step(c, obstacle_at(0.08), pose=(0.0, 0.0, 0.0))  # d_tau = 1
+    # closer to the goal but the obstacle still blocks it: keep following
+    _, _, m = step(c, obstacle_at(0.08), pose=(0.5, 0.0, 0.0))
+    assert BOUNDARY_MODES[m] == "follow"
+    # clear (obstacle behind) but no closer than d_tau: keep following
+    _, _, m = step(c, obstacle_at(0.08, math.pi), pose=(0.0, 0.1, 0.0))
+    assert BOUNDARY_MODES[m] == "follow"
+    # closer and clear: leave
+    _, _, m = step(c, obstacle_at(0.08, math.pi), pose=(0.5, 0.0, 0.0))
+    assert BOUNDARY_MODES[m] == "go_to_goal"
+
+
+@pytest.mark.parametrize("name", ["boundary_following", "bug2"])
+def test_follow_and_avoid_leave_when_nothing_is_seen(name):
+    nothing = make_observation([(math.inf, 0.0)])
+    for start in ("follow", "avoid"):
+        c = make_controller(name)
+        c.state[-1] = mode(BOUNDARY_MODES, start)
+        _, _, m = step(c, nothing)
+        assert BOUNDARY_MODES[m] == "go_to_goal"
+
+
+def test_bug2_leaves_only_on_the_m_line():
+    c = make_controller("bug2", d_avoid=0.05, d_follow=0.1, mline_tolerance=0.02)
+    step(c, obstacle_at(0.08), pose=(0.0, 0.0, 0.0))  # start and hit point (0, 0), d_hit = 1
+    assert (c.state[3], c.state[4]) == (0.0, 0.0)
+    # closer and clear, but 0.2 m off the line y = 0: keep following
+    _, _, m = step(c, obstacle_at(0.08, math.pi), pose=(0.5, 0.2, 0.0))
+    assert BOUNDARY_MODES[m] == "follow"
+    # the same where boundary following would leave
+    b = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
+    step(b, obstacle_at(0.08))
+    _, _, mb = step(b, obstacle_at(0.08, math.pi), pose=(0.5, 0.2, 0.0))
+    assert BOUNDARY_MODES[mb] == "go_to_goal"
+    # back on the line: leave
+    _, _, m = step(c, obstacle_at(0.08, math.pi), pose=(0.5, 0.01, 0.0))
+    assert BOUNDARY_MODES[m] == "go_to_goal"
+
+
+def test_follow_heading_is_along_the_boundary():
+    c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1, k_d=0.0, direction="ccw")
+    c.state[-1] = mode(BOUNDARY_MODES, "follow")
+    c.state[0], c.state[1] = 1.0, 1.0
+    # obstacle on the left (north) at the band's middle, robot heading east: ccw keeps it on
+    # the left, so the heading error is zero and the robot drives on
+    v, w, m = step(c, obstacle_at(0.075, math.pi / 2))
+    assert BOUNDARY_MODES[m] == "follow"
+    assert w == pytest.approx(0.0, abs=1e-12)
+    assert v > 0.0
+
+
+# ---- vfh ---------------------------------------------------------------------------------
+
+
+def test_vfh_goal_when_the_way_is_free():
+    c = make_controller("vfh")
+    _, w, m = step(c, obstacle_at(0.3, math.pi))  # obstacle behind
+    assert VFH_MODES[m] == "goal"
+    assert w == pytest.approx(0.0, abs=1e-12)
+
+
+def test_vfh_goal_to_detour_to_goal():
+    c = make_controller("vfh")
+    step(c, make_observation([(math.inf, 0.0)]))
+    _, w, m = step(c, obstacle_at(0.2))  # straight ahead, across the goal's bearing
+    assert VFH_MODES[m] == "detour"
+    assert w != 0.0
+    _, _, m = step(c, obstacle_at(0.3, math.pi))
+    assert VFH_MODES[m] == "goal"
+
+
+def test_vfh_blocked_and_out():
+    ring = [(0.1, 2 * math.pi * k / 16) for k in range(16)]  # surrounded
+    c = make_controller("vfh")
+    v, _, m = step(c, make_observation(ring))
+    assert VFH_MODES[m] == "blocked"
+    assert v == 0.0
+    _, _, m = step(c, obstacle_at(0.2))
+    assert VFH_MODES[m] == "detour"
+    c.state[-1] = mode(VFH_MODES, "blocked")
+    _, _, m = step(c, make_observation([(math.inf, 0.0)]))
+    assert VFH_MODES[m] == "goal"
+    _, _, m = step(c, make_observation(ring))
+    assert VFH_MODES[m] == "blocked"
+    _, _, m = step(c, obstacle_at(0.2))
+    assert VFH_MODES[m] == "detour"
+    _, _, m = step(c, make_observation(ring))
+    assert VFH_MODES[m] == "blocked"
+
+
+def test_vfh_histogram_hysteresis_keeps_a_sector_blocked():
+    # density 1 - (d/0.6)^2: 0.75 at 0.3 m (blocked), 0.5 at 0.42 m (between the thresholds)
+    c = make_controller("vfh")
+    step(c, obstacle_at(0.3))
+    blocked_mask = int(c.state[1])
+    assert blocked_mask & 1  # sector 0 (east) blocked
+    step(c, obstacle_at(0.42))
+    assert int(c.state[1]) & 1  # kept blocked in the band
+    fresh = make_controller("vfh")
+    step(fresh, obstacle_at(0.42))
+    assert not int(fresh.state[1]) & 1  # a fresh histogram leaves it free
+
+
+# ---- shared: the guard and the sensors' flags --------------------------------------------
+
+
+def test_guard_stops_forward_motion_towards_a_close_point():
+    c = make_controller("switching", d_avoid=0.01, d_clear=0.01, guard_distance=0.075)
+    v, _, _ = step(c, obstacle_at(0.07))
+    assert v == 0.0
+    v, _, _ = step(c, obstacle_at(0.07, math.pi))  # behind: no limit
+    assert v > 0.0
+    v, _, _ = step(c, obstacle_at(0.1))  # ahead, beyond the guard: limited to gain * 0.025
+    assert v == pytest.approx(0.025)
+
+
+def test_too_close_reading_counts_as_touching_the_sensor():
+    obs = make_observation([(0.2, 0.0, 0.0, 0.0, FLAG_TOO_CLOSE)])
+    c = make_controller("switching", d_avoid=0.1, d_clear=0.12)
+    _, _, m = step(c, obs)
+    assert SWITCHING_MODES[m] == "avoid"  # a valid 0.2 m reading would not switch
+    c = make_controller("switching", d_avoid=0.1, d_clear=0.12)
+    _, _, m = step(c, make_observation([(0.2, 0.0)]))
+    assert SWITCHING_MODES[m] == "go_to_goal"
+
+
+def test_blending_weights_follow_sigma():
+    c = make_controller("blending", gamma=20.0, k_s=0.1, k_o=0.0, v_max=10.0)
+    v, _, _ = step(c, obstacle_at(0.05, math.pi))
+    sigma = 1.0 - math.exp(-20.0 * 0.05)
+    assert v == pytest.approx(0.1 * sigma * 1.0)
+    v_free, w_free, _ = step(c, make_observation([]))
+    assert v_free == pytest.approx(0.1)
+    assert w_free == 0.0
+
+
+def test_avoid_stops_with_nothing_in_sight_and_backs_away_otherwise():
+    c = make_controller("avoid")
+    assert step(c, make_observation([]))[:2] == (0.0, 0.0)
+    v, w, _ = step(c, obstacle_at(0.3, math.pi))  # behind: already pointing away
+    assert v == pytest.approx(0.15)  # k_o d_o = 0.15, at v_max
+    assert w == pytest.approx(0.0, abs=1e-12)
+
+
+def test_modes_are_registered():
+    from diffdrive.controllers import registered
+
+    reg = registered()
+    assert reg["switching"].modes == SWITCHING_MODES
+    assert reg["boundary_following"].modes == BOUNDARY_MODES
+    assert reg["vfh"].modes == VFH_MODES
+    assert np.all([reg[n].kind >= 20 for n in ("go_to_goal", "avoid", "blending", "bug2")])
