@@ -1,0 +1,946 @@
+"""Hardware in the loop: the firmware's compiled AVR program against the simulated robot.
+
+An example sketch of ``firmware/examples/`` is built for the ATmega328P (``make -C firmware
+avr``) and its ELF runs on simavr's emulated atmega328p at 16 MHz, loaded through the harness
+``hil/build/libhil.so`` (``make -C hil``). Every emulated millisecond this module
+
+1. reads each motor's signed PWM duty from the emulated timer and port registers,
+2. advances the project's own dynamic plant (:class:`~diffdrive.sim.stepper.PlantStepper`,
+   the simulator's motor, wheel and kinematics model) by one millisecond at that duty,
+3. hands the encoder counts of that millisecond to the harness, which puts them on PD2
+   (INT0, right) and PD3 (INT1, left) as pulses spread across the millisecond, and sets the
+   Sharp sensor's voltage on ADC3 from the world (``raycast``) and the sensor model,
+4. runs the emulated CPU to the end of the millisecond.
+
+The firmware's own odometry is read from its SRAM (the sketch's ``pose``) after each control
+step, as it holds it; nothing is added to the firmware for that. The harness counts every
+emulated cycle (asleep, main program, each interrupt vector), so the cost of a control step
+is exact and repeatable: the main-program cycles of the awake burst that follows a control
+tick (interrupt handlers excluded).
+
+The sketch's constants (goal, gains, limits, stop radius, tick, robot geometry) are read from
+its source, so the software-in-the-loop reference (:func:`sil_reference`) uses the same
+numbers the ELF was built with.
+
+Frames: the firmware's odometry starts at ``(0, 0, 0)``, i.e. in the frame of the scenario's
+start pose; its goal is in that frame too. Trajectories are written in the world frame.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import json
+import math
+import os
+import re
+import struct
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .angles import wrap_to_pi
+from .controllers.base import ParameterError
+from .robot import Robot
+from .scenarios import load_scenario
+from .sim.scenario import Scenario
+from .sim.trajectory import Trajectory, atomic_write_text
+
+__all__ = [
+    "EXAMPLES",
+    "F_CPU",
+    "HILError",
+    "HILResult",
+    "SketchConstants",
+    "default_scenario",
+    "elf_path",
+    "elf_symbols",
+    "encoder_interrupt_load",
+    "library_path",
+    "path_deviation",
+    "read_sketch",
+    "run_hil",
+    "sil_reference",
+    "simulate_hil",
+]
+
+#: The sketches that run in the loop.
+EXAMPLES = ("go_to_point", "go_to_pose", "avoid_obstacles")
+#: Clock of the emulated ATmega328P [Hz].
+F_CPU = 16_000_000
+#: Supply and ADC reference [mV].
+VCC_MV = 5000
+#: An awake burst with at least this many main-program cycles is a control step.
+BURST_MIN = 200
+CYCLES_PER_MS = F_CPU // 1000
+LIB_ENV = "DIFFDRIVE_LIBHIL"
+ELF_ENV = "DIFFDRIVE_HIL_ELF_DIR"
+_BUILD_HINT = "build it with `make -C hil` (simavr: `hil/install-deps.sh`)"
+_ELF_HINT = "build the examples with `make -C firmware avr`"
+_ABI_VERSION = 1
+_N_VECTORS = 32
+# ATmega328P interrupt vectors
+VEC_INT0, VEC_INT1, VEC_TIMER2_COMPA, VEC_TIMER0_OVF = 1, 2, 7, 16
+_MODE_NAMES = {
+    "go_to_point": ("go-to-goal", "", "stopped"),
+    "go_to_pose": ("forward", "reverse", "final-turn", "stopped"),
+    "avoid_obstacles": ("go-to-goal", "avoid", "stopped"),
+}
+# where each sketch keeps its mode: (symbol, byte offset)
+_MODE_SYMBOL = {"go_to_pose": ("posture", 1), "avoid_obstacles": ("switching", 0)}
+
+
+class HILError(RuntimeError):
+    """The harness, an ELF or a sketch is missing or unusable; the message names the fix."""
+
+
+def _repo_root() -> Path:
+    return Path(__file__).resolve().parents[2]
+
+
+def library_path() -> Path:
+    """Return the harness library: ``$DIFFDRIVE_LIBHIL`` or ``hil/build/libhil.so``."""
+    env = os.environ.get(LIB_ENV)
+    return Path(env) if env else _repo_root() / "hil" / "build" / "libhil.so"
+
+
+def _check_example(example: str) -> str:
+    if example not in EXAMPLES:
+        from .controllers.base import did_you_mean
+
+        raise ParameterError(
+            f"unknown example {example!r}{did_you_mean(example, list(EXAMPLES))}; "
+            f"the examples are {', '.join(EXAMPLES)}"
+        )
+    return example
+
+
+def elf_path(example: str) -> Path:
+    """Return ``firmware/build/avr/EXAMPLE/EXAMPLE.elf`` (or under ``$DIFFDRIVE_HIL_ELF_DIR``)."""
+    _check_example(example)
+    env = os.environ.get(ELF_ENV)
+    root = Path(env) if env else _repo_root() / "firmware" / "build" / "avr"
+    return root / example / f"{example}.elf"
+
+
+# ---- the harness library ---------------------------------------------------------------
+class _Stats(ctypes.Structure):
+    _fields_ = [
+        ("cycle", ctypes.c_uint64),
+        ("sleep_cycles", ctypes.c_uint64),
+        ("main_cycles", ctypes.c_uint64),
+        ("isr_cycles", ctypes.c_uint64 * _N_VECTORS),
+        ("isr_entries", ctypes.c_uint64 * _N_VECTORS),
+        ("edges_left", ctypes.c_uint64),
+        ("edges_right", ctypes.c_uint64),
+        ("bursts", ctypes.c_uint64),
+        ("bursts_dropped", ctypes.c_uint64),
+    ]
+
+
+class _Burst(ctypes.Structure):
+    _fields_ = [
+        ("start", ctypes.c_uint64),
+        ("end", ctypes.c_uint64),
+        ("main_cycles", ctypes.c_uint64),
+    ]
+
+
+@functools.lru_cache(maxsize=4)
+def _load(path: str) -> ctypes.CDLL:
+    if not Path(path).is_file():
+        raise HILError(f"HIL harness not found at {path}: {_BUILD_HINT}")
+    try:
+        lib = ctypes.CDLL(path)
+    except OSError as exc:
+        raise HILError(f"cannot load the HIL harness {path}: {exc}; {_BUILD_HINT}") from exc
+    P, u16, u32 = ctypes.POINTER, ctypes.c_uint16, ctypes.c_uint32
+    sigs: dict[str, tuple[Any, list[Any]]] = {
+        "hil_abi_version": (ctypes.c_int, []),
+        "hil_open": (ctypes.c_void_p, [ctypes.c_char_p, u32, u32, u32]),
+        "hil_last_error": (ctypes.c_char_p, []),
+        "hil_close": (None, [ctypes.c_void_p]),
+        "hil_step": (ctypes.c_int, [ctypes.c_void_p, u32, u32, u32]),
+        "hil_duty": (None, [ctypes.c_void_p, P(ctypes.c_int16)]),
+        "hil_stats": (None, [ctypes.c_void_p, P(_Stats)]),
+        "hil_take_bursts": (u32, [ctypes.c_void_p, P(_Burst), u32]),
+        "hil_read_data": (ctypes.c_int, [ctypes.c_void_p, u16, P(ctypes.c_uint8), u16]),
+        "hil_cpu_state": (ctypes.c_int, [ctypes.c_void_p]),
+    }
+    for name, (restype, argtypes) in sigs.items():
+        try:
+            fn = getattr(lib, name)
+        except AttributeError:
+            raise HILError(f"{path} is not the HIL harness (no {name}); {_BUILD_HINT}") from None
+        fn.restype, fn.argtypes = restype, argtypes
+    if lib.hil_abi_version() != _ABI_VERSION:
+        raise HILError(f"{path} has another interface version; rebuild: `make -C hil clean all`")
+    return lib
+
+
+class Emulator:
+    """One ELF on an emulated atmega328p, stepped a millisecond at a time.
+
+    Parameters
+    ----------
+    elf : path-like
+        The AVR program.
+    burst_min : int
+        Awake bursts with at least this many main-program cycles are recorded.
+    library : path-like, optional
+        The harness; default :func:`library_path`.
+    """
+
+    def __init__(
+        self,
+        elf: str | os.PathLike[str],
+        *,
+        burst_min: int = BURST_MIN,
+        library: str | os.PathLike[str] | None = None,
+    ) -> None:
+        self._h: int | None = None
+        self._lib = _load(str(library if library is not None else library_path()))
+        if not Path(elf).is_file():
+            raise HILError(f"no AVR program at {elf}: {_ELF_HINT}")
+        h = self._lib.hil_open(str(elf).encode(), F_CPU, VCC_MV, burst_min)
+        if not h:
+            raise HILError(f"simavr cannot load {elf}: {self._lib.hil_last_error().decode()}")
+        self._h = h
+        self._duty = (ctypes.c_int16 * 2)()
+        self._bursts = (_Burst * 256)()
+        self.symbols = elf_symbols(elf)
+
+    def close(self) -> None:
+        """Free the emulated CPU."""
+        if self._h is not None:
+            self._lib.hil_close(self._h)
+            self._h = None
+
+    def __enter__(self) -> Emulator:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        if getattr(self, "_h", None) is not None:
+            self.close()
+
+    @property
+    def handle(self) -> int:
+        """The harness handle (raises once closed)."""
+        if self._h is None:
+            raise HILError("the emulator is closed")
+        return self._h
+
+    def step(self, counts_left: int, counts_right: int, adc3_mv: int = 0) -> None:
+        """Emulate the next millisecond with these encoder counts and ADC3 voltage [mV]."""
+        if self._lib.hil_step(self.handle, counts_left, counts_right, adc3_mv) != 0:
+            raise HILError(f"emulation stopped: {self._lib.hil_last_error().decode()}")
+
+    def duty(self) -> tuple[int, int]:
+        """Signed PWM duty ``(left, right)`` the firmware drives now, -255..255."""
+        self._lib.hil_duty(self.handle, self._duty)
+        return int(self._duty[0]), int(self._duty[1])
+
+    def stats(self) -> dict[str, Any]:
+        """Cycle accounting since reset (see ``hil/hil.h``)."""
+        s = _Stats()
+        self._lib.hil_stats(self.handle, ctypes.byref(s))
+        return {
+            "cycle": s.cycle,
+            "sleep_cycles": s.sleep_cycles,
+            "main_cycles": s.main_cycles,
+            "isr_cycles": list(s.isr_cycles),
+            "isr_entries": list(s.isr_entries),
+            "edges_left": s.edges_left,
+            "edges_right": s.edges_right,
+            "bursts": s.bursts,
+            "bursts_dropped": s.bursts_dropped,
+        }
+
+    def take_bursts(self) -> list[tuple[int, int, int]]:
+        """Awake bursts recorded since the last call: ``(start, end, main_cycles)``."""
+        out: list[tuple[int, int, int]] = []
+        while True:
+            n = self._lib.hil_take_bursts(self.handle, self._bursts, len(self._bursts))
+            out.extend((b.start, b.end, b.main_cycles) for b in self._bursts[:n])
+            if n < len(self._bursts):
+                return out
+
+    def read(self, symbol: str, size: int | None = None, offset: int = 0) -> bytes:
+        """Bytes of a static variable of the program (``size`` defaults to its own)."""
+        try:
+            addr, full = self.symbols[symbol]
+        except KeyError:
+            raise HILError(f"the program has no variable {symbol!r}") from None
+        n = full - offset if size is None else size
+        buf = (ctypes.c_uint8 * n)()
+        if self._lib.hil_read_data(self.handle, addr + offset, buf, n) != 0:
+            raise HILError(f"{symbol} lies outside the data space")
+        return bytes(buf)
+
+    def read_floats(self, symbol: str, count: int, offset: int = 0) -> tuple[float, ...]:
+        """``count`` little-endian floats of a static variable."""
+        return struct.unpack(f"<{count}f", self.read(symbol, 4 * count, offset))
+
+
+def elf_symbols(path: str | os.PathLike[str]) -> dict[str, tuple[int, int]]:
+    """Data objects of an AVR ELF: ``name -> (data-space address, size [bytes])``.
+
+    Static C++ names (``_ZL4pose``) are given as declared (``pose``).
+    """
+    data = Path(path).read_bytes()
+    if data[:4] != b"\x7fELF" or data[4] != 1 or data[5] != 1:
+        raise HILError(f"{path} is not a 32-bit little-endian ELF")
+    (shoff,) = struct.unpack_from("<I", data, 32)
+    shentsize, shnum = struct.unpack_from("<HH", data, 46)
+    sections = [struct.unpack_from("<10I", data, shoff + i * shentsize) for i in range(shnum)]
+    out: dict[str, tuple[int, int]] = {}
+    for sec in sections:
+        if sec[1] != 2:  # SHT_SYMTAB
+            continue
+        strtab = sections[sec[6]]
+        str_off = strtab[4]
+        for k in range(sec[5] // 16):
+            name_off, value, size, info, _other, _shndx = struct.unpack_from(
+                "<IIIBBH", data, sec[4] + 16 * k
+            )
+            if info & 0xF != 1 or not 0x800000 <= value < 0x810000:  # STT_OBJECT in SRAM
+                continue
+            end = data.index(b"\0", str_off + name_off)
+            name = data[str_off + name_off : end].decode()
+            m = re.fullmatch(r"_ZL(\d+)(\w+)", name)
+            if m and len(m.group(2)) == int(m.group(1)):
+                name = m.group(2)
+            out[name] = (value - 0x800000, size)
+    return out
+
+
+# ---- the sketch's constants --------------------------------------------------------------
+@dataclass(frozen=True)
+class SketchConstants:
+    """The constants at the top of an example sketch, in SI units.
+
+    Attributes
+    ----------
+    values : dict
+        Every ``static const`` number of the sketch by name (``GOAL_X``, ``K_S``, ...).
+    goal : tuple of float
+        ``(x, y)`` or ``(x, y, theta)`` in the firmware's (start) frame.
+    stop_radius : float
+        The sketch's ``STOP_RADIUS`` [m].
+    tick : float
+        The control period [s] (``TICK_MS`` clamped as ``ddc_port_init`` does, 10..100 ms).
+    """
+
+    values: dict[str, float]
+    goal: tuple[float, ...]
+    stop_radius: float
+    tick: float
+
+
+def read_sketch(example: str) -> SketchConstants:
+    """Parse ``firmware/examples/EXAMPLE/EXAMPLE.ino`` for its constants."""
+    _check_example(example)
+    path = _repo_root() / "firmware" / "examples" / example / f"{example}.ino"
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise HILError(f"cannot read the sketch {path}: {exc}") from None
+    pattern = r"static\s+const\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    values = {m.group(1): float(m.group(2)) for m in re.finditer(pattern, text)}
+    need = ("GOAL_X", "GOAL_Y", "STOP_RADIUS", "TICK_MS")
+    missing = [k for k in need if k not in values]
+    if missing:
+        raise HILError(f"{path}: no {', '.join(missing)} among its constants")
+    goal: tuple[float, ...] = (values["GOAL_X"], values["GOAL_Y"])
+    if "GOAL_THETA" in values:
+        goal = (*goal, values["GOAL_THETA"])
+    tick_ms = min(max(int(values["TICK_MS"]), 10), 100)
+    return SketchConstants(values, goal, values["STOP_RADIUS"], tick_ms / 1000.0)
+
+
+# ---- scenarios ----------------------------------------------------------------------------
+#: The thesis's wall (section 5.1): a segment at x = 0.5 m from y = 0.3 to 0.7 m.
+THESIS_WALL = ({"segment": [[0.5, 0.3], [0.5, 0.7]]},)
+
+
+def default_scenario(example: str) -> Scenario:
+    """The thesis robot (dynamic model, firmware PI, single-channel encoders) from the origin.
+
+    ``avoid_obstacles`` gets the thesis's wall and a forward Sharp sensor at the robot's
+    centre (where the sketch places what it sees).
+    """
+    from .controllers.wheel_pi import FirmwarePIConfig
+    from .sensors import SharpGP2Y0A02
+    from .sim.config import SimConfig
+
+    k = read_sketch(example)
+    robot = Robot(
+        wheel_radius=k.values.get("WHEEL_RADIUS", 0.019),
+        wheel_separation=k.values.get("WHEEL_SEPARATION", 0.099),
+        model="dynamic",
+        ticks_per_rev=int(k.values.get("TICKS_PER_REV", 20)),
+        encoder="single",
+        wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=False),
+    )
+    sim = SimConfig(
+        dt=0.001,
+        duration=60.0,
+        control_period=k.tick,
+        feedback="odometry",
+        odometry="arc",
+        goal_tolerance=k.stop_radius,
+    )
+    extra: dict[str, Any] = {}
+    if example == "avoid_obstacles":
+        extra = {"obstacles": THESIS_WALL, "sensors": (SharpGP2Y0A02(),)}
+    return Scenario(
+        lambda t, p, g: (0.0, 0.0),
+        start=(0.0, 0.0, 0.0),
+        goal=k.goal,
+        robot=robot,
+        sim=sim,
+        name=f"hil/{example}",
+        **extra,
+    )
+
+
+def _scenario(example: str, scenario: Scenario | str | os.PathLike[str] | None) -> Scenario:
+    if scenario is None:
+        return default_scenario(example)
+    if isinstance(scenario, Scenario):
+        return scenario
+    return load_scenario(str(scenario))
+
+
+def _compose(start: Sequence[float], local: Sequence[float]) -> tuple[float, float, float]:
+    c, s = math.cos(start[2]), math.sin(start[2])
+    return (
+        start[0] + c * local[0] - s * local[1],
+        start[1] + s * local[0] + c * local[1],
+        start[2] + local[2],
+    )
+
+
+def _world_goal(start: Sequence[float], goal: Sequence[float]) -> tuple[float, ...]:
+    x, y, th = _compose(start, (goal[0], goal[1], goal[2] if len(goal) > 2 else 0.0))
+    return (x, y, th) if len(goal) > 2 else (x, y)
+
+
+# ---- the loop ---------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class HILResult:
+    """What one hardware-in-the-loop run recorded.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        As :func:`~diffdrive.sim.simulate` returns it: true pose, the firmware's odometry
+        (world frame) as ``pose_odom``, its limited command as ``command``, the plant's wheel
+        speeds, the PWM read from the registers, the sketch's mode.
+    firmware_odometry : ndarray, shape (n, 4)
+        ``t [s], x [m], y [m], theta [rad]`` after each control step, as the firmware holds
+        it (its own frame: the start pose, heading wrapped).
+    control_steps : ndarray, shape (n, 3)
+        ``t [s]`` of the wake-up, main-program ``cycles`` and the burst's ``span`` [cycles]
+        (handlers included) of each control step.
+    stats : dict
+        Cycle figures (see :func:`simulate_hil`).
+    example : str
+        The sketch.
+    """
+
+    trajectory: Trajectory
+    firmware_odometry: NDArray[np.float64]
+    control_steps: NDArray[np.float64]
+    stats: dict[str, Any]
+    example: str
+
+
+def _sensor(scenario: Scenario) -> Any:
+    from .sensors import SharpGP2Y0A02
+
+    for s in scenario.sensors:
+        if isinstance(s, SharpGP2Y0A02):
+            return s
+    return None
+
+
+def _sharp_millivolts(sensor: Any, world: Any, pose: NDArray[np.float64], rng: Any) -> int:
+    """The Sharp sensor's output [mV] at ``pose``: nearest hit of its rays, plus noise.
+
+    The same model as :meth:`~diffdrive.sensors.SharpGP2Y0A02.sense`, through the compiled
+    kernels (one reading per emulated millisecond).
+    """
+    from .sensors.sharp import sharp_voltage_kernel
+    from .world.queries import raycast_kernel
+
+    mx, my, mth = sensor.mount
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    ox, oy = pose[0] + c * mx - s * my, pose[1] + s * mx + c * my
+    hit = min(
+        raycast_kernel(world.arrays, ox, oy, float(pose[2] + mth + off), math.inf)
+        for off in sensor.ray_offsets()
+    )
+    v = sharp_voltage_kernel(hit)
+    if sensor.noise_std > 0.0:
+        v += sensor.noise_std * float(rng.standard_normal())
+    return max(0, min(round(1000.0 * v), VCC_MV))
+
+
+def simulate_hil(
+    example: str,
+    scenario: Scenario | str | os.PathLike[str] | None = None,
+    duration: float | None = None,
+    *,
+    settle: float = 1.0,
+    library: str | os.PathLike[str] | None = None,
+) -> HILResult:
+    """Run an example's AVR program in the loop with the scenario's robot and world.
+
+    Parameters
+    ----------
+    example : str
+        One of :data:`EXAMPLES`; its ELF must be built (``make -C firmware avr``).
+    scenario : Scenario or str or path-like, optional
+        Robot (dynamic model), start pose, world, IR sensor, seed and duration; a packaged
+        name or a file, or :func:`default_scenario` when omitted. Its controller and goal are
+        not used: the firmware has its own (see :func:`read_sketch`).
+    duration : float, optional
+        Longest emulated time [s]; default the scenario's.
+    settle : float
+        The run ends once the firmware has held both motors off for this long [s] after
+        driving, with the wheels at rest.
+    library : path-like, optional
+        The harness library; default :func:`library_path`.
+
+    Returns
+    -------
+    HILResult
+        ``stats`` holds: ``control_step_cycles`` (min, mean, max over the steps while
+        driving), ``control_period_cycles``, ``control_step_share`` (max / period),
+        ``interrupt_share`` (all handlers / all cycles), ``encoder_interrupt_share``,
+        ``cycles_per_encoder_interrupt``, the encoder edges driven and the handler entries
+        counted (equal when no tick is lost or invented), ``firmware_stopped_at``.
+    """
+    from .sim.stepper import PlantStepper
+    from .world.queries import world_distance_kernel
+
+    _check_example(example)
+    sc = _scenario(example, scenario)
+    if sc.robot.model != "dynamic":
+        raise ParameterError(
+            f"{sc.name}: hardware in the loop drives the motors by PWM, so robot.model must be "
+            f"'dynamic' (got {sc.robot.model!r})"
+        )
+    k = read_sketch(example)
+    dur = float(sc.sim.duration if duration is None else duration)
+    if not (math.isfinite(dur) and dur > 0.0):
+        raise ParameterError(f"duration must be a positive number of seconds, got {duration!r}")
+    n_ms = round(dur * 1000.0)
+    start = sc.start
+    goal = _world_goal(start, k.goal)
+    world = sc.world
+    assert world is not None
+    wa = world.arrays
+    obstacles = world.n_segments + world.n_circles + len(world.polygons) > 0 or (
+        world.bounds is not None
+    )
+    radius = sc.robot.footprint_radius
+    sensor = _sensor(sc)
+    rng = np.random.default_rng(sc.sim.seed)
+    record_every = max(1, round((sc.sim.record_dt or 0.01) / 0.001))
+    heading_tol = sc.sim.heading_tolerance
+    mode_sym = _MODE_SYMBOL.get(example)
+
+    plant = PlantStepper(sc.robot, list(start), dt=0.001, faults=sc.faults, seed=sc.sim.seed)
+    emu = Emulator(elf_path(example), library=library)
+    rows: list[list[float]] = []
+    odo_rows: list[list[float]] = []
+    steps: list[list[float]] = []
+    events: list[tuple[float, int, int]] = []
+    fw_pose: tuple[float, ...] = (0.0, 0.0, 0.0)
+    cmd: tuple[float, ...] = (0.0, 0.0)
+    mode = 0
+    duty = (0, 0)
+    t_goal: float | None = None
+    min_clear = math.inf
+    status = "timeout"
+    driven = False
+    idle_ms = 0
+    stopped_at: float | None = None
+    first = True
+    try:
+        for ms in range(n_ms):
+            duty = emu.duty()
+            pose_before = plant.pose
+            mv = 0
+            if sensor is not None:
+                mv = _sharp_millivolts(sensor, world, pose_before, rng)
+            el, er = plant.step(duty[0], duty[1])
+            emu.step(el, er, max(0, min(mv, VCC_MV)))
+            t = (ms + 1) * 0.001
+            bursts = emu.take_bursts()
+            if first and bursts:  # reset to the first sleep: start-up, not a control step
+                bursts = bursts[1:]
+                first = False
+            if bursts:
+                for b in bursts:
+                    steps.append([b[0] / F_CPU, float(b[2]), float(b[1] - b[0])])
+                fw_pose = emu.read_floats("pose", 3)
+                cmd = emu.read_floats("limiter", 2)
+                if mode_sym is not None:
+                    new_mode = emu.read(mode_sym[0], 1, mode_sym[1])[0]
+                    if new_mode != mode:
+                        events.append((t, mode, new_mode))
+                    mode = new_mode
+                odo_rows.append([t, *fw_pose])
+            pose = plant.pose
+            if obstacles:  # as collides(): the disc touches or overlaps an obstacle
+                d_obs = world_distance_kernel(wa, float(pose[0]), float(pose[1]))[0]
+                min_clear = min(min_clear, d_obs - radius)
+                if d_obs <= radius:
+                    status = "collided"
+            d = math.hypot(pose[0] - goal[0], pose[1] - goal[1])
+            ok = d < k.stop_radius
+            if ok and len(goal) > 2 and heading_tol is not None:
+                ok = abs(float(wrap_to_pi(pose[2] - goal[2]))) <= heading_tol
+            if ok and t_goal is None:
+                t_goal = t
+            if (ms + 1) % record_every == 0 or status == "collided":
+                odo_world = _compose(start, fw_pose)
+                ws = plant.wheel_speed
+                rows.append(
+                    [t, *pose, *odo_world, *cmd, ws[0], ws[1], duty[0], duty[1], float(mode)]
+                )
+            if status == "collided":
+                break
+            if duty != (0, 0):
+                driven, idle_ms = True, 0
+            elif driven:
+                idle_ms += 1
+                if idle_ms >= settle * 1000.0 and float(np.abs(plant.wheel_speed).max()) < 1e-3:
+                    stopped_at = t - idle_ms * 0.001
+                    break
+        stats = emu.stats()
+    finally:
+        emu.close()
+
+    if status != "collided" and t_goal is not None:
+        status = "goal"
+    rec = np.array(rows, dtype=float).reshape(-1, 14)
+    if len(rec):
+        rec[:, 6] = np.unwrap(rec[:, 6])
+    final = plant.pose
+    last_odo = _compose(start, fw_pose)
+    traj = Trajectory(
+        time=rec[:, 0].copy(),
+        pose=rec[:, 1:4].copy(),
+        pose_odom=rec[:, 4:7].copy(),
+        command=rec[:, 7:9].copy(),
+        wheel_speed=rec[:, 9:11].copy(),
+        pwm=rec[:, 11:13].copy(),
+        mode=rec[:, 13].copy(),
+        events=tuple(events),
+        status=status,
+        time_to_goal=t_goal,
+        path_length=plant.path_length,
+        min_clearance=None if math.isinf(min_clear) else min_clear,
+        final_pose=(float(final[0]), float(final[1]), float(final[2])),
+        final_pose_odom=last_odo,
+        goal=goal,
+        seed=sc.sim.seed,
+        scenario=f"{sc.name} (hil {example})",
+        mode_names=_MODE_NAMES[example],
+        ranges=np.zeros((len(rec), 0)),
+    )
+    ctrl = np.array(steps, dtype=float).reshape(-1, 3)
+    return HILResult(
+        trajectory=traj,
+        firmware_odometry=np.array(odo_rows, dtype=float).reshape(-1, 4),
+        control_steps=ctrl,
+        stats=_cycle_stats(stats, ctrl, k.tick, stopped_at),
+        example=example,
+    )
+
+
+def _cycle_stats(
+    st: dict[str, Any], steps: NDArray[np.float64], tick: float, stopped_at: float | None
+) -> dict[str, Any]:
+    total = max(1, int(st["cycle"]))
+    isr = st["isr_cycles"]
+    entries = st["isr_entries"]
+    enc_cycles = isr[VEC_INT0] + isr[VEC_INT1]
+    enc_entries = entries[VEC_INT0] + entries[VEC_INT1]
+    period = round(tick * F_CPU)
+    driving = steps if stopped_at is None else steps[steps[:, 0] < stopped_at]
+    if len(driving) == 0:
+        driving = steps
+    cyc = driving[:, 1] if len(driving) else np.zeros(1)
+    return {
+        "cpu_hz": F_CPU,
+        "emulated_cycles": total,
+        "control_period_cycles": period,
+        "control_steps": len(steps),
+        "control_step_cycles": {
+            "min": int(cyc.min()),
+            "mean": float(cyc.mean()),
+            "max": int(cyc.max()),
+            "max_overall": int(steps[:, 1].max()) if len(steps) else 0,
+        },
+        "control_step_share": float(cyc.max()) / period,
+        "sleep_share": st["sleep_cycles"] / total,
+        "interrupt_share": sum(isr) / total,
+        "encoder_interrupt_share": enc_cycles / total,
+        "cycles_per_encoder_interrupt": enc_cycles / enc_entries if enc_entries else None,
+        "encoder_edges": {"left": st["edges_left"], "right": st["edges_right"]},
+        "encoder_interrupts": {"left": entries[VEC_INT1], "right": entries[VEC_INT0]},
+        "timer2_interrupts": entries[VEC_TIMER2_COMPA],
+        "timer0_interrupts": entries[VEC_TIMER0_OVF],
+        "firmware_stopped_at": stopped_at,
+    }
+
+
+def encoder_interrupt_load(
+    example: str = "go_to_point",
+    *,
+    seconds: float = 2.0,
+    spin_up: float = 1.0,
+    robot: Robot | None = None,
+    library: str | os.PathLike[str] | None = None,
+) -> dict[str, Any]:
+    """The CPU share of the encoder interrupts with both wheels at top speed.
+
+    Both motors of the plant run at full duty (255) whatever the firmware commands, so the
+    encoders tick as fast as the robot can drive; after ``spin_up`` [s] the edges of
+    ``seconds`` [s] go to the emulated CPU while the harness counts the cycles spent in INT0
+    and INT1.
+
+    Returns
+    -------
+    dict
+        ``edges_per_second`` (left + right), ``wheel_speed`` [rad/s], ``top_speed`` [m/s],
+        ``cycles_per_interrupt``, ``encoder_interrupt_share`` and ``interrupt_share`` (all
+        handlers) of the window's cycles, and the edges driven and interrupts counted.
+    """
+    from .controllers.wheel_pi import FirmwarePIConfig
+    from .sim.stepper import PlantStepper
+
+    rb = robot or Robot(model="dynamic", encoder="single", wheel_loop=FirmwarePIConfig())
+    plant = PlantStepper(rb, (0.0, 0.0, 0.0), dt=0.001)
+    emu = Emulator(elf_path(example), library=library)
+    try:
+        for _ in range(round(spin_up * 1000)):
+            plant.step(255, 255)
+            emu.step(0, 0)
+        before = emu.stats()
+        edges = 0
+        for _ in range(round(seconds * 1000)):
+            el, er = plant.step(255, 255)
+            edges += el + er
+            emu.step(el, er)
+        after = emu.stats()
+    finally:
+        emu.close()
+    cycles = after["cycle"] - before["cycle"]
+
+    def delta(key: str, v: int) -> int:
+        return int(after[key][v] - before[key][v])
+
+    enc = delta("isr_cycles", VEC_INT0) + delta("isr_cycles", VEC_INT1)
+    n_int = delta("isr_entries", VEC_INT0) + delta("isr_entries", VEC_INT1)
+    all_isr = sum(a - b for a, b in zip(after["isr_cycles"], before["isr_cycles"], strict=True))
+    ws = plant.wheel_speed
+    return {
+        "seconds": seconds,
+        "edges": edges,
+        "encoder_interrupts": n_int,
+        "edges_per_second": edges / seconds,
+        "wheel_speed": [float(ws[0]), float(ws[1])],
+        "top_speed": float(0.5 * rb.wheel_radius * (ws[0] + ws[1])),
+        "cycles_per_interrupt": enc / n_int if n_int else None,
+        "encoder_interrupt_share": enc / cycles,
+        "interrupt_share": all_isr / cycles,
+    }
+
+
+def run_hil(
+    example: str,
+    scenario: Scenario | str | os.PathLike[str] | None,
+    out_dir: str | os.PathLike[str],
+    duration: float | None = None,
+) -> dict[str, Any]:
+    """Run :func:`simulate_hil` and write its results under ``out_dir``.
+
+    Writes ``trajectory.csv`` and ``summary.json`` as ``diffdrive run`` does (the summary
+    gains a ``hil`` section with the cycle figures) and ``firmware_odometry.csv``
+    (``t,x,y,theta`` after each control step, as the firmware holds it).
+
+    Returns
+    -------
+    dict
+        The summary as written, with ``written`` (the paths, as strings) added.
+    """
+    res = simulate_hil(example, scenario, duration)
+    out = Path(out_dir)
+    written = [res.trajectory.to_csv(out / "trajectory.csv")]
+    summary = res.trajectory.summary()
+    summary["hil"] = {"example": example, "elf": str(elf_path(example)), **res.stats}
+    written.append(atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n"))
+    lines = ["t,x,y,theta"]
+    lines.extend(",".join(f"{v:.9g}" for v in row) for row in res.firmware_odometry)
+    written.append(atomic_write_text(out / "firmware_odometry.csv", "\n".join(lines) + "\n"))
+    summary["written"] = [str(p) for p in written]
+    return summary
+
+
+# ---- software-in-the-loop reference ------------------------------------------------------
+class _SketchLoop:
+    """The sketch's outer loop in software: its law, then its speed/acceleration limiter.
+
+    At the stop radius the sketch resets the limiter and stops; so does this.
+    """
+
+    def __init__(self, law: Any, k: SketchConstants, posture: bool, c_limiter: bool) -> None:
+        self.law, self.k, self.posture = law, k, posture
+        v = k.values
+        lims = (
+            (v.get("V_MAX", math.inf), v.get("ACCEL_MAX", math.inf)),
+            (v.get("OMEGA_MAX", math.inf), v.get("ALPHA_MAX", math.inf)),
+        )
+        if c_limiter:
+            from .firmware import LimiterC
+
+            self._lim: list[Any] = [LimiterC(a, b) for a, b in lims]
+        else:
+            self._lim = [_PyLimiter(a, b) for a, b in lims]
+
+    def reset(self) -> None:
+        if hasattr(self.law, "reset"):
+            self.law.reset()
+        for lim in self._lim:
+            lim.reset()
+
+    def __call__(self, t: float, pose: Any, goal: Any) -> tuple[float, float]:
+        v, w = self.law(t, pose, goal, self.k.tick)
+        if self.posture:
+            stopped = int(self.law.state[-1]) == 3
+        else:
+            stopped = math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < self.k.stop_radius
+        if stopped:
+            for lim in self._lim:
+                lim.reset()
+            return 0.0, 0.0
+        return self._lim[0].step(v, self.k.tick), self._lim[1].step(w, self.k.tick)
+
+
+class _PyLimiter:
+    def __init__(self, max_value: float, max_rate: float) -> None:
+        self.max_value, self.max_rate, self.value = max_value, max_rate, 0.0
+
+    def reset(self) -> None:
+        self.value = 0.0
+
+    def step(self, target: float, dt: float) -> float:
+        step = self.max_rate * dt
+        wanted = max(-self.max_value, min(self.max_value, target))
+        self.value = max(self.value - step, min(self.value + step, wanted))
+        return self.value
+
+
+def sil_reference(
+    example: str,
+    scenario: Scenario | str | os.PathLike[str] | None = None,
+    duration: float | None = None,
+) -> tuple[Trajectory, str]:
+    """The same run in software: the sketch's law and limiter on the simulator's plant.
+
+    The law is the firmware's C code through the host library (``firmware.cartesian`` /
+    ``firmware.posture``) when ``make -C firmware shared`` has built it, else the Python
+    ``cartesian`` / ``posture`` law; the wheel loop is the simulator's firmware PI on ticks per
+    sample, the control period the sketch's tick, the feedback its arc odometry from
+    single-channel encoders. Only ``go_to_point`` and ``go_to_pose`` have one.
+
+    Returns
+    -------
+    (Trajectory, str)
+        The run and which law ran (``"firmware.cartesian"``, ``"cartesian"``, ...).
+    """
+    from .controllers.base import make_controller
+    from .controllers.wheel_pi import FirmwarePIConfig
+
+    if example not in ("go_to_point", "go_to_pose"):
+        raise ParameterError(f"no software-in-the-loop reference for {example!r}")
+    sc = _scenario(example, scenario)
+    k = read_sketch(example)
+    v = k.values
+    params: dict[str, Any] = {
+        "k_s": v["K_S"],
+        "k_theta": v["K_THETA"],
+        "v_max": v.get("V_MAX", math.inf),
+        "omega_max": v.get("OMEGA_MAX", math.inf),
+        "stop_radius": k.stop_radius,
+    }
+    base = "posture" if example == "go_to_pose" else "cartesian"
+    if base == "posture":
+        params["allow_reverse"] = False
+    try:
+        law = make_controller(f"firmware.{base}", **params)
+        name, c_lib = f"firmware.{base}", True
+    except OSError:  # the host library is not built (FirmwareError is an OSError)
+        law = make_controller(base, **params)
+        name, c_lib = base, False
+    loop = _SketchLoop(law, k, base == "posture", c_lib)
+    robot = replace(
+        sc.robot, encoder="single", wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=False)
+    )
+    sim = replace(
+        sc.sim,
+        control_period=k.tick,
+        feedback="odometry",
+        odometry="arc",
+        stop_at_goal=False,
+        duration=float(sc.sim.duration if duration is None else duration),
+    )
+    from .sim import simulate
+
+    ref = Scenario(
+        loop,
+        start=sc.start,
+        goal=_world_goal(sc.start, k.goal),
+        robot=robot,
+        sim=sim,
+        name=f"{sc.name} (sil {example})",
+        faults=sc.faults,
+        world=sc.world,
+    )
+    return simulate(ref), name
+
+
+def path_deviation(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+    """Largest distance from a point of either path to the other path (a polyline) [m].
+
+    ``a`` and ``b`` are ``(n, 2)`` or wider (extra columns ignored): the symmetric Hausdorff
+    distance between the two polylines, sampled at their vertices.
+    """
+
+    def one_way(p: NDArray[np.float64], q: NDArray[np.float64]) -> float:
+        q0, q1 = q[:-1, None, :2], q[1:, None, :2]
+        seg = q1 - q0
+        rel = p[None, :, :2] - q0
+        L2 = np.maximum((seg * seg).sum(-1), 1e-300)
+        s = np.clip((rel * seg).sum(-1) / L2, 0.0, 1.0)
+        d = np.hypot(*np.moveaxis(rel - s[..., None] * seg, -1, 0))
+        return float(d.min(axis=0).max())
+
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    if len(a) < 2 or len(b) < 2:
+        raise ValueError("each path needs at least two points")
+    return max(one_way(a, b), one_way(b, a))
