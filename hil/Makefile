@@ -9,7 +9,7 @@
 
 BUILD   ?= build
 CC      ?= gcc
-PYTHON  ?= $(firstword $(wildcard ../.venv/bin/python) python3)
+PYTHON  ?= $(firstword $(abspath $(wildcard ../.venv/bin/python)) python3)
 FIRMWARE := ../firmware
 ELF_DIR  := $(FIRMWARE)/build/avr
 
