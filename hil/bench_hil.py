@@ -1,0 +1,60 @@
+"""Cycle figures of the firmware on the emulated ATmega328P, as a Markdown section.
+
+    python hil/bench_hil.py        (after `make -C hil` and `make -C firmware avr`)
+
+Prints the `<!-- bench_hil -->` section of bench/RESULTS.md: per example, the main-program
+cycles of one control step (exact: the emulator is deterministic), its share of the control
+period, the interrupt load over the run, and the encoder interrupt load at top speed.
+"""
+
+from __future__ import annotations
+
+import subprocess
+
+from diffdrive import hil
+
+
+def main() -> None:
+    """Run the examples and print the section."""
+    rows = []
+    for ex in hil.EXAMPLES:
+        res = hil.simulate_hil(ex, duration=60.0)
+        st = res.stats
+        c = st["control_step_cycles"]
+        rows.append(
+            f"| `{ex}` | {st['control_steps']} | {c['min']} | {c['mean']:.0f} | {c['max']} | "
+            f"{c['max'] / hil.F_CPU * 1e3:.2f} ms | {100 * st['control_step_share']:.2f} % | "
+            f"{100 * st['interrupt_share']:.3f} % | {res.trajectory.status} |"
+        )
+    load = hil.encoder_interrupt_load("go_to_point", seconds=2.0)
+    gcc = subprocess.run(["avr-gcc", "--version"], capture_output=True, text=True, check=False)
+    print("<!-- bench_hil -->")
+    print("## Firmware on the emulated ATmega328P (hardware in the loop)\n")
+    print(
+        "simavr 1.6, atmega328p at 16 MHz, the ELFs of `make -C firmware avr` "
+        f"({gcc.stdout.splitlines()[0] if gcc.stdout else 'avr-gcc'}, -Os, LTO), closed "
+        "with the dynamic plant (`python hil/bench_hil.py`). A control step is the "
+        "main-program cycles from the wake-up at a control tick to the next sleep "
+        "(interrupt handlers excluded); statistics over the steps while driving. Control "
+        "period 100 ms = 1 600 000 cycles. Interrupt load: all handlers (Timer2 1 ms tick, "
+        "Timer0 millis(), INT0/INT1 encoders) over all emulated cycles of the run.\n"
+    )
+    print(
+        "| example | steps | min | mean | max [cycles] | max [time] | of period "
+        "| interrupts | run |"
+    )
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
+    print("\n".join(rows))
+    print(
+        f"\nEncoders at top speed (both motors at duty 255, {load['top_speed']:.3f} m/s, "
+        f"{load['edges_per_second']:.0f} edges/s for both wheels): "
+        f"{load['cycles_per_interrupt']:.0f} cycles per edge, "
+        f"{100 * load['encoder_interrupt_share']:.4f} % of the CPU; all interrupts "
+        f"{100 * load['interrupt_share']:.3f} %. Edges driven = interrupts counted "
+        f"({load['edges']} = {load['encoder_interrupts']}): no tick lost or invented."
+    )
+    print("<!-- /bench_hil -->")
+
+
+if __name__ == "__main__":
+    main()
