@@ -37,7 +37,7 @@ __all__ = [
 Verdict = Literal["agrees", "differs", "partly", "new", "error"]
 
 #: Modules whose import registers jobs (each registers its own figures).
-JOB_MODULES: tuple[str, ...] = ("diffdrive.report.ch4",)
+JOB_MODULES: tuple[str, ...] = ("diffdrive.report.ch4", "diffdrive.report.ch5")
 
 
 @dataclass

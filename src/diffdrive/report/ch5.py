@@ -1,0 +1,333 @@
+"""Report jobs for Chapter 5: obstacle avoidance.
+
+- ``fig5.4``: switching control past the thesis's wall (listing A.6's constants), with and
+  without the hysteresis band, and switching in the U-trap;
+- ``fig5.6``: the blending function at ``gamma = 0.5`` /cm;
+- ``fig5.7``: blending past the wall (listing A.7's constants), and blending in the U-trap;
+- ``fig5.9``: boundary following in the reconstructed Fig 5.9 world (listing A.8's
+  constants) and in the U-trap;
+- ``compare``: every behaviour on every packaged world (:func:`diffdrive.compare.run_compare`).
+
+Each job checks one claim of the chapter with numbers and computes its verdict from them:
+"oscillates" is judged against blending on the same wall (more heading reversals), "fails on
+concave obstacles" and "does not ensure the goal" by a run in the U-trap that does not reach
+the goal, "handles concave obstacles" by runs that reach it there and in the Fig 5.9 world.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import asdict, replace
+from functools import wraps
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..compare import heading_reversals
+from .jobs import FigureResult, Verdict, figure, save_figure_files
+
+__all__: list[str] = []
+
+
+def _timed(func: Callable[[Path], FigureResult]) -> Callable[[Path], FigureResult]:
+    @wraps(func)
+    def run(out: Path) -> FigureResult:
+        t0 = time.perf_counter()
+        result = func(out)
+        result.seconds = round(time.perf_counter() - t0, 3)
+        return result
+
+    return run
+
+
+def _numbers(traj: Any) -> dict[str, Any]:
+    return {
+        "status": traj.status,
+        "reached_goal": bool(traj.reached_goal),
+        "time_to_goal_s": None if traj.time_to_goal is None else round(traj.time_to_goal, 3),
+        "path_length_m": round(float(traj.path_length), 4),
+        "min_clearance_m": None if traj.min_clearance is None else round(traj.min_clearance, 4),
+        "mode_switches": int(traj.mode_switches),
+        "heading_reversals": heading_reversals(traj.command[:, 1]),
+        "final_pose": [round(float(v), 4) for v in traj.final_pose],
+    }
+
+
+def _run(name: str, controller: str | None = None, **params: Any) -> tuple[Any, Any]:
+    """Run packaged scenario ``name`` (optionally with another behaviour); return it and its run."""
+    from ..controllers import make_controller
+    from ..robot import Robot
+    from ..scenarios import load_scenario
+    from ..sim import simulate
+
+    sc = load_scenario(name)
+    if controller is not None:
+        sc = sc.replace(controller=make_controller(controller, **params), robot=Robot())
+    elif params:
+        ctrl: Any = sc.controller
+        cfg = replace(ctrl.config, **params)
+        sc = sc.replace(controller=make_controller(ctrl.name, **asdict(cfg)))
+    return sc, simulate(sc)
+
+
+def _files(fig: Any, out: Path, stem: str) -> list[str]:
+    return save_figure_files(fig, out, stem)
+
+
+@figure("fig5.4", "Switching control: xy path", chapter=5)
+@_timed
+def fig_5_4(out: Path) -> FigureResult:
+    """Switching past the wall, with and without hysteresis; switching in the U-trap."""
+    from ..behaviours import SWITCHING_MODES
+    from ..plotting.avoidance_figures import mode_path_figure
+
+    sc, band = _run("thesis/fig5.4")
+    d_avoid = float(getattr(sc.controller, "config").d_avoid)  # noqa: B009
+    _, no_band = _run("thesis/fig5.4", d_clear=d_avoid)
+    _, blend = _run("thesis/fig5.7")
+    _, trap = _run("worlds/u_trap", "switching")
+    fig = mode_path_figure(
+        [("switching, band 10-12 cm", band), ("switching, no band (10 cm)", no_band)],
+        sc.world,
+        title="Fig 5.4: switching control past the wall x = 50 cm",
+        mode_names=SWITCHING_MODES,
+    )
+    m_band, m_none, m_blend, m_trap = map(_numbers, (band, no_band, blend, trap))
+    works = m_band["reached_goal"] and not band.collided
+    oscillates = m_none["heading_reversals"] > m_blend["heading_reversals"]
+    fails_concave = not m_trap["reached_goal"]
+    held = [works, oscillates, fails_concave]
+    verdict: Verdict = "agrees" if all(held) else "partly" if any(held) else "differs"
+    return FigureResult(
+        id="fig5.4",
+        title="Switching control: xy path",
+        caption="Switching between go to goal and avoid past the wall x = 50 cm, 30-70 cm, with "
+        "listing A.6's constants (coloured by mode: the run with the 10-12 cm hysteresis band; "
+        "dashed: the listing's single 10 cm threshold).",
+        files=_files(fig, out, "fig5.4"),
+        scenarios=["thesis/fig5.4", "thesis/fig5.7", "worlds/u_trap"],
+        parameters={"k_s": 0.1, "k_theta": 0.7, "k_o": 0.1, "d_avoid_m": 0.10, "d_clear_m": 0.12},
+        claim="Switching works with small obstacles but produces oscillations in the path, and "
+        "fails with concave obstacles (section 5.1.1).",
+        measured={
+            "wall_with_band": m_band,
+            "wall_without_band": m_none,
+            "wall_blending_for_reference": m_blend,
+            "u_trap_switching": m_trap,
+        },
+        verdict=verdict,
+        explanation=(
+            f"Past the wall it {'reaches' if works else 'does not reach'} the goal "
+            f"(min clearance {m_band['min_clearance_m']} m). With the listing's single "
+            f"threshold it switches {m_none['mode_switches']} times and reverses its turn "
+            f"{m_none['heading_reversals']} times, against {m_blend['heading_reversals']} "
+            f"reversals for blending on the same wall; the 10-12 cm band cuts that to "
+            f"{m_band['mode_switches']} switches and {m_band['heading_reversals']} reversals. "
+            f"In the U-trap it {'never reaches' if fails_concave else 'reaches'} the goal "
+            f"({m_trap['mode_switches']} switches in {m_trap['path_length_m']} m of path)."
+        ),
+    )
+
+
+@figure("fig5.6", "Blending function sigma(d_o)", chapter=5)
+@_timed
+def fig_5_6(out: Path) -> FigureResult:
+    """The blending function at gamma = 0.5 /cm."""
+    from ..behaviours import blending_sigma
+    from ..plotting.avoidance_figures import sigma_figure
+
+    gamma = 0.5  # per cm, as the thesis's text
+    d = np.linspace(0.0, 15.0, 301)
+    s = blending_sigma(d, gamma)
+    increasing = bool(np.all(np.diff(s) > 0))
+    at = {f"sigma_at_{v:g}cm": round(float(blending_sigma(v, gamma)), 4) for v in (0, 2, 5, 10)}
+    verdict: Verdict = "partly" if increasing else "agrees"
+    return FigureResult(
+        id="fig5.6",
+        title="Blending function sigma(d_o)",
+        caption="sigma(d_o) = 1 - exp(-gamma d_o) at gamma = 0.5 /cm (50 /m) against the obstacle "
+        "distance d_o in cm.",
+        files=_files(sigma_figure(gamma), out, "fig5.6"),
+        parameters={"gamma_per_cm": gamma, "gamma_per_m": gamma * 100.0},
+        claim="sigma is an exponential decay whose rate depends on d_o and gamma (eq 5.8).",
+        measured={**at, "increasing": increasing, "d_at_63_percent_cm": 1.0 / gamma},
+        verdict=verdict,
+        explanation=(
+            "Eq 5.8 is what we plot. sigma rises from 0 at the obstacle to 1 far from it "
+            f"({at['sigma_at_2cm']} at 1/gamma = 2 cm, {at['sigma_at_10cm']} at 10 cm): it is "
+            "one minus a decaying exponential, so the text's 'exponential decay' describes the "
+            "obstacle weight 1 - sigma, not sigma. The rate is gamma alone; d_o is the argument."
+            if increasing
+            else "sigma decays with d_o as the text says."
+        ),
+    )
+
+
+@figure("fig5.7", "Blended control: xy path", chapter=5)
+@_timed
+def fig_5_7(out: Path) -> FigureResult:
+    """Blending past the wall (listing A.7) against switching, and blending in the U-trap."""
+    from ..plotting.avoidance_figures import mode_path_figure
+
+    sc, blend = _run("thesis/fig5.7")
+    _, switch = _run("thesis/fig5.4", d_clear=0.10)
+    _, trap = _run("worlds/u_trap", "blending")
+    _, trap_low = _run("worlds/u_trap", "blending", gamma=5.0)
+    fig = mode_path_figure(
+        [("blending, gamma = 0.2 /cm", blend), ("switching (Fig 5.4, no band)", switch)],
+        sc.world,
+        title="Fig 5.7: blended control past the wall x = 50 cm",
+    )
+    m_blend, m_switch, m_trap, m_low = map(_numbers, (blend, switch, trap, trap_low))
+    smoother = m_blend["heading_reversals"] < m_switch["heading_reversals"]
+    reached_wall = m_blend["reached_goal"]
+    not_ensured = not (m_trap["reached_goal"] and m_low["reached_goal"])
+    held = [smoother, not_ensured]
+    verdict: Verdict = "agrees" if all(held) else "partly" if any(held) else "differs"
+
+    def outcome(m: dict[str, Any]) -> str:
+        return "reaches the goal" if m["reached_goal"] else m["status"]
+
+    return FigureResult(
+        id="fig5.7",
+        title="Blended control: xy path",
+        caption="Blending go to goal and avoid by sigma(d_o) past the wall, listing A.7's "
+        "constants (gamma = 0.2 /cm), with Fig 5.4's switching run (single threshold) dashed.",
+        files=_files(fig, out, "fig5.7"),
+        scenarios=["thesis/fig5.7", "thesis/fig5.4", "worlds/u_trap"],
+        parameters={"k_s": 0.1, "k_o": 0.1, "k_theta": 1.0, "gamma_per_m": 20.0},
+        claim="Blending produces a smoother path than switching, but does not ensure that the "
+        "robot reaches the goal; it fails with concave obstacles (section 5.2.2).",
+        measured={
+            "wall_blending": m_blend,
+            "wall_switching_no_band": m_switch,
+            "u_trap_blending_default": m_trap,
+            "u_trap_blending_gamma_5_per_m": m_low,
+        },
+        verdict=verdict,
+        explanation=(
+            f"Past the wall blending {outcome(m_blend)} with {m_blend['heading_reversals']} "
+            f"turn reversals against switching's {m_switch['heading_reversals']}"
+            f"{' (smoother)' if smoother else ''}, in {m_blend['time_to_goal_s']} s against "
+            f"{m_switch['time_to_goal_s']} s. In the U-trap it {outcome(m_trap)} at the default "
+            f"gamma (10 /m) and {outcome(m_low)} at 5 /m: nothing in the law steers it out of a "
+            "pocket whose bottom lies on the way to the goal."
+            + ("" if reached_wall else " It does not even reach the goal past the wall.")
+        ),
+    )
+
+
+@figure("fig5.9", "Boundary following: xy path", chapter=5)
+@_timed
+def fig_5_9(out: Path) -> FigureResult:
+    """Boundary following in the Fig 5.9 world and the U-trap; switching there for contrast."""
+    from ..behaviours import BOUNDARY_MODES
+    from ..plotting.avoidance_figures import mode_path_figure
+
+    sc, follow = _run("thesis/fig5.9")
+    _, switch = _run("thesis/fig5.9", "switching")
+    _, blend = _run("thesis/fig5.9", "blending")
+    _, trap = _run("worlds/u_trap", "boundary_following")
+    _, trap_switch = _run("worlds/u_trap", "switching")
+    fig = mode_path_figure(
+        [("boundary following", follow), ("switching (defaults)", switch)],
+        sc.world,
+        title="Fig 5.9: boundary following round listing A.8's walls",
+        mode_names=BOUNDARY_MODES,
+    )
+    m = {k: _numbers(t) for k, t in
+         (("fig5.9_boundary_following", follow), ("fig5.9_switching", switch),
+          ("fig5.9_blending", blend), ("u_trap_boundary_following", trap),
+          ("u_trap_switching", trap_switch))}  # fmt: skip
+    handles = all(
+        m[k]["reached_goal"] and m[k]["min_clearance_m"] > 0
+        for k in ("fig5.9_boundary_following", "u_trap_boundary_following")
+    )
+    others_pass_fig59 = (
+        m["fig5.9_switching"]["reached_goal"] and m["fig5.9_blending"]["reached_goal"]
+    )
+    verdict: Verdict = "agrees" if handles else "differs"
+    return FigureResult(
+        id="fig5.9",
+        title="Boundary following: xy path",
+        caption="Boundary following (coloured by mode) round the four walls reconstructed from "
+        "listing A.8, with its constants; switching with its defaults dashed.",
+        files=_files(fig, out, "fig5.9"),
+        scenarios=["thesis/fig5.9", "worlds/u_trap"],
+        parameters={
+            "k_s": 0.1,
+            "k_theta": 7.0,
+            "k_o": 0.5,
+            "d_avoid_m": 0.04,
+            "d_follow_m": 0.07,
+        },
+        claim="Boundary following avoids maze-like and concave obstacles where switching and "
+        "blending fail (sections 5.3.2, 5.4).",
+        measured=m,
+        verdict=verdict,
+        explanation=(
+            f"Boundary following reaches the goal in the Fig 5.9 world in "
+            f"{m['fig5.9_boundary_following']['time_to_goal_s']} s and in the U-trap in "
+            f"{m['u_trap_boundary_following']['time_to_goal_s']} s "
+            f"(min clearances {m['fig5.9_boundary_following']['min_clearance_m']} and "
+            f"{m['u_trap_boundary_following']['min_clearance_m']} m), where switching "
+            f"{'reaches' if m['u_trap_switching']['reached_goal'] else 'does not reach'} it. "
+            + (
+                "In the Fig 5.9 world switching and blending reach the goal too: the line to "
+                "the goal meets the pocket's lower wall from below, at its corner, so every "
+                "behaviour passes under the pocket and none is drawn into it; the U-trap, "
+                "whose mouth lies on that line, is the concave case."
+                if others_pass_fig59
+                else ""
+            )
+            if handles
+            else "Boundary following does not reach the goal in every concave world: "
+            f"{m['fig5.9_boundary_following']['status']} in Fig 5.9's, "
+            f"{m['u_trap_boundary_following']['status']} in the U-trap."
+        ),
+    )
+
+
+@figure("compare", "Every behaviour on every world", chapter=5)
+@_timed
+def compare_job(out: Path) -> FigureResult:
+    """The comparison table (``compare.csv``, ``compare.md``) and its figure."""
+    from ..compare import COLUMNS, COMPARE_WORLDS, run_compare
+    from ..plotting.avoidance_figures import compare_table_figure
+
+    rows = run_compare(out, quiet=True)
+    fig = compare_table_figure(rows, COLUMNS)
+    files = [*_files(fig, out, "compare"), "compare.csv", "compare.md"]
+    by_behaviour: dict[str, dict[str, int]] = {}
+    for r in rows:
+        b = by_behaviour.setdefault(r["behaviour"], {"reached": 0, "collided": 0, "worlds": 0})
+        b["worlds"] += 1
+        b["reached"] += int(r["reached_goal"])
+        b["collided"] += int(r["collided"])
+    best = max(
+        by_behaviour, key=lambda k: (by_behaviour[k]["reached"], -by_behaviour[k]["collided"])
+    )
+    return FigureResult(
+        id="compare",
+        title="Every behaviour on every world",
+        caption="Reached goal, time, path length, minimum clearance, collisions, mode switches and "
+        "heading reversals of every behaviour (default parameters, default robot) on every "
+        "packaged world.",
+        files=files,
+        scenarios=list(COMPARE_WORLDS),
+        parameters={"robot_radius_m": 0.0595, "reversal_deadband_rad_s": 0.05},
+        claim="Beyond the thesis: the behaviours of Chapter 5 and its future work side by side.",
+        measured={"per_behaviour": by_behaviour, "rows": rows},
+        verdict="new",
+        explanation=(
+            "Goals reached out of "
+            f"{len(COMPARE_WORLDS)} worlds: "
+            + ", ".join(
+                f"{k} {v['reached']}" + (f" ({v['collided']} collisions)" if v["collided"] else "")
+                for k, v in by_behaviour.items()
+            )
+            + f". Most reached: {best}."
+        ),
+    )
