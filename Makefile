@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test lint typecheck pytest bench firmware clean
+.PHONY: demo test lint typecheck native pytest bench firmware clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -26,10 +26,17 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
-# pytest needs the firmware's host library (software in the loop) and Chromium (report test)
-pytest: $(STAMP)
-	$(MAKE) -C firmware shared
+# what the tests need besides Python: the system packages (installed with apt-get as root,
+# otherwise each script says what to install and fails), the firmware's host library
+# (software in the loop), its AVR programs and the simavr harness (hardware in the loop)
+native: $(STAMP)
+	sh firmware/install-deps.sh
+	sh hil/install-deps.sh
 	sh tools/install-browser.sh
+	$(MAKE) -C firmware shared avr
+	$(MAKE) -C hil all selftest
+
+pytest: native
 	$(BIN)/python -m pytest
 
 # the C controllers: host tests (plain and sanitised), AVR builds and their size budget
@@ -41,4 +48,4 @@ bench: $(STAMP)
 	$(BIN)/python bench/run.py
 
 clean:
-	rm -rf $(VENV) $(OUT) build firmware/build bench/build
+	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build

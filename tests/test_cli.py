@@ -201,3 +201,15 @@ def test_compare_writes_its_tables(tmp_path, capsys):
         assert col in header
     assert (out / "compare.md").read_text().startswith("|")
     assert "wrote" in capsys.readouterr().out
+
+
+def test_hil_runs_an_example(tmp_path, capsys):
+    # needs the simavr harness and the AVR programs (make test builds them first)
+    out = tmp_path / "hil"
+    assert main(["hil", "go_to_point", "--out", str(out), "--duration", "25"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["reached_goal"] is True
+    assert summary["hil"]["control_step_share"] < 0.10
+    assert (out / "firmware_odometry.csv").read_text().startswith("t,x,y,theta")
+    assert main(["hil", "go_to_pointt", "--out", str(out)]) == 2
+    assert "did you mean 'go_to_point'" in capsys.readouterr().err

@@ -260,6 +260,34 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_hil(args: argparse.Namespace) -> int:
+    """Run a firmware example on the emulated ATmega328P against the simulated robot."""
+    from .hil import HILError, run_hil
+
+    scenario: Any = None
+    if args.scenario:
+        from .scenarios import load_scenarios
+
+        scenario = load_scenarios(args.scenario, args.set or [])[0]
+    out = Path(args.out) if args.out else _default_out(f"hil-{args.example}")
+    try:
+        summary = run_hil(args.example, scenario, out, duration=args.duration)
+    except HILError as exc:
+        raise UsageError(str(exc)) from None
+    except ValueError as exc:  # e.g. a kinematic robot: the firmware needs the dynamic model
+        raise UsageError(str(exc)) from None
+    if not args.quiet:
+        hil = summary.get("hil", {})
+        print(
+            f"{args.example}: {summary['status']}, final distance "
+            f"{summary['final_distance']:.4f} m, odometry error {summary['odometry_error']:.4f} m"
+        )
+        for key in sorted(k for k in hil if "cycles" in k or "share" in k or "load" in k):
+            print(f"  {key}: {_fmt(hil[key])}")
+        print(f"wrote {', '.join(summary.get('written', []))}")
+    return EXIT_OK
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
@@ -305,6 +333,17 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/compare", help="output folder (default out/compare/)")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
     p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser(
+        "hil", help="a firmware example on an emulated ATmega328P against the simulated robot"
+    )
+    p.add_argument("example", help="go_to_point, go_to_pose or avoid_obstacles")
+    p.add_argument("scenario", nargs="?", help="scenario for the robot and world (optional)")
+    p.add_argument("--out", help="output folder (default out/hil-<example>/)")
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
+    p.add_argument("--duration", type=float, help="emulated seconds (default: the scenario's)")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_hil)
 
     p = sub.add_parser("check", help="validate a scenario file")
     p.add_argument("scenario")
