@@ -32,7 +32,7 @@ typecheck: $(STAMP)
 native: $(STAMP)
 	sh firmware/install-deps.sh
 	sh hil/install-deps.sh
-	sh tools/install-browser.sh
+	sh tools/install-report-deps.sh
 	$(MAKE) -C firmware shared avr
 	$(MAKE) -C hil all selftest
 

@@ -90,7 +90,6 @@ def test_mp4_without_ffmpeg_is_a_clear_error(scenario_file, tmp_path, monkeypatc
     assert not (tmp_path / "run.mp4").exists()
 
 
-@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg is not installed")
 def test_mp4_with_ffmpeg(scenario_file, tmp_path):
     out = animate(scenario_file, tmp_path / "run.mp4", max_frames=10, size=2.0, dpi=50)
     data = out.read_bytes()

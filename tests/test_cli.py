@@ -213,3 +213,40 @@ def test_hil_runs_an_example(tmp_path, capsys):
     assert (out / "firmware_odometry.csv").read_text().startswith("t,x,y,theta")
     assert main(["hil", "go_to_pointt", "--out", str(out)]) == 2
     assert "did you mean 'go_to_point'" in capsys.readouterr().err
+
+
+def test_animate_writes_a_gif(tmp_path, capsys):
+    from PIL import Image
+
+    out = tmp_path / "a.gif"
+    assert main(["animate", "go-to-point", "--out", str(out), "--max-frames", "12"]) == 0
+    with Image.open(out) as im:
+        assert im.n_frames == 12
+    assert main(["animate", "go-to-point", "--out", str(tmp_path / "a.avi")]) == 2
+    assert ".gif or .mp4" in capsys.readouterr().err
+
+
+def test_sweep_writes_csv_and_figure(tmp_path, capsys):
+    import csv
+
+    out = tmp_path / "sw"
+    argv = [
+        "sweep",
+        "go-to-point",
+        "--param",
+        "controller.k_s=0.2:0.4:3",
+        "--param",
+        "controller.k_theta=0.5,1.0",
+        "--out",
+        str(out),
+        "--set",
+        "simulation.duration=30",
+    ]
+    assert main(argv) == 0
+    with (out / "sweep.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 6
+    assert {r["controller.k_s"] for r in rows} == {"0.2", "0.3", "0.4"}
+    assert (out / "sweep.png").stat().st_size > 0
+    assert main(["sweep", "go-to-point", "--out", str(out)]) == 2
+    assert "--param" in capsys.readouterr().err

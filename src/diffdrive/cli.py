@@ -288,6 +288,73 @@ def cmd_hil(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_animate(args: argparse.Namespace) -> int:
+    """Animate a scenario's run into a GIF (or an MP4 with ffmpeg)."""
+    from .plotting.animate import animate
+
+    if args.out:
+        out = Path(args.out)
+    else:
+        from .scenarios import load_scenarios
+
+        name = load_scenarios(args.scenario, args.set or [])[0].name.split("[", 1)[0]
+        out = _default_out(name) / "animation.gif"
+    path = animate(
+        args.scenario, out, fps=args.fps, max_frames=args.max_frames, overrides=args.set or []
+    )
+    if not args.quiet:
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """Run a grid of parameter values as one batch (or on a Dask cluster)."""
+    from .sweep import run_sweep
+
+    if not args.param:
+        raise UsageError("give at least one --param key.path=start:stop:count")
+    base = args.scenario.replace("/", "-").removesuffix(".yaml")
+    out = Path(args.out) if args.out else _default_out(f"sweep-{Path(base).name}")
+    quiet = args.quiet or not sys.stderr.isatty()
+
+    def run(progress: Any = None) -> Path:
+        return run_sweep(
+            args.scenario,
+            args.param,
+            out,
+            overrides=args.set or [],
+            scheduler=args.scheduler,
+            chunk_size=args.chunk_size,
+            progress=progress,
+        )
+
+    if quiet:
+        csv_path = run()
+    else:
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+        with Progress(
+            "[progress.description]{task.description}",
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            console=_console(stderr=True),
+            transient=True,
+        ) as bar:
+            task = bar.add_task("sweeping", total=None)
+            csv_path = run(lambda done, total: bar.update(task, completed=done, total=total))
+    if not args.quiet:
+        import csv
+
+        with csv_path.open() as fh:
+            rows = list(csv.DictReader(fh))
+        reached = sum(r.get("reached_goal") == "true" for r in rows)
+        collided = sum(r.get("collided") == "true" for r in rows)
+        print(f"{len(rows)} runs: {reached} reached the goal, {collided} collided")
+        print(f"wrote {csv_path} and {csv_path.with_name('sweep.png')}")
+    return EXIT_OK
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
@@ -345,6 +412,34 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_hil)
 
+    p = sub.add_parser("animate", help="animate a scenario's run (GIF, or MP4 with ffmpeg)")
+    p.add_argument("scenario")
+    p.add_argument("--out", help="FILE.gif or FILE.mp4 (default out/<name>/animation.gif)")
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
+    p.add_argument("--fps", type=int, default=20, help="frames per second (default 20)")
+    p.add_argument("--max-frames", type=int, default=300, help="at most this many frames")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_animate)
+
+    p = sub.add_parser("sweep", help="a grid of parameter values as one batch: sweep.csv, .png")
+    p.add_argument("scenario")
+    p.add_argument(
+        "--param",
+        action="append",
+        metavar="KEY.PATH=START:STOP:COUNT",
+        help="a swept parameter, e.g. controller.k_s=0.1:0.7:4 or =0.1,0.3 (repeatable)",
+    )
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
+    p.add_argument("--out", help="output folder (default out/sweep-<name>/)")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on a Dask distributed cluster (needs diffdrive[dask])",
+    )
+    p.add_argument("--chunk-size", type=int, help="grid points per batch (default: all)")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_sweep)
+
     p = sub.add_parser("check", help="validate a scenario file")
     p.add_argument("scenario")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
@@ -366,14 +461,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     from .report.build import ReproduceError
     from .scenarios import ScenarioError
 
+    shown: list[str] = []
+    hidden = [0]
+
     def _show(message: Any, category: Any, *_: Any, **__: Any) -> None:
-        print(f"diffdrive: warning: {message}", file=sys.stderr)
+        text = str(message)
+        if text in shown:
+            return
+        if len(shown) >= 3:  # a sweep can warn for every grid point: say it once
+            hidden[0] += 1
+            return
+        shown.append(text)
+        print(f"diffdrive: warning: {text}", file=sys.stderr)
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("default")
             warnings.showwarning = _show
-            return func(args)
+            try:
+                return func(args)
+            finally:
+                if hidden[0]:
+                    print(
+                        f"diffdrive: warning: ... and {hidden[0]} more like these", file=sys.stderr
+                    )
     except (ScenarioError, ParameterError, UsageError, ReproduceError) as exc:
         print(f"diffdrive: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -150,7 +150,8 @@ def _parse_range(spec: str) -> tuple[Any, ...]:
     grid = np.linspace(float(start), float(stop), count)
     if isinstance(start, int) and isinstance(stop, int) and np.all(grid == np.round(grid)):
         return tuple(int(v) for v in np.round(grid))
-    return tuple(float(v) for v in grid)
+    # 12 significant digits: 0.2:0.4:3 gives 0.3, not linspace's 0.30000000000000004
+    return tuple(float(f"{v:.12g}") for v in grid)
 
 
 def _parse_list(spec: str) -> tuple[Any, ...]:

@@ -1,7 +1,7 @@
 """The whole reproduction, opened in a real headless Chromium.
 
 Needs Debian's ``chromium`` and ``chromium-driver`` (``make test`` installs them as root via
-tools/install-browser.sh). Missing, the test fails and says what to install: it never skips.
+tools/install-report-deps.sh). Missing, the test fails and says what to install: it never skips.
 """
 
 import functools
