@@ -250,3 +250,11 @@ def test_sweep_writes_csv_and_figure(tmp_path, capsys):
     assert (out / "sweep.png").stat().st_size > 0
     assert main(["sweep", "go-to-point", "--out", str(out)]) == 2
     assert "--param" in capsys.readouterr().err
+
+
+def test_scenarios_and_check_accept_out(tmp_path):
+    assert main(["scenarios", "--out", str(tmp_path / "list.txt")]) == 0
+    listing = (tmp_path / "list.txt").read_text().splitlines()
+    assert any(line.startswith("thesis/fig5.9\tboundary_following") for line in listing)
+    assert main(["check", "go-to-point", "--out", str(tmp_path / "check.txt")]) == 0
+    assert (tmp_path / "check.txt").read_text().startswith("go-to-point: ok")

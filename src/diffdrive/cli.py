@@ -86,15 +86,24 @@ def cmd_run(args: argparse.Namespace) -> int:
     scenarios = load_scenarios(args.scenario, args.set or [])
     base_name = scenarios[0].name.split("[", 1)[0]
     out = Path(args.out) if args.out else _default_out(base_name)
-    if len(scenarios) == 1:
-        trajs = [simulate(scenarios[0])]
-    elif all(isinstance(sc.controller, Controller) for sc in scenarios):
-        try:
-            trajs = simulate_batch(scenarios)
-        except ValueError:  # runs that cannot share a batch run one by one
+    status = None
+    if not args.quiet and sys.stderr.isatty():  # a spinner while the runs go
+        runs = f"{len(scenarios)} runs" if len(scenarios) > 1 else "1 run"
+        status = _console(stderr=True).status(f"running {base_name} ({runs})")
+        status.start()
+    try:
+        if len(scenarios) == 1:
+            trajs = [simulate(scenarios[0])]
+        elif all(isinstance(sc.controller, Controller) for sc in scenarios):
+            try:
+                trajs = simulate_batch(scenarios)
+            except ValueError:  # runs that cannot share a batch run one by one
+                trajs = [simulate(sc) for sc in scenarios]
+        else:
             trajs = [simulate(sc) for sc in scenarios]
-    else:
-        trajs = [simulate(sc) for sc in scenarios]
+    finally:
+        if status is not None:
+            status.stop()
     written: list[Path] = []
     if len(trajs) == 1:
         written += _write_run(trajs[0], out, not args.no_plot, scenarios[0].world)
@@ -138,16 +147,35 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
     """List the packaged scenarios, one line each."""
+    import re
+    import warnings
+
     from .scenarios import list_packaged, load_scenarios
 
+    lines = []
     for name in list_packaged():
-        scs = load_scenarios(name)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # listing is not running
+            scs = load_scenarios(name)
         sc = scs[0]
         ctrl = getattr(sc.controller, "name", "python")
         runs = f"{len(scs)} runs" if len(scs) > 1 else "1 run"
-        text = sc.description.strip().splitlines()[0] if sc.description.strip() else ""
-        print(f"{name}\t{ctrl}\t{runs}\t{text}")
+        text = " ".join(sc.description.split())
+        first = re.split(r" \(|: |\. ", text, maxsplit=1)[0]
+        lines.append(f"{name}\t{ctrl}\t{runs}\t{first[:80]}")
+    _emit("\n".join(lines) + "\n", args.out)
     return EXIT_OK
+
+
+def _emit(text: str, out: str | None) -> None:
+    """Print ``text``, or write it to the file ``out`` and say so on stderr."""
+    if out:
+        from .sim.trajectory import atomic_write_text
+
+        path = atomic_write_text(Path(out), text)
+        print(f"wrote {path}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -157,10 +185,11 @@ def cmd_check(args: argparse.Namespace) -> int:
     scs = load_scenarios(args.scenario, args.set or [])
     sc = scs[0]
     runs = f", a sweep of {len(scs)} runs" if len(scs) > 1 else ""
-    print(
+    _emit(
         f"{args.scenario}: ok ({sc.name.split('[', 1)[0]}: "
         f"{getattr(sc.controller, 'name', 'python')}, {sc.robot.model} model, "
-        f"{sc.sim.duration:g} s{runs})"
+        f"{sc.sim.duration:g} s{runs})\n",
+        args.out,
     )
     return EXIT_OK
 
@@ -168,23 +197,14 @@ def cmd_check(args: argparse.Namespace) -> int:
 def cmd_analyze(args: argparse.Namespace) -> int:
     """Print the Chapter 4 analysis tables, or write them as JSON."""
     from .analysis.report import analyze, format_text
-    from .sim.trajectory import atomic_write_text
 
     result = analyze()
     if args.json:
         text = json.dumps(result, indent=2, allow_nan=False) + "\n"
-        if args.out:
-            path = atomic_write_text(Path(args.out), text)
-            print(f"wrote {path}", file=sys.stderr)
-        else:
-            sys.stdout.write(text)
     else:
         text = format_text(result)
-        if args.out:
-            path = atomic_write_text(Path(args.out), text)
-            print(f"wrote {path}", file=sys.stderr)
-        else:
-            sys.stdout.write(text if text.endswith("\n") else text + "\n")
+        text = text if text.endswith("\n") else text + "\n"
+    _emit(text, args.out)
     return EXIT_OK
 
 
@@ -377,6 +397,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("scenarios", help="list the packaged scenarios")
+    p.add_argument("--out", help="write the list to this file")
     p.set_defaults(func=cmd_scenarios)
 
     p = sub.add_parser("analyze", help="Chapter 4 analysis: plants, Table 4.1, margins, stability")
@@ -443,6 +464,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("check", help="validate a scenario file")
     p.add_argument("scenario")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
+    p.add_argument("--out", help="write the verdict to this file")
     p.set_defaults(func=cmd_check)
     return parser
 

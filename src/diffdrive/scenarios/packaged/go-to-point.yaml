@@ -1,5 +1,8 @@
 # The thesis's cartesian run (Fig 4.20's gains): from the origin facing +x to (1 m, 1 m).
 name: go-to-point
+description: |
+  Go to a point (section 4.3): the cartesian law with the gains of the thesis's hardware run
+  (k_s = 0.4, k_theta = 0.5), from the origin facing +x to (1 m, 1 m), kinematic model.
 robot:
   wheel_radius: 0.019       # m
   wheel_separation: 0.099   # m
