@@ -19,8 +19,9 @@ import time
 from datetime import UTC, datetime
 from pathlib import Path
 
+from results import write_section
+
 HERE = Path(__file__).resolve().parent
-RESULTS = HERE / "RESULTS.md"
 SECTION = "bench_reproduce"
 EXE = [sys.executable, "-m", "diffdrive.cli"]
 
@@ -29,22 +30,6 @@ def timed(cmd: list[str], env: dict[str, str]) -> float:
     start = time.perf_counter()
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     return time.perf_counter() - start
-
-
-def write_section(text: str) -> None:
-    """Replace this benchmark's delimited section of RESULTS.md, leaving the rest alone."""
-    begin, end = f"<!-- {SECTION} -->", f"<!-- /{SECTION} -->"
-    block = f"{begin}\n{text}\n{end}"
-    old = RESULTS.read_text() if RESULTS.exists() else "# Benchmark results\n"
-    i, j = old.find(begin), old.find(end)
-    new = (
-        old[:i] + block + old[j + len(end) :]
-        if i >= 0 and j > i
-        else (old.rstrip("\n") + "\n\n" + block + "\n")
-    )
-    tmp = RESULTS.with_suffix(".md.tmp")
-    tmp.write_text(new)
-    os.replace(tmp, RESULTS)
 
 
 def main() -> int:
@@ -92,7 +77,7 @@ def main() -> int:
     )
     print(text)
     if args.write:
-        write_section(text)
+        write_section(SECTION, text)
     return 0 if ok else 1
 
 

@@ -37,6 +37,7 @@ from typing import Any
 import numba
 import numpy as np
 from numba import njit
+from results import RESULTS, write_section
 
 from diffdrive.controllers import make_controller
 from diffdrive.robot import Robot
@@ -45,7 +46,6 @@ from diffdrive.sim.simulate import pack_params, run_key
 
 HERE = Path(__file__).resolve().parent
 BUILD = HERE / "build"
-RESULTS = HERE / "RESULTS.md"
 SECTION = "bench_sim"
 
 # the law and the run, shared by every case and by the C loop
@@ -430,7 +430,7 @@ def main(argv: list[str] | None = None) -> int:
     text = "\n".join(lines)
     print(text)
     if args.write:
-        write_section(text)
+        write_section(SECTION, text)
         print(f"\nwrote the {SECTION} section of {RESULTS.relative_to(HERE.parent)}")
     if not pose_ok:
         print(f"FAIL: C loop and simulate disagree by {pos_err:.3e} m", file=sys.stderr)
@@ -540,21 +540,6 @@ def report(cases: list[Case], info: dict[str, str], **d: Any) -> list[str]:
 
 def fmt_pose(pose: tuple[float, ...]) -> str:
     return "(" + ", ".join(f"{v:.9f}" for v in pose) + ")"
-
-
-def write_section(text: str) -> None:
-    """Replace this benchmark's delimited section of RESULTS.md, leaving the rest alone."""
-    begin, end = f"<!-- {SECTION} -->", f"<!-- /{SECTION} -->"
-    block = f"{begin}\n{text}\n{end}"
-    old = RESULTS.read_text() if RESULTS.exists() else "# Benchmark results\n"
-    i, j = old.find(begin), old.find(end)
-    if i >= 0 and j > i:
-        new = old[:i] + block + old[j + len(end) :]
-    else:
-        new = old.rstrip("\n") + "\n\n" + block + "\n"
-    tmp = RESULTS.with_suffix(".md.tmp")
-    tmp.write_text(new)
-    os.replace(tmp, RESULTS)
 
 
 if __name__ == "__main__":

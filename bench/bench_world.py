@@ -14,16 +14,13 @@ import argparse
 import math
 import os
 import platform
-import re
 import time
-from pathlib import Path
 
 import numpy as np
+from results import RESULTS, write_section
 
 from diffdrive.world import World, distance, raycast
 
-RESULTS = Path(__file__).with_name("RESULTS.md")
-BEGIN, END = "<!-- bench_world -->", "<!-- /bench_world -->"
 N_QUERIES = 200_000
 SIDE = 10.0  # m, the square the segments and queries lie in
 
@@ -96,18 +93,6 @@ def run() -> tuple[str, float, float]:
     return table, d_ratio, r_ratio
 
 
-def write_section(table: str, path: Path = RESULTS) -> None:
-    """Replace this script's section of RESULTS.md (between its markers), or append it."""
-    section = f"{BEGIN}\n{table}\n{END}"
-    text = path.read_text() if path.exists() else "# Benchmark results\n"
-    pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.DOTALL)
-    if pattern.search(text):
-        text = pattern.sub(lambda _: section, text)
-    else:
-        text = text.rstrip("\n") + "\n\n" + section + "\n"
-    path.write_text(text)
-
-
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write", action="store_true", help="record the table in RESULTS.md")
@@ -115,5 +100,5 @@ if __name__ == "__main__":
     table, d_ratio, r_ratio = run()
     print(table)
     if args.write:
-        write_section(table)
+        write_section("bench_world", table)
         print(f"\nwrote {RESULTS}")

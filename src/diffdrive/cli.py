@@ -6,10 +6,11 @@ Exit codes: 0 success, 2 bad input (a message, never a traceback), 1 anything el
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +36,27 @@ def _console(stderr: bool = False) -> Any:
     from rich.console import Console
 
     return Console(stderr=stderr, highlight=False, soft_wrap=True)
+
+
+@contextlib.contextmanager
+def _progress_bar(what: str) -> Iterator[Callable[[int, int, str], None]]:
+    """A rich progress bar on stderr; yields ``update(done, total, description)``."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    with Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=_console(stderr=True),
+        transient=True,
+    ) as bar:
+        task = bar.add_task(what, total=None)
+
+        def update(done: int, total: int, description: str) -> None:
+            bar.update(task, completed=done, total=total, description=description)
+
+        yield update
 
 
 def _default_out(name: str) -> Path:
@@ -217,20 +239,10 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     if quiet:
         result = reproduce(out, only=args.only, n_jobs=args.jobs)
     else:
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-        with Progress(
-            "[progress.description]{task.description}",
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeElapsedColumn(),
-            console=_console(stderr=True),
-            transient=True,
-        ) as bar:
-            task = bar.add_task("reproducing", total=None)
+        with _progress_bar("reproducing") as update:
 
             def tick(fig: str, done: int, total: int) -> None:
-                bar.update(task, completed=done, total=total, description=f"done {fig}")
+                update(done, total, f"done {fig}")
 
             result = reproduce(out, only=args.only, n_jobs=args.jobs, progress=tick)
     if not args.quiet:
@@ -351,18 +363,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if quiet:
         csv_path = run()
     else:
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-        with Progress(
-            "[progress.description]{task.description}",
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeElapsedColumn(),
-            console=_console(stderr=True),
-            transient=True,
-        ) as bar:
-            task = bar.add_task("sweeping", total=None)
-            csv_path = run(lambda done, total: bar.update(task, completed=done, total=total))
+        with _progress_bar("sweeping") as update:
+            csv_path = run(lambda done, total: update(done, total, "sweeping"))
     if not args.quiet:
         import csv
 
