@@ -3,6 +3,7 @@
 # Debian's AVR toolchain and Arduino core for the ATmega328P builds.
 # As root, installs with apt-get; otherwise says what to install and exits 1.
 set -eu
+. "$(dirname "$0")/../tools/apt-ensure.sh"
 
 PACKAGES="gcc make gcc-avr avr-libc binutils-avr arduino-core-avr"
 ARDUINO_AVR="${ARDUINO_AVR:-/usr/share/arduino/hardware/arduino/avr}"
@@ -16,19 +17,4 @@ have_all() {
     return 0
 }
 
-if have_all; then
-    exit 0
-fi
-
-if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
-    echo "install-deps: installing $PACKAGES"
-    apt-get update
-    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $PACKAGES
-    have_all || { echo "install-deps: still missing tools after apt-get" >&2; exit 1; }
-    exit 0
-fi
-
-echo "install-deps: the firmware build needs these Debian packages:" >&2
-echo "    sudo apt-get install -y $PACKAGES" >&2
-echo "(the Arduino core is expected under $ARDUINO_AVR; set ARDUINO_AVR to override)" >&2
-exit 1
+apt_ensure "firmware" "$PACKAGES" have_all

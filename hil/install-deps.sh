@@ -3,6 +3,7 @@
 # (../firmware/install-deps.sh): simavr's library and headers, libelf and pkg-config.
 # As root, installs with apt-get; otherwise says what to install and exits 1.
 set -eu
+. "$(dirname "$0")/../tools/apt-ensure.sh"
 
 PACKAGES="simavr libsimavr-dev libelf-dev pkg-config"
 
@@ -15,18 +16,4 @@ have_all() {
     return 0
 }
 
-if have_all; then
-    exit 0
-fi
-
-if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
-    echo "install-deps: installing $PACKAGES"
-    apt-get update
-    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $PACKAGES
-    have_all || { echo "install-deps: still missing simavr files after apt-get" >&2; exit 1; }
-    exit 0
-fi
-
-echo "install-deps: the HIL harness needs these Debian packages:" >&2
-echo "    sudo apt-get install -y $PACKAGES" >&2
-exit 1
+apt_ensure "hil" "$PACKAGES" have_all
