@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from diffdrive.angles import wrap_angle, wrap_to_pi
+from diffdrive.behaviours import BoundaryFollowingConfig, Bug2Config, SwitchingConfig
 from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
 from diffdrive.controllers.cartesian import CartesianConfig, cartesian_command
 from diffdrive.controllers.path import PathConfig, path_command
@@ -33,6 +34,7 @@ from diffdrive.controllers.posture import REVERSE_HYSTERESIS, PostureConfig, pos
 from diffdrive.controllers.wheel_pi import FirmwarePIConfig, wheel_pi_step
 from diffdrive.odometry import odometry_increment
 from diffdrive.sensors import sharp
+from diffdrive.world import World, nearest_point, raycast
 
 ROOT = Path(__file__).resolve().parents[1]
 HEADER = ROOT / "firmware" / "tests" / "vectors" / "ddc_vectors.h"
@@ -43,6 +45,12 @@ SEED = 20240611
 #: Tolerances the C tests apply: |c - ref| <= ATOL + RTOL * |ref| (float against double).
 ATOL = 1e-5
 RTOL = 1e-5
+#: The behaviours' commands: each turns world points (float) into bearings, and the turn gain
+#: (up to 7 here) multiplies their error, so they get a looser absolute tolerance [m/s, rad/s].
+BEHAVIOUR_ATOL = 1e-4
+BEHAVIOUR_RTOL = 1e-4
+#: Readings per behaviour sample in the vectors (unused ones are padded with "none").
+READINGS_MAX = 5
 
 
 def _fmt(value: float) -> str:
@@ -287,6 +295,266 @@ def render_sharp_table() -> str:
     )
 
 
+# ---- the avoidance behaviours: closed-loop sample sequences ---------------------------------
+#: Worlds of the behaviour vectors: the thesis's wall (Fig 5.4), the pocket of Fig 5.9, a post.
+BEHAVIOUR_WORLDS = (
+    [{"segment": [[0.5, 0.3], [0.5, 0.7]]}],
+    [
+        {"segment": [[0.5, 0.3], [0.5, 0.7]]},
+        {"segment": [[0.3, 0.3], [0.5, 0.3]]},
+        {"segment": [[0.3, 0.7], [0.5, 0.7]]},
+        {"segment": [[0.3, 0.6], [0.3, 0.7]]},
+    ],
+    [{"circle": {"center": [0.45, 0.5], "radius": 0.12}}, {"segment": [[0.8, 0.6], [0.8, 1.2]]}],
+)
+
+
+def _sense(world: World, kind: str, x: float, y: float, th: float) -> list[list[float]]:
+    """Readings ``[range, angle, mount_x, mount_y, flag]`` of one of three sensor set-ups."""
+    out: list[list[float]] = []
+    if kind == "nearest":  # the ideal sensor: the true nearest point, from the centre
+        px, py = (float(v) for v in nearest_point(world, [x, y]))
+        out.append([math.hypot(px - x, py - y), math.atan2(py - y, px - x) - th, 0.0, 0.0, 0.0])
+        return out
+    if kind == "ring":  # five rays from a 5 cm ring, 4 cm minimum and 0.8 m maximum range
+        mounts = [(k - 2) * math.pi / 4 for k in range(5)]
+        lo, hi = 0.04, 0.8
+    else:  # one forward Sharp-like ray from 3 cm ahead: 0.2 to 1.5 m
+        mounts = [0.0]
+        lo, hi = 0.2, 1.5
+    for a in mounts:
+        r0 = 0.05 if kind == "ring" else 0.03
+        mx, my = r0 * math.cos(a), r0 * math.sin(a)
+        ox = x + math.cos(th) * mx - math.sin(th) * my
+        oy = y + math.sin(th) * mx + math.cos(th) * my
+        d = float(raycast(world, [ox, oy], th + a))
+        if d < lo:
+            out.append([lo, a, mx, my, 1.0])
+        elif d > hi:
+            out.append([math.inf, a, mx, my, 2.0])
+        else:
+            out.append([d, a, mx, my, 0.0])
+    return out
+
+
+def _obs(readings: list[list[float]]) -> np.ndarray:
+    from diffdrive.observation import make_observation
+
+    return make_observation([(r[0], r[1], r[2], r[3], int(r[4])) for r in readings])
+
+
+def _padded(readings: list[list[float]]) -> list[float]:
+    flat: list[float] = []
+    for i in range(READINGS_MAX):
+        flat.extend(readings[i] if i < len(readings) else [math.inf, 0.0, 0.0, 0.0, 2.0])
+    return flat
+
+
+def _near_seam(values: Iterable[float], eps: float) -> bool:
+    return any(abs(v) < eps for v in values)
+
+
+def _seams(
+    params: np.ndarray, obs: np.ndarray, x: float, y: float, th: float, gx: float, gy: float
+) -> list[float]:
+    """Signed distances to the seams every behaviour shares (skip the sample near one)."""
+    from diffdrive.behaviours.common import nearest_obstacle
+
+    d_o, xo, yo = nearest_obstacle(obs, x, y, th)
+    d_goal = math.hypot(gx - x, gy - y)
+    seams = [d_goal - params[2], d_goal - 2e-3]
+    seams.append(abs(wrap_angle(math.atan2(gy - y, gx - x) - th)) - math.pi)
+    if d_o < math.inf:
+        seams.append(abs(wrap_angle(math.atan2(y - yo, x - xo) - th)) - math.pi)
+    return seams
+
+
+def _rollout(
+    kind: int,
+    params: np.ndarray,
+    world: World,
+    sensor: str,
+    start: Sequence[float],
+    goal: Sequence[float],
+    steps: int,
+    extra_seams: Callable[..., list[float]],
+    state_cols: Callable[[np.ndarray], list[float]],
+    rng: np.random.Generator,
+) -> list[tuple[list[float], list[float], list[float], list[float]]]:
+    """Closed-loop samples ``(inputs, state before, state after, command)`` of one behaviour."""
+    from diffdrive.behaviours.dispatch import behaviour_step
+
+    x, y, th = start
+    gx, gy = goal
+    g = np.array([gx, gy, 0.0, 0.0])
+    state = np.zeros(CONTROLLER_STATE_SIZE)
+    out = []
+    for k in range(steps):
+        readings = _sense(world, sensor, x, y, th)
+        obs = _obs(readings)
+        before = state_cols(state)
+        seams = _seams(params, obs, x, y, th, gx, gy) + extra_seams(params, state, obs, x, y, th)
+        v, omega = behaviour_step(kind, params, state, x, y, th, g, 0.1 * k, 0.1, obs)
+        if not _near_seam(seams, 1e-3):
+            inputs = [x, y, th, gx, gy, float(len(readings)), *_padded(readings)]
+            out.append((inputs, before, state_cols(state), [v, omega]))
+        # a little heading noise, as odometry would give, so the runs do not repeat
+        x, y, th = x + 0.1 * v * math.cos(th), y + 0.1 * v * math.sin(th), th + 0.1 * omega
+        th += float(rng.normal(0.0, 0.01))
+    return out
+
+
+def _behaviour_runs() -> list[tuple[int, int, str, tuple[float, float, float]]]:
+    """(world, start index, sensor) combinations of the behaviour rollouts."""
+    starts = ((0.0, 0.0, 0.0), (0.0, 0.2, 0.5), (0.1, 0.9, -0.8))
+    return [
+        (w, s, sensor, starts[s])
+        for w in range(3)
+        for s in range(3)
+        for sensor in ("nearest", "ring", "sharp")
+    ]
+
+
+def switching_configs() -> list[SwitchingConfig]:
+    return [
+        SwitchingConfig(),
+        SwitchingConfig(
+            k_s=0.1,
+            k_theta=0.7,
+            k_o=0.1,
+            k_theta_o=0.7,
+            d_avoid=0.10,
+            d_clear=0.12,
+            guard_distance=0.0,
+            v_max=0.1,
+        ),
+        SwitchingConfig(
+            k_o=0.3,
+            k_theta_o=1.5,
+            d_avoid=0.3,
+            d_clear=0.4,
+            v_max=0.1,
+            omega_max=2.0,
+            stop_radius=0.04,
+            guard_distance=0.1,
+            guard_gain=2.0,
+        ),
+    ]
+
+
+def boundary_configs() -> list[BoundaryFollowingConfig]:
+    return [
+        BoundaryFollowingConfig(),
+        BoundaryFollowingConfig(
+            k_s=0.1,
+            k_theta=7.0,
+            k_o=0.5,
+            k_theta_o=7.0,
+            d_avoid=0.04,
+            d_follow=0.07,
+            guard_distance=0.0,
+            v_max=0.1,
+        ),
+        BoundaryFollowingConfig(
+            k_theta_o=6.0,
+            d_avoid=0.35,
+            d_follow=0.6,
+            k_d=20.0,
+            v_max=0.1,
+            omega_max=2.0,
+            stop_radius=0.04,
+            direction="cw",
+        ),
+        BoundaryFollowingConfig(direction="ccw", k_d=0.0, progress=0.0),
+        Bug2Config(mline_tolerance=0.03),
+    ]
+
+
+def switching_rows(rng: np.random.Generator) -> list[list[float]]:
+    from diffdrive.behaviours.switching import SWITCHING_KIND
+
+    def seams(params, state, obs, x, y, th):
+        from diffdrive.behaviours.common import nearest_obstacle
+
+        d_o = nearest_obstacle(obs, x, y, th)[0]
+        return [d_o - params[-2], d_o - params[-1]] if d_o < math.inf else []
+
+    rows: list[list[float]] = []
+    for ci, cfg in enumerate(switching_configs()):
+        for w, _, sensor, start in _behaviour_runs():
+            world = World.from_spec(BEHAVIOUR_WORLDS[w])
+            run = _rollout(
+                SWITCHING_KIND,
+                cfg.pack(),
+                world,
+                sensor,
+                start,
+                (1.0, 1.0),
+                40,
+                seams,
+                lambda s: [s[-1]],
+                rng,
+            )
+            for inputs, before, after, cmd in run[::3]:
+                rows.append([float(ci), *inputs, *before, *after, *cmd])
+    return rows
+
+
+def boundary_rows(rng: np.random.Generator) -> list[list[float]]:
+    from diffdrive.behaviours.boundary import BOUNDARY_KIND, BUG2_KIND
+    from diffdrive.behaviours.common import nearest_obstacle
+
+    def seams(params, state, obs, x, y, th):
+        g = params[5 + 6 :]
+        d_avoid, d_follow, k_d, progress = g[2], g[3], g[4], g[6]
+        d_o, xo, yo = nearest_obstacle(obs, x, y, th)
+        if not d_o < math.inf:
+            return []
+        d_ref = 0.5 * (d_avoid + d_follow)
+        gx, gy = 1.0, 1.0
+        out = [d_o - d_avoid, d_o - d_follow, d_o - d_ref]
+        out.append(math.cos(math.atan2(gy - y, gx - x) - math.atan2(yo - y, xo - x)) * 10)
+        out.append(math.hypot(gx - x, gy - y) - (state[1] - progress))
+        bearing, bao = math.atan2(gy - y, gx - x), math.atan2(y - yo, x - xo)
+        ccw = abs(wrap_angle(bao + 0.5 * math.pi - bearing))
+        cw = abs(wrap_angle(bao - 0.5 * math.pi - bearing))
+        out.append(ccw - cw)
+        out.append(abs(k_d * (d_o - d_ref)) - math.pi / 3.0)
+        s = state[0] if state[0] != 0.0 else 1.0
+        for sign in (s, -s):
+            delta = min(max(k_d * (d_o - d_ref), -math.pi / 3), math.pi / 3)
+            out.append(abs(wrap_angle(bao + sign * (0.5 * math.pi + delta) - th)) - math.pi)
+        if g[7] > 0.0 and state[2] != 0.0:
+            sx, sy = state[3], state[4]
+            lx, ly = gx - sx, gy - sy
+            out.append(abs(lx * (y - sy) - ly * (x - sx)) / math.hypot(lx, ly) - g[7])
+        return out
+
+    def cols(s: np.ndarray) -> list[float]:
+        return [s[-1], s[0], s[1], s[2], s[3], s[4]]
+
+    rows: list[list[float]] = []
+    for ci, cfg in enumerate(boundary_configs()):
+        kind = BUG2_KIND if isinstance(cfg, Bug2Config) else BOUNDARY_KIND
+        for w, _, sensor, start in _behaviour_runs():
+            world = World.from_spec(BEHAVIOUR_WORLDS[w])
+            run = _rollout(kind, cfg.pack(), world, sensor, start, (1.0, 1.0), 60, seams, cols, rng)
+            for inputs, before, after, cmd in run[::3]:
+                rows.append([float(ci), *inputs, *before, *after, *cmd])
+    return rows
+
+
+def _config_rows(configs: Sequence[object]) -> list[list[float]]:
+    return [[float(v) for v in cfg.pack()] for cfg in configs]  # type: ignore[attr-defined]
+
+
+_READING_COLS = [f"r{i}_{f}" for i in range(READINGS_MAX) for f in "range angle mx my flag".split()]
+_SAMPLE_COLS = ["config", "x", "y", "theta", "gx", "gy", "n", *_READING_COLS]
+_LIMIT_COLS = "v_max omega_max stop_r guard_d guard_gain".split()
+_GOAL_COLS = "k_s k_theta g_v_max g_omega_max g_stop_r g_singular_r".split()
+_BOUNDARY_COLS = "k_o k_theta_o d_avoid d_follow k_d direction progress mline_tol".split()
+_BOUNDARY_STATE = "mode direction d_tau has_start start_x start_y".split()
+
 SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[list[float]]]]] = [
     ("wrap", ["angle", "wrapped"], wrap_rows),
     (
@@ -316,6 +584,25 @@ SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[li
         path_rows,
     ),
     ("ir", ["adc", "distance", "flag"], ir_rows),
+    (
+        "switching_config",
+        [*_LIMIT_COLS, *_GOAL_COLS, "k_o", "k_theta_o", "d_avoid", "d_clear"],
+        lambda rng: _config_rows(switching_configs()),
+    ),
+    ("switching", [*_SAMPLE_COLS, "mode_in", "mode_out", "v", "omega"], switching_rows),
+    (
+        "boundary_config",
+        [*_LIMIT_COLS, *_GOAL_COLS, *_BOUNDARY_COLS],
+        lambda rng: _config_rows(boundary_configs()),
+    ),
+    (
+        "boundary",
+        [*_SAMPLE_COLS]
+        + [f"{c}_in" for c in _BOUNDARY_STATE]
+        + [f"{c}_out" for c in _BOUNDARY_STATE]
+        + ["v", "omega"],
+        boundary_rows,
+    ),
 ]
 
 
@@ -339,6 +626,9 @@ def render() -> str:
         "",
         f"#define DDC_VEC_ATOL {ATOL!r}",
         f"#define DDC_VEC_RTOL {RTOL!r}",
+        f"#define DDC_VEC_BEHAVIOUR_ATOL {BEHAVIOUR_ATOL!r}",
+        f"#define DDC_VEC_BEHAVIOUR_RTOL {BEHAVIOUR_RTOL!r}",
+        f"#define DDC_VEC_READINGS_MAX {READINGS_MAX}",
         "",
     ]
     for name, columns, make in SECTIONS:

@@ -9,6 +9,8 @@
 
 #include "ddc_abi.h"
 #include "ddc_angles.h"
+#include "ddc_avoid_common.h"
+#include "ddc_boundary.h"
 #include "ddc_cartesian.h"
 #include "ddc_drive.h"
 #include "ddc_limiter.h"

@@ -1,32 +1,41 @@
-/* avoid_obstacles: go to a point and steer away from what the forward IR sensor sees, by
- * switching between the cartesian law and an avoid behaviour (thesis 5.1, listing A.3 done
- * right).
+/* avoid_obstacles: go to a point round what the forward IR sensor sees, by boundary following
+ * (thesis 5.3; the job listing A.3 attempted with switching).
+ *
+ * The law is ddc_boundary_step, the same state machine as diffdrive's boundary_following:
+ * go to goal until an obstacle that blocks the goal is nearer than D_FOLLOW, then follow
+ * its boundary in one direction, chosen once per boundary, with the distance-keeping term;
+ * avoid when nearer than D_AVOID; leave when closer to the goal than on arrival and the way
+ * is clear. A single forward sensor always puts the obstacle dead ahead, where the away
+ * heading of a switching law is +-pi and its turn flips sign from sample to sample; the
+ * follow heading is +-pi/2 from it, a turn with a steady sign.
  *
  * Differences from listing A.3, on purpose: the IR count is converted to a distance by the
- * sensor's characteristic (a count above 400 is about 29 cm, not 20 cm), with "too close"
- * and "out of range" told apart; the obstacle point is placed at the measured range; the
- * distance to it uses (y_t - y) where the sketch has (y_t - x); the away heading is
- * atan2(y - y_o, x - x_o), not a negated arctangent; headings are wrapped; the avoid mode
- * has a hysteresis so it does not chatter; the loop runs on a Timer2 tick.
+ * sensor's characteristic, with "too close" and "out of range" told apart (too close puts
+ * the obstacle at the sensor, out of range sees nothing); the distances use (y_t - y) where
+ * the sketch has (y_t - x); headings are wrapped; the loop runs on a Timer2 tick.
  */
 #include <ddc.h>
 #include <ddc_port.h>
 
 /* ---- goal and gains ------------------------------------------------------------------- */
-static const float GOAL_X = 1.0f;          /* [m] */
-static const float GOAL_Y = 1.0f;          /* [m] */
-static const float K_S = 0.3f;             /* go-to-goal distance gain [1/s] (A.3: 0.3) */
-static const float K_THETA = 1.0f;         /* go-to-goal heading gain [1/s] (A.3: 1) */
-static const float K_DO = 0.3f;            /* avoid speed gain [1/s] */
-static const float K_THETA_O = 1.5f;       /* avoid heading gain [1/s] */
-static const float AVOID_DISTANCE = 0.30f; /* avoid below this obstacle distance [m] */
-static const float HYSTERESIS = 0.10f;     /* back to the goal above 0.40 m [m] */
-static const float V_MAX = 0.10f;          /* [m/s] */
-static const float OMEGA_MAX = 2.0f;       /* [rad/s] */
-static const float ACCEL_MAX = 0.25f;      /* [m/s^2] */
-static const float ALPHA_MAX = 5.0f;       /* [rad/s^2] */
-static const float STOP_RADIUS = 0.04f;    /* [m] */
-static const uint8_t TICK_MS = 100;        /* control period [ms], 10..100 */
+static const float GOAL_X = 1.0f;         /* [m] */
+static const float GOAL_Y = 1.0f;         /* [m] */
+static const float K_S = 0.3f;            /* go-to-goal distance gain [1/s] (A.3: 0.3) */
+static const float K_THETA = 1.0f;        /* go-to-goal heading gain [1/s] (A.3: 1) */
+static const float K_O = 0.5f;            /* follow and avoid speed gain [1/s] */
+static const float K_THETA_O = 6.0f;      /* follow and avoid turn gain [1/s] */
+static const float D_AVOID = 0.35f;       /* avoid below this obstacle distance [m] */
+static const float D_FOLLOW = 0.60f;      /* follow a blocking obstacle below this [m] */
+static const float K_D = 20.0f;           /* distance-keeping gain [rad/m] */
+static const float PROGRESS = 0.01f;      /* leave when this much closer than on arrival [m] */
+static const float GUARD_DISTANCE = 0.07f; /* no approach inside this [m] */
+static const float GUARD_GAIN = 1.0f;     /* approach rate beyond it [1/s] */
+static const float V_MAX = 0.10f;         /* [m/s] */
+static const float OMEGA_MAX = 2.0f;      /* [rad/s] */
+static const float ACCEL_MAX = 0.25f;     /* [m/s^2] */
+static const float ALPHA_MAX = 5.0f;      /* [rad/s^2] */
+static const float STOP_RADIUS = 0.04f;   /* [m] */
+static const uint8_t TICK_MS = 100;       /* control period [ms], 10..100 */
 
 /* ---- the robot ------------------------------------------------------------------------ */
 static const float WHEEL_RADIUS = 0.019f;
@@ -34,13 +43,13 @@ static const float WHEEL_SEPARATION = 0.099f;
 static const uint16_t TICKS_PER_REV = 20;
 
 static ddc_odometry_config_t odometry;
-static ddc_switching_config_t behaviour;
+static ddc_boundary_config_t behaviour;
 static ddc_ir_config_t ir;
 static ddc_twist_limiter_config_t limits;
 static ddc_drive_config_t drive;
 
 static ddc_pose_t pose;
-static ddc_switching_t switching;
+static ddc_boundary_t boundary;
 static ddc_twist_limiter_t limiter;
 static ddc_drive_t wheels;
 static const ddc_point_t goal = {GOAL_X, GOAL_Y};
@@ -50,16 +59,25 @@ void setup()
 {
     ddc_odometry_config_init(&odometry, WHEEL_RADIUS, WHEEL_SEPARATION, TICKS_PER_REV,
                              DDC_ODOMETRY_ARC);
+    behaviour.limits.v_max = V_MAX;
+    behaviour.limits.omega_max = OMEGA_MAX;
+    behaviour.limits.stop_radius = STOP_RADIUS;
+    behaviour.limits.guard_distance = GUARD_DISTANCE;
+    behaviour.limits.guard_gain = GUARD_GAIN;
     behaviour.goal_law.k_s = K_S;
     behaviour.goal_law.k_theta = K_THETA;
-    behaviour.goal_law.v_max = V_MAX;
-    behaviour.goal_law.omega_max = OMEGA_MAX;
-    behaviour.goal_law.stop_radius = STOP_RADIUS;
+    behaviour.goal_law.v_max = INFINITY; /* the behaviour's limits apply */
+    behaviour.goal_law.omega_max = INFINITY;
+    behaviour.goal_law.stop_radius = 0.0f;
     behaviour.goal_law.singular_radius = 0.001f;
-    behaviour.k_do = K_DO;
+    behaviour.k_o = K_O;
     behaviour.k_theta_o = K_THETA_O;
-    behaviour.avoid_distance = AVOID_DISTANCE;
-    behaviour.hysteresis = HYSTERESIS;
+    behaviour.d_avoid = D_AVOID;
+    behaviour.d_follow = D_FOLLOW;
+    behaviour.k_d = K_D;
+    behaviour.progress = PROGRESS;
+    behaviour.mline_tolerance = 0.0f;
+    behaviour.direction = DDC_BOUNDARY_AUTO;
     ddc_ir_config_sharp(&ir);
     limits.v.max_value = V_MAX;
     limits.v.max_rate = ACCEL_MAX;
@@ -73,7 +91,7 @@ void setup()
     pose.x = 0.0f;
     pose.y = 0.0f;
     pose.theta = 0.0f;
-    ddc_switching_reset(&switching);
+    ddc_boundary_reset(&boundary);
     ddc_twist_limiter_reset(&limiter);
     ddc_drive_reset(&wheels);
     tick_s = 0.001f * (float)ddc_port_init(TICK_MS);
@@ -84,10 +102,7 @@ void loop()
     uint16_t counts[2];
     float ticks[2];
     float pwm[2];
-    float range;
-    uint8_t switched;
-    ddc_point_t seen;
-    const ddc_point_t *obstacle = 0;
+    ddc_reading_t ahead; /* the forward sensor, at the robot's centre */
     ddc_twist_t cmd;
     float dt = tick_s * (float)ddc_port_tick_wait();
 
@@ -96,13 +111,12 @@ void loop()
     ticks[DDC_RIGHT] = (float)counts[DDC_RIGHT];
     ddc_odometry_step(&odometry, &pose, ticks[DDC_LEFT], ticks[DDC_RIGHT]);
 
-    /* too close reads as the nearest rated range: still an obstacle right ahead */
-    if (ddc_ir_distance(&ir, ddc_port_read_range_adc(), &range) != DDC_IR_OUT_OF_RANGE) {
-        ddc_obstacle_ahead(&pose, range, &seen);
-        obstacle = &seen;
-    }
-    if (ddc_switching_step(&behaviour, &switching, &pose, &goal, obstacle, &cmd, &switched)
-        == DDC_SWITCHING_STOPPED) {
+    ahead.angle = 0.0f;
+    ahead.mount_x = 0.0f;
+    ahead.mount_y = 0.0f;
+    ahead.flag = ddc_ir_distance(&ir, ddc_port_read_range_adc(), &ahead.range);
+    ddc_boundary_step(&behaviour, &boundary, &pose, &goal, &ahead, 1, &cmd);
+    if (ddc_avoid_goal_distance(&pose, &goal) <= STOP_RADIUS) {
         ddc_twist_limiter_reset(&limiter);
         ddc_drive_reset(&wheels);
         ddc_port_set_pwm(0, 0);

@@ -1,0 +1,91 @@
+/* What the obstacle-avoidance behaviours share: range readings, the obstacle estimate, the
+ * approach guard and the command limits (diffdrive.behaviours.common).
+ *
+ * A reading is one range sensor's sample: range [m], the beam's angle [rad] and the sensor's
+ * mount (x, y) [m] in the robot's frame, and a flag (DDC_READING_*, the same codes as
+ * ddc_ir_distance() returns). Its obstacle point in the world is computed from the pose the
+ * behaviour is fed: x_o = x + mx cos(theta) - my sin(theta) + range cos(theta + angle), and
+ * likewise for y_o. A "too close" reading is put at the sensor itself (the worst case: the
+ * sensor only knows that something is nearer than its minimum range); a reading flagged
+ * "none", or with an infinite range, is skipped. d_o is the distance from the robot's centre
+ * to the nearest such point (eq 5.4).
+ *
+ * Guard (beyond the thesis): with guard_distance > 0 the forward speed is limited, for every
+ * obstacle point seen at bearing a from the heading, so that the robot approaches it no
+ * faster than guard_gain (d - guard_distance), and not at all inside guard_distance.
+ *
+ * Limits: inside stop_radius of the goal the command is zero; otherwise v and omega are
+ * clamped at v_max and omega_max (INFINITY = none) and the guard is applied to v.
+ */
+#ifndef DDC_AVOID_COMMON_H
+#define DDC_AVOID_COMMON_H
+
+#include "ddc_types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DDC_READING_VALID 0
+#define DDC_READING_TOO_CLOSE 1
+#define DDC_READING_NONE 2
+
+/* One range reading (see above). */
+typedef struct {
+    float range;   /* [m], INFINITY when nothing is seen */
+    float angle;   /* beam direction in the robot's frame [rad] */
+    float mount_x; /* sensor position in the robot's frame [m] */
+    float mount_y;
+    uint8_t flag; /* DDC_READING_* */
+} ddc_reading_t;
+
+/* The five parameters every behaviour starts with, in diffdrive's pack() order. */
+typedef struct {
+    float v_max;          /* [m/s], > 0, may be INFINITY */
+    float omega_max;      /* [rad/s], > 0, may be INFINITY */
+    float stop_radius;    /* distance to the goal [m] inside which the command is zero */
+    float guard_distance; /* [m], >= 0; 0 turns the guard off */
+    float guard_gain;     /* [1/s], > 0 */
+} ddc_avoid_limits_t;
+
+/* World point of one reading; returns 0 (point untouched) when the reading sees nothing. */
+uint8_t ddc_reading_point(const ddc_reading_t *reading, const ddc_pose_t *pose,
+                          ddc_point_t *point);
+
+/* The nearest obstacle point of all readings and its distance from the centre *d_o.
+ * Returns 1 if any reading sees something; else 0, *d_o = INFINITY, point = (0, 0). */
+uint8_t ddc_avoid_nearest(const ddc_reading_t *readings, uint8_t count, const ddc_pose_t *pose,
+                          ddc_point_t *point, float *d_o);
+
+/* Heading error [rad] to the direction pointing away from obstacle (eqs 5.3, 5.5), wrapped. */
+float ddc_avoid_away_error(const ddc_pose_t *pose, const ddc_point_t *obstacle);
+
+/* v [m/s] limited by the guard for every obstacle point the readings see. */
+float ddc_avoid_guard_speed(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,
+                            uint8_t count, const ddc_pose_t *pose, float v);
+
+/* Apply stop_radius (d_goal [m] is the distance to the goal), v_max, omega_max and then the
+ * guard to (v, omega); writes *command. */
+void ddc_avoid_finish(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,
+                      uint8_t count, const ddc_pose_t *pose, float v, float omega, float d_goal,
+                      ddc_twist_t *command);
+
+/* Distance [m] from pose to goal. */
+float ddc_avoid_goal_distance(const ddc_pose_t *pose, const ddc_point_t *goal);
+
+/* Struct ids for ddc_avoid_struct_size(), for a foreign-function loader's layout check. */
+#define DDC_AVOID_ABI_READING 0
+#define DDC_AVOID_ABI_LIMITS 1
+#define DDC_AVOID_ABI_SWITCHING_CONFIG 2
+#define DDC_AVOID_ABI_SWITCHING 3
+#define DDC_AVOID_ABI_BOUNDARY_CONFIG 4
+#define DDC_AVOID_ABI_BOUNDARY 5
+
+/* sizeof the behaviour struct with that id, 0 for an unknown id. */
+uint16_t ddc_avoid_struct_size(uint8_t id);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DDC_AVOID_COMMON_H */

@@ -1,0 +1,405 @@
+/* The avoidance behaviours' C units: hand-worked cases, one per code path, and the golden
+ * vectors (sequences of closed-loop samples from the Python behaviours). */
+#include "ddc.h"
+#include "ddc_test.h"
+#include "tests.h"
+#include "vectors/ddc_vectors.h"
+
+#define TOL 1e-6
+
+static ddc_reading_t reading(float range, float angle, float mx, float my, uint8_t flag)
+{
+    ddc_reading_t r;
+    r.range = range;
+    r.angle = angle;
+    r.mount_x = mx;
+    r.mount_y = my;
+    r.flag = flag;
+    return r;
+}
+
+static ddc_avoid_limits_t open_limits(void)
+{
+    ddc_avoid_limits_t l;
+    l.v_max = INFINITY;
+    l.omega_max = INFINITY;
+    l.stop_radius = 0.0f;
+    l.guard_distance = 0.0f;
+    l.guard_gain = 1.0f;
+    return l;
+}
+
+static ddc_cartesian_config_t goal_block(float k_s, float k_theta)
+{
+    ddc_cartesian_config_t c;
+    c.k_s = k_s;
+    c.k_theta = k_theta;
+    c.v_max = INFINITY;
+    c.omega_max = INFINITY;
+    c.stop_radius = 0.0f;
+    c.singular_radius = 1e-3f;
+    return c;
+}
+
+void test_reading_points(void)
+{
+    /* robot at (1, 2) facing +y; sensor mounted 0.1 m ahead, looking 90 deg left (-x) */
+    ddc_pose_t pose = {1.0f, 2.0f, 0.5f * DDC_PI};
+    ddc_reading_t r[3];
+    ddc_point_t p;
+    float d;
+    r[0] = reading(0.3f, 0.5f * DDC_PI, 0.1f, 0.0f, DDC_READING_VALID);
+    CHECK(ddc_reading_point(&r[0], &pose, &p) == 1);
+    CHECK_CLOSE(p.x, 0.7, 1e-6, 0.0); /* 0.3 m to -x */
+    CHECK_CLOSE(p.y, 2.1, 1e-6, 0.0); /* from the mount 0.1 m ahead */
+    /* too close: the point is the sensor itself */
+    r[1] = reading(0.2f, 0.0f, 0.1f, 0.0f, DDC_READING_TOO_CLOSE);
+    CHECK(ddc_reading_point(&r[1], &pose, &p) == 1);
+    CHECK_CLOSE(p.x, 1.0, 1e-6, 0.0);
+    CHECK_CLOSE(p.y, 2.1, 1e-6, 0.0);
+    /* nothing seen: by flag or by an infinite range */
+    r[2] = reading(0.5f, 0.0f, 0.0f, 0.0f, DDC_READING_NONE);
+    CHECK(ddc_reading_point(&r[2], &pose, &p) == 0);
+    r[2] = reading(INFINITY, 0.0f, 0.0f, 0.0f, DDC_READING_VALID);
+    CHECK(ddc_reading_point(&r[2], &pose, &p) == 0);
+    /* the nearest of the three is the too-close one, 0.1 m from the centre */
+    CHECK(ddc_avoid_nearest(r, 3, &pose, &p, &d) == 1);
+    CHECK_CLOSE(d, 0.1, 1e-6, 0.0);
+    CHECK_CLOSE(p.y, 2.1, 1e-6, 0.0);
+    CHECK(ddc_avoid_nearest(&r[2], 1, &pose, &p, &d) == 0);
+    CHECK(isinf(d) && p.x == 0.0f && p.y == 0.0f);
+    CHECK(ddc_avoid_nearest(r, 0, &pose, &p, &d) == 0);
+}
+
+void test_avoid_guard_and_limits(void)
+{
+    ddc_avoid_limits_t l = open_limits();
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_reading_t r[2];
+    ddc_twist_t cmd;
+    r[0] = reading(0.2f, 0.0f, 0.0f, 0.0f, DDC_READING_VALID);          /* dead ahead */
+    r[1] = reading(0.1f, DDC_PI / 3.0f, 0.0f, 0.0f, DDC_READING_VALID); /* 60 deg left */
+    /* guard off: unchanged */
+    CHECK_CLOSE(ddc_avoid_guard_speed(&l, r, 2, &pose, 0.3f), 0.3, TOL, 0.0);
+    /* guard 0.075 m, gain 2: ahead allows 2 (0.2 - 0.075) = 0.25; at 60 deg the approach
+     * 0.5 v may be 2 (0.1 - 0.075) = 0.05, so v <= 0.1 */
+    l.guard_distance = 0.075f;
+    l.guard_gain = 2.0f;
+    CHECK_CLOSE(ddc_avoid_guard_speed(&l, r, 1, &pose, 0.3f), 0.25, 1e-6, 0.0);
+    CHECK_CLOSE(ddc_avoid_guard_speed(&l, r, 2, &pose, 0.3f), 0.1, 1e-6, 0.0);
+    /* reversing away from points ahead is not limited */
+    CHECK_CLOSE(ddc_avoid_guard_speed(&l, r, 2, &pose, -0.3f), -0.3, TOL, 0.0);
+    /* inside the guard distance: no approach at all */
+    r[0].range = 0.05f;
+    CHECK_CLOSE(ddc_avoid_guard_speed(&l, r, 1, &pose, 0.3f), 0.0, TOL, 0.0);
+    /* a point on the centre has no bearing: skipped */
+    r[0] = reading(0.3f, 0.0f, 0.0f, 0.0f, DDC_READING_TOO_CLOSE);
+    CHECK_CLOSE(ddc_avoid_guard_speed(&l, r, 1, &pose, 0.3f), 0.3, TOL, 0.0);
+    /* limits: clamp, and zero inside the stop radius */
+    l = open_limits();
+    l.v_max = 0.1f;
+    l.omega_max = 1.0f;
+    l.stop_radius = 0.04f;
+    ddc_avoid_finish(&l, r, 0, &pose, 0.5f, -3.0f, 0.5f, &cmd);
+    CHECK_CLOSE(cmd.v, 0.1, TOL, 0.0);
+    CHECK_CLOSE(cmd.omega, -1.0, TOL, 0.0);
+    ddc_avoid_finish(&l, r, 0, &pose, 0.5f, -3.0f, 0.04f, &cmd);
+    CHECK(cmd.v == 0.0f && cmd.omega == 0.0f);
+}
+
+static ddc_switching_config_t switching_config(void)
+{
+    ddc_switching_config_t cfg;
+    cfg.limits = open_limits();
+    cfg.limits.v_max = 0.1f;
+    cfg.goal_law = goal_block(0.3f, 1.0f);
+    cfg.k_o = 0.5f;
+    cfg.k_theta_o = 1.0f;
+    cfg.d_avoid = 0.12f;
+    cfg.d_clear = 0.15f;
+    return cfg;
+}
+
+void test_switching_modes(void)
+{
+    ddc_switching_config_t cfg = switching_config();
+    ddc_switching_t st;
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t goal = {1.0f, 0.0f};
+    ddc_reading_t r = reading(0.5f, 0.5f * DDC_PI, 0.0f, 0.0f, DDC_READING_VALID);
+    ddc_twist_t cmd;
+    ddc_switching_reset(&st);
+    /* an obstacle 0.5 m to the left: go to goal, v = k_s d = 0.3, capped at 0.1 */
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_GO_TO_GOAL);
+    CHECK_CLOSE(cmd.v, 0.1, TOL, 0.0);
+    CHECK_CLOSE(cmd.omega, 0.0, TOL, 0.0);
+    /* 0.1 m to the left: avoid. Away heading -pi/2, e = -pi/2: v = 0.5 * 0.1 * cos e = 0,
+     * omega = -pi/2 */
+    r.range = 0.1f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK_CLOSE(cmd.v, 0.0, 1e-6, 0.0);
+    CHECK_CLOSE(cmd.omega, -0.5 * M_PI_D, 1e-6, 0.0);
+    /* 0.13 m, behind-left at 135 deg: in the band, still avoiding; e = -pi/4,
+     * v = 0.5 * 0.13 * cos(pi/4) */
+    r.range = 0.13f;
+    r.angle = 0.75f * DDC_PI;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK_CLOSE(cmd.v, 0.5 * 0.13 * cos(0.25 * M_PI_D), 1e-6, 0.0);
+    CHECK_CLOSE(cmd.omega, -0.25 * M_PI_D, 1e-6, 0.0);
+    /* 0.16 m: beyond d_clear, back to the goal */
+    r.range = 0.16f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_GO_TO_GOAL);
+    /* 0.13 m in go to goal: the band does not switch */
+    r.range = 0.13f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_GO_TO_GOAL);
+    /* at the goal: zero command, the mode is still tracked */
+    pose.x = 1.0f;
+    r.range = 0.05f;
+    cfg.limits.stop_radius = 0.04f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK(cmd.v == 0.0f && cmd.omega == 0.0f);
+    ddc_switching_reset(&st);
+    CHECK(st.mode == DDC_SWITCHING_GO_TO_GOAL);
+}
+
+void test_switching_too_close_and_none(void)
+{
+    ddc_switching_config_t cfg = switching_config();
+    ddc_switching_t st;
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t goal = {1.0f, 0.0f};
+    /* too close, the sensor mounted 0.05 m ahead: the point is the sensor, d_o = 0.05 */
+    ddc_reading_t r = reading(0.2f, 0.0f, 0.05f, 0.0f, DDC_READING_TOO_CLOSE);
+    ddc_twist_t cmd;
+    ddc_switching_reset(&st);
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK_CLOSE(cmd.v, 0.0, TOL, 0.0); /* pointing at it: cos(pi) < 0 */
+    CHECK_CLOSE(fabs((double)cmd.omega), M_PI_D, 1e-6, 0.0);
+    /* nothing in range: infinitely far, so back to the goal at once */
+    r.flag = DDC_READING_NONE;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_GO_TO_GOAL);
+    CHECK_CLOSE(cmd.v, 0.1, TOL, 0.0);
+}
+
+static ddc_boundary_config_t boundary_config(void)
+{
+    ddc_boundary_config_t cfg;
+    cfg.limits = open_limits();
+    cfg.goal_law = goal_block(0.3f, 1.0f);
+    cfg.k_o = 0.5f;
+    cfg.k_theta_o = 3.0f;
+    cfg.d_avoid = 0.09f;
+    cfg.d_follow = 0.15f;
+    cfg.k_d = 10.0f;
+    cfg.progress = 0.01f;
+    cfg.mline_tolerance = 0.0f;
+    cfg.direction = DDC_BOUNDARY_AUTO;
+    return cfg;
+}
+
+void test_boundary_follow_and_leave(void)
+{
+    ddc_boundary_config_t cfg = boundary_config();
+    ddc_boundary_t st;
+    /* goal 1 m along +x; a point 0.12 m ahead and slightly right blocks it */
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t goal = {1.0f, 0.0f};
+    ddc_reading_t r = reading(0.12f, -0.1f, 0.0f, 0.0f, DDC_READING_VALID);
+    ddc_twist_t cmd;
+    double bao = -0.1 + M_PI_D;
+    double e;
+    ddc_boundary_reset(&st);
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    CHECK_CLOSE(st.d_tau, 1.0, 1e-6, 0.0);
+    /* follow headings: ccw bao + pi/2 is pi/2 + 0.1 from the goal's bearing, cw bao - pi/2
+     * is pi/2 - 0.1 from it: cw wins */
+    CHECK(st.direction == -1);
+    /* d_ref = 0.12, so delta = 0: e = wrap(bao - pi/2) = pi/2 - 0.1 */
+    e = remainder(bao - 0.5 * M_PI_D, 2.0 * M_PI_D);
+    CHECK_CLOSE(cmd.omega, 3.0 * e, 1e-5, 0.0);
+    CHECK_CLOSE(cmd.v, 0.5 * 0.12 * (cos(e) > 0.0 ? cos(e) : 0.0), 1e-6, 0.0);
+    /* closer than d_avoid: avoid (e = wrap(bao - theta)) */
+    r.range = 0.08f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_AVOID);
+    CHECK_CLOSE(cmd.omega, 3.0 * remainder(bao, 2.0 * M_PI_D), 1e-5, 0.0);
+    CHECK(st.direction == -1); /* kept */
+    /* beyond d_ref: back to follow */
+    r.range = 0.125f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    /* not closer than d_tau - progress: stays, though the way is clear (point behind) */
+    r.angle = DDC_PI;
+    pose.x = 0.005f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    /* 2 cm closer and clear: leave */
+    pose.x = 0.02f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_GO_TO_GOAL);
+    /* closer but still blocked: stays in follow */
+    pose.x = 0.0f;
+    r.angle = 0.0f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    pose.x = 0.5f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    /* nothing seen: leave at once, from follow and from avoid */
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 0, &cmd) == DDC_BOUNDARY_GO_TO_GOAL);
+    st.mode = DDC_BOUNDARY_AVOID;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 0, &cmd) == DDC_BOUNDARY_GO_TO_GOAL);
+    /* an obstacle behind does not block: go to goal keeps going */
+    r.angle = DDC_PI;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_GO_TO_GOAL);
+}
+
+void test_boundary_direction_fixed_and_bug2(void)
+{
+    ddc_boundary_config_t cfg = boundary_config();
+    ddc_boundary_t st;
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t goal = {1.0f, 0.0f};
+    ddc_reading_t r = reading(0.12f, -0.1f, 0.0f, 0.0f, DDC_READING_VALID);
+    ddc_twist_t cmd;
+    /* auto would go clockwise here (test_boundary_follow_and_leave); a fixed one is kept */
+    cfg.direction = DDC_BOUNDARY_CCW;
+    ddc_boundary_reset(&st);
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    CHECK(st.direction == 1);
+    cfg.direction = DDC_BOUNDARY_CW;
+    ddc_boundary_reset(&st);
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    CHECK(st.direction == -1);
+    /* Bug2: the start is the first pose; leaving needs the m-line (y = 0) within 2 cm */
+    cfg.direction = DDC_BOUNDARY_AUTO;
+    cfg.mline_tolerance = 0.02f;
+    ddc_boundary_reset(&st);
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    CHECK(st.has_start == 1 && st.start.x == 0.0f && st.start.y == 0.0f);
+    r.angle = DDC_PI; /* clear */
+    pose.x = 0.3f;
+    pose.y = 0.1f; /* closer, clear, but 10 cm off the line */
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    pose.y = 0.015f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_GO_TO_GOAL);
+    CHECK(st.start.x == 0.0f); /* recorded once */
+}
+
+static ddc_avoid_limits_t limits_from(const double *p)
+{
+    ddc_avoid_limits_t l;
+    l.v_max = (float)p[0];
+    l.omega_max = (float)p[1];
+    l.stop_radius = (float)p[2];
+    l.guard_distance = (float)p[3];
+    l.guard_gain = (float)p[4];
+    return l;
+}
+
+static ddc_cartesian_config_t law_from(const double *p)
+{
+    ddc_cartesian_config_t c;
+    c.k_s = (float)p[0];
+    c.k_theta = (float)p[1];
+    c.v_max = (float)p[2];
+    c.omega_max = (float)p[3];
+    c.stop_radius = (float)p[4];
+    c.singular_radius = (float)p[5];
+    return c;
+}
+
+/* The sample's inputs of a vector row: pose, goal, readings (columns from `first`). */
+static uint8_t row_inputs(const double *r, int first, ddc_pose_t *pose, ddc_point_t *goal,
+                          ddc_reading_t *readings)
+{
+    int i;
+    uint8_t n = (uint8_t)r[first + 5];
+    pose->x = (float)r[first];
+    pose->y = (float)r[first + 1];
+    pose->theta = (float)r[first + 2];
+    goal->x = (float)r[first + 3];
+    goal->y = (float)r[first + 4];
+    for (i = 0; i < DDC_VEC_READINGS_MAX; ++i) {
+        const double *q = &r[first + 6 + 5 * i];
+        readings[i] = reading((float)q[0], (float)q[1], (float)q[2], (float)q[3], (uint8_t)q[4]);
+    }
+    return n;
+}
+
+void test_switching_vectors(void)
+{
+    int i;
+    ddc_switching_config_t cfg[DDC_VEC_SWITCHING_CONFIG_N];
+    for (i = 0; i < DDC_VEC_SWITCHING_CONFIG_N; ++i) {
+        const double *p = ddc_vec_switching_config[i];
+        cfg[i].limits = limits_from(p);
+        cfg[i].goal_law = law_from(p + 5);
+        cfg[i].k_o = (float)p[11];
+        cfg[i].k_theta_o = (float)p[12];
+        cfg[i].d_avoid = (float)p[13];
+        cfg[i].d_clear = (float)p[14];
+    }
+    for (i = 0; i < DDC_VEC_SWITCHING_N; ++i) {
+        const double *r = ddc_vec_switching[i];
+        const int out = 7 + 5 * DDC_VEC_READINGS_MAX;
+        ddc_reading_t readings[DDC_VEC_READINGS_MAX];
+        ddc_pose_t pose;
+        ddc_point_t goal;
+        ddc_twist_t cmd;
+        ddc_switching_t st;
+        uint8_t n = row_inputs(r, 1, &pose, &goal, readings);
+        uint8_t mode;
+        st.mode = (uint8_t)r[out];
+        mode = ddc_switching_step(&cfg[(int)r[0]], &st, &pose, &goal, readings, n, &cmd);
+        if (mode != (uint8_t)r[out + 1]) {
+            DDC_FAIL_AT("switching row %d: mode %u, expected %u", i, mode, (unsigned)r[out + 1]);
+        }
+        CHECK(st.mode == mode);
+        CHECK_CLOSE(cmd.v, r[out + 2], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.omega, r[out + 3], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+    }
+}
+
+void test_boundary_vectors(void)
+{
+    int i;
+    ddc_boundary_config_t cfg[DDC_VEC_BOUNDARY_CONFIG_N];
+    for (i = 0; i < DDC_VEC_BOUNDARY_CONFIG_N; ++i) {
+        const double *p = ddc_vec_boundary_config[i];
+        cfg[i].limits = limits_from(p);
+        cfg[i].goal_law = law_from(p + 5);
+        cfg[i].k_o = (float)p[11];
+        cfg[i].k_theta_o = (float)p[12];
+        cfg[i].d_avoid = (float)p[13];
+        cfg[i].d_follow = (float)p[14];
+        cfg[i].k_d = (float)p[15];
+        cfg[i].direction = (uint8_t)p[16];
+        cfg[i].progress = (float)p[17];
+        cfg[i].mline_tolerance = (float)p[18];
+    }
+    for (i = 0; i < DDC_VEC_BOUNDARY_N; ++i) {
+        const double *r = ddc_vec_boundary[i];
+        const int in = 7 + 5 * DDC_VEC_READINGS_MAX;
+        const int out = in + 6;
+        ddc_reading_t readings[DDC_VEC_READINGS_MAX];
+        ddc_pose_t pose;
+        ddc_point_t goal;
+        ddc_twist_t cmd;
+        ddc_boundary_t st;
+        uint8_t n = row_inputs(r, 1, &pose, &goal, readings);
+        uint8_t mode;
+        st.mode = (uint8_t)r[in];
+        st.direction = (int8_t)r[in + 1];
+        st.d_tau = (float)r[in + 2];
+        st.has_start = (uint8_t)r[in + 3];
+        st.start.x = (float)r[in + 4];
+        st.start.y = (float)r[in + 5];
+        mode = ddc_boundary_step(&cfg[(int)r[0]], &st, &pose, &goal, readings, n, &cmd);
+        if (mode != (uint8_t)r[out] || st.direction != (int8_t)r[out + 1]) {
+            DDC_FAIL_AT("boundary row %d: mode %u direction %d, expected %u %d", i, mode,
+                        st.direction, (unsigned)r[out], (int)r[out + 1]);
+        }
+        CHECK(st.mode == mode);
+        CHECK_CLOSE(st.d_tau, r[out + 2], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK(st.has_start == (uint8_t)r[out + 3]);
+        CHECK_CLOSE(st.start.x, r[out + 4], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(st.start.y, r[out + 5], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(cmd.v, r[out + 6], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.omega, r[out + 7], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+    }
+}
