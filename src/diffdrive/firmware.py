@@ -22,15 +22,20 @@ import math
 import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 __all__ = [
     "ABI_VERSION",
     "ENV_VAR",
+    "BoundaryC",
     "CartesianC",
     "FirmwareError",
     "LimiterC",
     "PathC",
     "PostureC",
+    "SwitchingC",
     "WheelPIC",
     "c_arc_increment",
     "c_cartesian_command",
@@ -183,6 +188,88 @@ class PathState(ctypes.Structure):
     _fields_ = (("index", ctypes.c_uint8),)
 
 
+class Reading(ctypes.Structure):
+    """``ddc_reading_t``: one range reading, as a row of an observation array."""
+
+    _fields_ = (
+        ("range", ctypes.c_float),
+        ("angle", ctypes.c_float),
+        ("mount_x", ctypes.c_float),
+        ("mount_y", ctypes.c_float),
+        ("flag", ctypes.c_uint8),
+    )
+
+
+class AvoidLimits(ctypes.Structure):
+    """``ddc_avoid_limits_t``: the five shared behaviour parameters, in ``pack()`` order."""
+
+    _fields_ = (
+        ("v_max", ctypes.c_float),
+        ("omega_max", ctypes.c_float),
+        ("stop_radius", ctypes.c_float),
+        ("guard_distance", ctypes.c_float),
+        ("guard_gain", ctypes.c_float),
+    )
+
+
+class SwitchingConfigC(ctypes.Structure):
+    """``ddc_switching_config_t``, fields in ``SwitchingConfig.pack()`` order."""
+
+    _fields_ = (
+        ("limits", AvoidLimits),
+        ("goal_law", CartesianConfigC),
+        ("k_o", ctypes.c_float),
+        ("k_theta_o", ctypes.c_float),
+        ("d_avoid", ctypes.c_float),
+        ("d_clear", ctypes.c_float),
+    )
+
+
+class SwitchingState(ctypes.Structure):
+    """``ddc_switching_t``: the mode code."""
+
+    _fields_ = (("mode", ctypes.c_uint8),)
+
+
+class BoundaryConfigC(ctypes.Structure):
+    """``ddc_boundary_config_t``; ``BoundaryFollowingConfig.pack()`` with the direction last."""
+
+    _fields_ = (
+        ("limits", AvoidLimits),
+        ("goal_law", CartesianConfigC),
+        ("k_o", ctypes.c_float),
+        ("k_theta_o", ctypes.c_float),
+        ("d_avoid", ctypes.c_float),
+        ("d_follow", ctypes.c_float),
+        ("k_d", ctypes.c_float),
+        ("progress", ctypes.c_float),
+        ("mline_tolerance", ctypes.c_float),
+        ("direction", ctypes.c_uint8),
+    )
+
+
+class BoundaryState(ctypes.Structure):
+    """``ddc_boundary_t``: mode, direction ``s``, Bug2's start, ``d_tau``."""
+
+    _fields_ = (
+        ("mode", ctypes.c_uint8),
+        ("direction", ctypes.c_int8),
+        ("has_start", ctypes.c_uint8),
+        ("d_tau", ctypes.c_float),
+        ("start", Point),
+    )
+
+
+# struct id in ddc_avoid_common.h -> the mirror declared here
+_AVOID_STRUCTS: dict[int, type[ctypes.Structure]] = {
+    0: Reading,
+    1: AvoidLimits,
+    2: SwitchingConfigC,
+    3: SwitchingState,
+    4: BoundaryConfigC,
+    5: BoundaryState,
+}
+
 # struct id in ddc_abi.h -> the mirror declared here
 _STRUCTS: dict[int, type[ctypes.Structure]] = {
     0: Pose,
@@ -226,6 +313,33 @@ _SIGNATURES: dict[str, tuple[object, list[object]]] = {
     ),
     "ddc_path_reset": (None, [_P(PathState)]),
     "ddc_path_step": (ctypes.c_uint8, [_P(PathConfigC), _P(PathState), _P(Pose), _P(Twist)]),
+    "ddc_avoid_struct_size": (ctypes.c_uint16, [ctypes.c_uint8]),
+    "ddc_switching_reset": (None, [_P(SwitchingState)]),
+    "ddc_switching_step": (
+        ctypes.c_uint8,
+        [
+            _P(SwitchingConfigC),
+            _P(SwitchingState),
+            _P(Pose),
+            _P(Point),
+            _P(Reading),
+            ctypes.c_uint8,
+            _P(Twist),
+        ],
+    ),
+    "ddc_boundary_reset": (None, [_P(BoundaryState)]),
+    "ddc_boundary_step": (
+        ctypes.c_uint8,
+        [
+            _P(BoundaryConfigC),
+            _P(BoundaryState),
+            _P(Pose),
+            _P(Point),
+            _P(Reading),
+            ctypes.c_uint8,
+            _P(Twist),
+        ],
+    ),
     "ddc_drive_reset": (None, [_P(DriveState)]),
     "ddc_drive_step": (None, [_P(DriveConfig), _P(DriveState), _P(Twist), _P(_F), _F, _P(_F)]),
 }
@@ -290,6 +404,13 @@ def _load(path: str) -> ctypes.CDLL:
         )
     for sid, struct in _STRUCTS.items():
         size = lib.ddc_abi_struct_size(sid)
+        if size != ctypes.sizeof(struct):
+            raise FirmwareError(
+                f"{where}: struct {struct.__name__} is {size} bytes in C but "
+                f"{ctypes.sizeof(struct)} here; rebuild it (`make -C firmware clean shared`)"
+            )
+    for sid, struct in _AVOID_STRUCTS.items():
+        size = lib.ddc_avoid_struct_size(sid)
         if size != ctypes.sizeof(struct):
             raise FirmwareError(
                 f"{where}: struct {struct.__name__} is {size} bytes in C but "
@@ -609,6 +730,133 @@ class PathC:
             ctypes.byref(self.config),
             ctypes.byref(self.state),
             ctypes.byref(self._pose),
+            ctypes.byref(self._cmd),
+        )
+        return self._cmd.v, self._cmd.omega
+
+
+class _BehaviourC:
+    """What the C behaviours share: the readings buffer filled from an observation array."""
+
+    def __init__(self) -> None:
+        from .observation import MAX_READINGS
+
+        self._lib = load()
+        self._readings = (Reading * MAX_READINGS)()
+        self._pose, self._goal, self._cmd = Pose(), Point(), Twist()
+
+    def _fill(self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any) -> int:
+        """Copy pose, goal and the readings of ``obs`` (or none) into the C buffers."""
+        from .observation import MAX_READINGS, OBS_SIZE, READING_FIELDS
+
+        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
+        self._goal.x, self._goal.y = gx, gy
+        if obs is None:
+            return 0
+        o = np.asarray(obs, dtype=float)
+        if o.ndim != 1 or o.shape[0] != OBS_SIZE:
+            raise ValueError(f"obs must be an observation array of {OBS_SIZE} floats")
+        n = int(o[0])
+        if not 0 <= n <= MAX_READINGS:
+            raise ValueError(f"obs holds {n} readings, at most {MAX_READINGS} fit")
+        for i in range(n):
+            r = self._readings[i]
+            rng, ang, mx, my, flag = o[1 + READING_FIELDS * i : 1 + READING_FIELDS * (i + 1)]
+            r.range, r.angle, r.mount_x, r.mount_y, r.flag = rng, ang, mx, my, int(flag)
+        return n
+
+
+class SwitchingC(_BehaviourC):
+    """The C switching behaviour (``ddc_switching_step``) with its state.
+
+    Parameters
+    ----------
+    params : sequence of float
+        ``SwitchingConfig(...).pack()`` (15 values).
+    """
+
+    def __init__(self, params: Iterable[float]) -> None:
+        p = _floats(params, 15, "SwitchingConfig")
+        super().__init__()
+        self.config = SwitchingConfigC(AvoidLimits(*p[:5]), CartesianConfigC(*p[5:11]), *p[11:])
+        self.state = SwitchingState()
+        self.reset()
+
+    @property
+    def mode(self) -> int:
+        """Mode code (``SWITCHING_MODES``)."""
+        return int(self.state.mode)
+
+    def reset(self) -> None:
+        """Back to go to goal."""
+        self._lib.ddc_switching_reset(ctypes.byref(self.state))
+
+    def step(
+        self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any = None
+    ) -> tuple[float, float]:
+        """Return ``(v, omega)`` for the pose, the goal and an observation array (or none)."""
+        n = self._fill(x, y, theta, gx, gy, obs)
+        self._lib.ddc_switching_step(
+            ctypes.byref(self.config),
+            ctypes.byref(self.state),
+            ctypes.byref(self._pose),
+            ctypes.byref(self._goal),
+            self._readings,
+            n,
+            ctypes.byref(self._cmd),
+        )
+        return self._cmd.v, self._cmd.omega
+
+
+class BoundaryC(_BehaviourC):
+    """The C boundary-following (and Bug2) behaviour (``ddc_boundary_step``) with its state.
+
+    Parameters
+    ----------
+    params : sequence of float
+        ``BoundaryFollowingConfig(...).pack()`` or ``Bug2Config(...).pack()`` (19 values).
+    """
+
+    def __init__(self, params: Iterable[float]) -> None:
+        p = _floats(params, 19, "BoundaryFollowingConfig")
+        super().__init__()
+        k_o, k_theta_o, d_avoid, d_follow, k_d, direction, progress, mline = p[11:]
+        self.config = BoundaryConfigC(
+            AvoidLimits(*p[:5]),
+            CartesianConfigC(*p[5:11]),
+            k_o,
+            k_theta_o,
+            d_avoid,
+            d_follow,
+            k_d,
+            progress,
+            mline,
+            int(direction),
+        )
+        self.state = BoundaryState()
+        self.reset()
+
+    @property
+    def mode(self) -> int:
+        """Mode code (``BOUNDARY_MODES``)."""
+        return int(self.state.mode)
+
+    def reset(self) -> None:
+        """Back to go to goal; forget the direction, d_tau and the start."""
+        self._lib.ddc_boundary_reset(ctypes.byref(self.state))
+
+    def step(
+        self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any = None
+    ) -> tuple[float, float]:
+        """Return ``(v, omega)`` for the pose, the goal and an observation array (or none)."""
+        n = self._fill(x, y, theta, gx, gy, obs)
+        self._lib.ddc_boundary_step(
+            ctypes.byref(self.config),
+            ctypes.byref(self.state),
+            ctypes.byref(self._pose),
+            ctypes.byref(self._goal),
+            self._readings,
+            n,
             ctypes.byref(self._cmd),
         )
         return self._cmd.v, self._cmd.omega

@@ -30,13 +30,36 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import firmware
 from ..angles import wrap_angle
+from ..behaviours.boundary import BOUNDARY_MODES, BoundaryFollowingConfig
+from ..behaviours.switching import SWITCHING_MODES, SwitchingConfig
 from .base import CONTROLLER_STATE_SIZE, ControllerSpec, get_controller, register
 from .cartesian import CartesianConfig
 from .dispatch import goal_vector
 from .path import PathConfig
 from .posture import PostureConfig
 
-__all__ = ["FirmwareCartesian", "FirmwareController", "FirmwarePath", "FirmwarePosture"]
+
+def _observation(extra: tuple[Any, ...]) -> NDArray[np.float64] | None:
+    """The observation array among the extra call arguments, or None.
+
+    The simulator passes the observation as the fourth argument; the conformance check passes
+    a sample time there and :class:`~diffdrive.controllers.base.Controller` takes ``dt``
+    fourth and ``obs`` fifth. A scalar or ``None`` is not an observation.
+    """
+    for value in extra:
+        if value is not None and np.ndim(value) == 1:
+            return np.asarray(value, dtype=float)
+    return None
+
+
+__all__ = [
+    "FirmwareBoundary",
+    "FirmwareCartesian",
+    "FirmwareController",
+    "FirmwarePath",
+    "FirmwarePosture",
+    "FirmwareSwitching",
+]
 
 
 class FirmwareController:
@@ -93,6 +116,69 @@ class FirmwareController:
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.spec.name!r}, {self.config!r})"
+
+
+class FirmwareBehaviour(FirmwareController):
+    """A C obstacle-avoidance behaviour: the call's observation array reaches the C code.
+
+    ``controller(t, pose, goal, obs)`` as the simulator calls it; a scalar fourth argument
+    (a sample time, as the conformance check passes) means no readings, and an observation
+    may also come fifth, after ``dt``, as for the built-in controllers. The mode code is
+    mirrored into ``state[-1]``. The single-precision command is clamped to the config's
+    ``v_max`` and ``omega_max`` in double: ``float(0.15)`` is a hair above 0.15.
+    """
+
+    _c: Any
+
+    def reset(self) -> None:
+        """Back to go to goal, forgetting what the behaviour remembers; gains are kept."""
+        super().reset()
+        self._c.reset()
+
+    def __call__(
+        self, t: float, pose: ArrayLike, goal: ArrayLike, *extra: Any
+    ) -> tuple[float, float]:
+        """Return ``(v, omega)`` for ``pose`` ``[x, y, theta]``, ``goal`` and the readings."""
+        p = np.asarray(pose, dtype=float)
+        g = goal_vector(goal)
+        v, omega = self._c.step(
+            float(p[0]),
+            float(p[1]),
+            wrap_angle(float(p[2])),
+            float(g[0]),
+            float(g[1]),
+            _observation(extra),
+        )
+        self.state[-1] = self._c.mode
+        v_max, omega_max = float(self.config.v_max), float(self.config.omega_max)
+        return min(max(v, -v_max), v_max), min(max(omega, -omega_max), omega_max)
+
+
+class FirmwareSwitching(FirmwareBehaviour):
+    """``firmware.switching``: the C switching behaviour (``ddc_switching_step``)."""
+
+    def _setup(self) -> None:
+        self._c = firmware.SwitchingC(self.params)
+
+
+class FirmwareBoundary(FirmwareBehaviour):
+    """``firmware.boundary_following``: the C boundary follower (``ddc_boundary_step``).
+
+    The direction ``s`` and ``d_tau`` are mirrored into ``state[0]`` and ``state[1]``, as the
+    compiled behaviour keeps them.
+    """
+
+    def _setup(self) -> None:
+        self._c = firmware.BoundaryC(self.params)
+
+    def __call__(
+        self, t: float, pose: ArrayLike, goal: ArrayLike, *extra: Any
+    ) -> tuple[float, float]:
+        """Return ``(v, omega)``; see :class:`FirmwareBehaviour`."""
+        command = super().__call__(t, pose, goal, *extra)
+        self.state[0] = self._c.state.direction
+        self.state[1] = self._c.state.d_tau
+        return command
 
 
 class FirmwareCartesian(FirmwareController):
@@ -158,7 +244,26 @@ _ENTRIES: tuple[tuple[str, type, type[FirmwareController], str], ...] = (
     ("firmware.cartesian", CartesianConfig, FirmwareCartesian, "the C cartesian law, in the loop"),
     ("firmware.posture", PostureConfig, FirmwarePosture, "the C posture law, in the loop"),
     ("firmware.path", PathConfig, FirmwarePath, "the C waypoint tracker, in the loop"),
+    (
+        "firmware.switching",
+        SwitchingConfig,
+        FirmwareSwitching,
+        "the C switching behaviour, in the loop",
+    ),
+    (
+        "firmware.boundary_following",
+        BoundaryFollowingConfig,
+        FirmwareBoundary,
+        "the C boundary follower, in the loop",
+    ),
 )
 
+_MODES = {
+    "firmware.switching": SWITCHING_MODES,
+    "firmware.boundary_following": BOUNDARY_MODES,
+}
+
 for _name, _config_cls, _cls, _summary in _ENTRIES:
-    register(_name, _config_cls, -1, _summary, factory=_factory(_name, _cls))
+    register(
+        _name, _config_cls, -1, _summary, factory=_factory(_name, _cls), modes=_MODES.get(_name, ())
+    )

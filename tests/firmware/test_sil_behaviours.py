@@ -1,0 +1,109 @@
+"""``firmware.switching`` and ``firmware.boundary_following``: the C behaviours in the loop.
+
+The parity tests run the thesis's switching world (Fig 5.4) and its boundary-following world
+(Fig 5.9) twice, with the compiled Python behaviour and with the C one (single precision,
+through ctypes), on the same plant and sensor, and compare the true positions row by row.
+They stay within 1 mm over the whole run (in practice about 4e-8 m).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from diffdrive.behaviours import BOUNDARY_MODES, SWITCHING_MODES
+from diffdrive.controllers import make_controller, registered
+from diffdrive.controllers.base import build_controller, get_controller
+from diffdrive.controllers.conformance import CHECK_DT, check_controller
+from diffdrive.observation import make_observation
+from diffdrive.scenarios import load_scenarios
+from diffdrive.sim import simulate
+
+POSITION_TOL = 1e-3  # [m], issue 6 section 6
+BEHAVIOURS = {"firmware.switching": "switching", "firmware.boundary_following": "boundary_following"}
+
+
+def test_registered_with_the_python_keys_and_modes():
+    reg = registered()
+    for name, base in BEHAVIOURS.items():
+        assert reg[name].kind == -1
+        assert reg[name].config_cls is reg[base].config_cls
+        assert reg[name].modes == reg[base].modes
+    assert reg["firmware.switching"].modes == SWITCHING_MODES
+    assert reg["firmware.boundary_following"].modes == BOUNDARY_MODES
+
+
+@pytest.mark.parametrize("name", list(BEHAVIOURS))
+def test_missing_library_names_the_fix(tmp_path, monkeypatch, name):
+    from diffdrive import firmware
+
+    monkeypatch.setenv(firmware.ENV_VAR, str(tmp_path / "missing.so"))
+    with pytest.raises(firmware.FirmwareError, match=r"make -C firmware shared"):
+        make_controller(name)
+
+
+@pytest.mark.parametrize("name", list(BEHAVIOURS))
+def test_conformance(fw, name):
+    check_controller(name)
+
+
+def _readings_world():
+    # a wall 0.1 m ahead and one 0.3 m to the left, one beam that sees nothing
+    return make_observation([(0.1, 0.0), (0.3, math.pi / 2), (math.inf, -math.pi / 2)])
+
+
+@pytest.mark.parametrize("name", list(BEHAVIOURS))
+def test_observation_in_either_place_and_none(fw, name):
+    obs = _readings_world()
+    a = make_controller(name)
+    b = make_controller(name)
+    ref = make_controller(BEHAVIOURS[name])
+    pose, goal = [0.0, 0.0, 0.2], [1.0, 0.0]
+    fourth = a(0.0, pose, goal, obs)  # as the simulator calls it
+    fifth = b(0.0, pose, goal, CHECK_DT, obs)  # as a built-in controller is called
+    expected = ref(0.0, pose, goal, CHECK_DT, obs)
+    assert fourth == fifth
+    np.testing.assert_allclose(fourth, expected, atol=1e-5)
+    assert a.state[-1] == b.state[-1] == ref.state[-1] != 0.0  # it saw the wall
+    # a scalar fourth argument (the conformance check's dt) means no readings
+    a.reset()
+    blind = a(0.0, pose, goal, CHECK_DT)
+    np.testing.assert_allclose(blind, ref.__class__(ref.spec, ref.config)(0.0, pose, goal, 0.1))
+    assert a.state[-1] == 0.0
+    with pytest.raises(ValueError, match="observation array"):
+        a(0.0, pose, goal, np.zeros(3))
+
+
+def test_boundary_state_is_mirrored(fw):
+    c = make_controller("firmware.boundary_following", direction="cw")
+    obs = make_observation([(0.12, 0.0)])
+    c(0.0, [0.0, 0.0, 0.0], [1.0, 0.0], obs)
+    assert c.state[-1] == BOUNDARY_MODES.index("follow")
+    assert c.state[0] == -1.0
+    assert c.state[1] == pytest.approx(1.0)
+    c.reset()
+    assert not c.state.any()
+    assert c._c.state.mode == 0 and c._c.state.direction == 0
+
+
+@pytest.mark.parametrize("scenario", ["thesis/fig5.4", "thesis/fig5.9"])
+def test_closed_loop_c_and_python_stay_within_a_millimetre(fw, scenario):
+    (sc,) = load_scenarios(scenario)
+    py = sc.controller
+    c = build_controller(get_controller(f"firmware.{py.name}"), py.config)
+    a = simulate(sc)
+    b = simulate(sc.replace(controller=c))
+    assert a.status == b.status == "goal"
+    assert a.pose.shape == b.pose.shape
+    np.testing.assert_array_equal(a.time, b.time)
+    position = float(np.max(np.hypot(*(a.pose[:, :2] - b.pose[:, :2]).T)))
+    assert position < POSITION_TOL, f"{scenario}: positions differ by {position:.3e} m"
+    assert not b.collided
+
+
+def test_a_scenario_file_can_name_the_c_behaviour(fw):
+    (sc,) = load_scenarios("thesis/fig5.9", ["controller.type=firmware.boundary_following"])
+    assert sc.controller.name == "firmware.boundary_following"
+    assert simulate(sc).status == "goal"
