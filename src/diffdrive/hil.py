@@ -88,10 +88,10 @@ VEC_INT0, VEC_INT1, VEC_TIMER2_COMPA, VEC_TIMER0_OVF = 1, 2, 7, 16
 _MODE_NAMES = {
     "go_to_point": ("go-to-goal", "", "stopped"),
     "go_to_pose": ("forward", "reverse", "final-turn", "stopped"),
-    "avoid_obstacles": ("go-to-goal", "avoid", "stopped"),
+    "avoid_obstacles": ("go-to-goal", "follow", "avoid"),
 }
 # where each sketch keeps its mode: (symbol, byte offset)
-_MODE_SYMBOL = {"go_to_pose": ("posture", 1), "avoid_obstacles": ("switching", 0)}
+_MODE_SYMBOL = {"go_to_pose": ("posture", 1), "avoid_obstacles": ("boundary", 0)}
 
 
 class HILError(RuntimeError):

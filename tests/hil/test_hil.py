@@ -170,18 +170,10 @@ def test_encoder_interrupts_at_top_speed():
     assert load["interrupt_share"] < 0.01  # with the 1 ms tick and millis() too
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "firmware avoid law: a forward IR sensor puts the obstacle point dead ahead, so the "
-        "away-heading error is +-pi and its sign flips between samples (the turn chatters), "
-        "while v = k_do d_o keeps driving forward; the robot meets the wall at about 10 s"
-    ),
-)
 def test_avoid_obstacles_passes_the_wall():
     res = hil.simulate_hil("avoid_obstacles", duration=60.0)
     traj = res.trajectory
-    assert traj.mode_switches >= 1  # it saw the wall and switched to avoid
+    assert traj.mode_switches >= 1  # it saw the wall and followed it
     assert not traj.collided
     assert traj.status == "goal"
 
@@ -190,12 +182,12 @@ def test_avoid_obstacles_sees_the_wall():
     res = hil.simulate_hil("avoid_obstacles", duration=60.0)
     traj = res.trajectory
     t_switch, before, after = traj.events[0]
-    assert (before, after) == (0, 1)  # go-to-goal -> avoid, from the IR reading on ADC3
+    assert (before, after) == (0, 1)  # go-to-goal -> follow, from the IR reading on ADC3
     i = int(np.searchsorted(traj.time, t_switch))
     x, y, theta = traj.pose[i]
-    # the sketch switches once the point it sees along the beam is nearer than 0.30 m
+    # the sketch follows once the wall it sees along the beam is nearer than D_FOLLOW
     beam = float(raycast(World.from_spec(list(hil.THESIS_WALL)), [x, y], theta))
-    assert 0.2 < beam < 0.32
+    assert 0.2 < beam < hil.read_sketch("avoid_obstacles").values["D_FOLLOW"] + 0.02
     assert res.stats["control_step_share"] < 0.10
 
 

@@ -3,7 +3,8 @@
  *
  * The law is ddc_boundary_step, the same state machine as diffdrive's boundary_following:
  * go to goal until an obstacle that blocks the goal is nearer than D_FOLLOW, then follow
- * its boundary in one direction, chosen once per boundary, with the distance-keeping term;
+ * its boundary clockwise (with one forward sensor the obstacle is always dead
+ * ahead, so "auto" has no side to prefer and picks by noise), with the distance-keeping term;
  * avoid when nearer than D_AVOID; leave when closer to the goal than on arrival and the way
  * is clear. A single forward sensor always puts the obstacle dead ahead, where the away
  * heading of a switching law is +-pi and its turn flips sign from sample to sample; the
@@ -77,7 +78,7 @@ void setup()
     behaviour.k_d = K_D;
     behaviour.progress = PROGRESS;
     behaviour.mline_tolerance = 0.0f;
-    behaviour.direction = DDC_BOUNDARY_AUTO;
+    behaviour.direction = DDC_BOUNDARY_CW;
     ddc_ir_config_sharp(&ir);
     limits.v.max_value = V_MAX;
     limits.v.max_rate = ACCEL_MAX;
