@@ -22,7 +22,10 @@ from diffdrive.scenarios import load_scenarios
 from diffdrive.sim import simulate
 
 POSITION_TOL = 1e-3  # [m], issue 6 section 6
-BEHAVIOURS = {"firmware.switching": "switching", "firmware.boundary_following": "boundary_following"}
+BEHAVIOURS = {
+    "firmware.switching": "switching",
+    "firmware.boundary_following": "boundary_following",
+}
 
 
 def test_registered_with_the_python_keys_and_modes():
@@ -85,7 +88,8 @@ def test_boundary_state_is_mirrored(fw):
     assert c.state[1] == pytest.approx(1.0)
     c.reset()
     assert not c.state.any()
-    assert c._c.state.mode == 0 and c._c.state.direction == 0
+    assert c._c.state.mode == 0
+    assert c._c.state.direction == 0
 
 
 @pytest.mark.parametrize("scenario", ["thesis/fig5.4", "thesis/fig5.9"])
