@@ -172,17 +172,18 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
     internals, so a change there may break this diagnostic but never the timed cases.
     """
     from diffdrive.controllers.dispatch import control_step, goal_vector
+    from diffdrive.observation import OBS_SIZE
     from diffdrive.sim import kernel as K
 
     @njit
-    def parts(st, p, kind, cp, cs, goal, n, which):  # pragma: no cover - compiled
+    def parts(st, p, kind, cp, cs, goal, n, which, obs):  # pragma: no cover - compiled
         acc = 0.0
         key = np.uint64(12345)
         for k in range(n):
             if which == 0:
                 K.sample_odometry(st, p)
             elif which == 1:
-                v, om = control_step(kind, cp, cs, st[0], st[1], st[2], goal, k * 0.001, 0.001)
+                v, om = control_step(kind, cp, cs, st[0], st[1], st[2], goal, k * 0.001, 0.001, obs)
                 acc += v + om
             elif which == 2:
                 K.set_command(st, p, 0.1, 0.2)
@@ -202,8 +203,9 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
         K.init_state(st, np.array(sc.start))
         K.set_command(st, p, 0.1, 0.2)
         cs = np.zeros_like(c.state)
-        parts(st, p, c.spec.kind, c.params, cs, goal, 10, which)
-        call = (st, p, c.spec.kind, c.params, cs, goal, n, which)
+        obs = np.zeros(OBS_SIZE)
+        parts(st, p, c.spec.kind, c.params, cs, goal, 10, which, obs)
+        call = (st, p, c.spec.kind, c.params, cs, goal, n, which, obs)
         t, _ = best_of(lambda call=call: parts(*call), 3)
         out[name] = 1e9 * t / n
     return out
