@@ -1,5 +1,6 @@
 """Inner-loop plant and Table 4.1."""
 
+import os
 import re
 from pathlib import Path
 
@@ -121,8 +122,13 @@ def test_dc_matched_plant_reproduces_thesis_metrics():
         assert a["overshoot_pct"] == pytest.approx(b["overshoot_pct"], rel=0.02, abs=0.01)
 
 
-@pytest.mark.skipif(not THESIS_TEXT.exists(), reason="thesis text not available")
 def test_claimed_values_match_thesis_text():
+    # the thesis lies in shared/ beside the checkout (as CI lays it out); in CI its absence
+    # is a failure, elsewhere (a clone on its own) the check cannot run
+    if not THESIS_TEXT.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"the thesis text is missing: {THESIS_TEXT}")
+        pytest.skip(f"the thesis text is not beside this checkout ({THESIS_TEXT})")
     text = THESIS_TEXT.read_text(encoding="utf-8")
     block = text[text.index("Table 4.1") :][:600]
     rows = re.findall(
