@@ -14,7 +14,6 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(MAKE) -C firmware shared
 	$(BIN)/diffdrive reproduce --out $(OUT)
 
 test: lint typecheck pytest firmware

@@ -86,8 +86,6 @@ class Scenario:
         for attr, kind in (("robot", Robot), ("sim", SimConfig), ("faults", Faults)):
             if not isinstance(getattr(self, attr), kind):
                 raise ParameterError(f"{attr} must be a {kind.__name__}")
-        if self.sim.heading_tolerance is not None and len(self.goal) == 2:
-            pass  # a heading tolerance without a goal heading is simply unused
         if not math.isfinite(sum(self.start)):
             raise ParameterError("start must be finite")
         object.__setattr__(self, "obstacles", tuple(self.obstacles))

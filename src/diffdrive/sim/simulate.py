@@ -199,11 +199,18 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
             ctrl, scenario, st, p, goal, start, n_steps, ce, re, key, rec, events, w, sensors, obs
         )
     if not record:
-        rec = np.zeros((2, width))
-        K.record_row(st, rec, 1, obs)
-        rec[0, 0], rec[0, 1:4], rec[0, 4:7] = 0.0, start, start
-        rows = 2
+        rec, rows = _start_and_end(start, st, obs, width), 2
     return _trajectory(scenario, st, rec, rows, events)
+
+
+def _start_and_end(
+    start: Any, st: NDArray[np.float64], obs: NDArray[np.float64], width: int
+) -> NDArray[np.float64]:
+    """The two rows an unrecorded run keeps: the start at rest and the final state."""
+    rec = np.zeros((2, width))
+    rec[0, 1:4], rec[0, 4:7] = start, start
+    K.record_row(st, rec, 1, obs)
+    return rec
 
 
 def _run_python(
@@ -381,8 +388,6 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
         if record:
             out.append(_trajectory(sc, st[i], rec[i], int(rows[i]), events[i]))
         else:
-            r = np.zeros((2, width))
-            r[0, 1:4], r[0, 4:7] = sc.start, sc.start
-            K.record_row(st[i], r, 1, obs[i])
+            r = _start_and_end(sc.start, st[i], obs[i], width)
             out.append(_trajectory(sc, st[i], r, 2, events[i]))
     return out
