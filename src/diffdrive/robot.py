@@ -40,8 +40,9 @@ class Robot:
     ticks_per_rev : int
         Encoder ticks per wheel revolution, >= 1 (thesis: 20). Fewer ticks, coarser odometry.
     encoder : {"single", "quadrature"}
-        ``single``: counts without direction (the thesis robot); odometry takes the sign of
-        the wheel's commanded speed. ``quadrature``: signed counts.
+        ``single``: counts without direction (the thesis robot); odometry gives each count
+        the direction the wheel is driven in (the sign of its PWM duty, or of its speed
+        reference at zero duty). ``quadrature``: signed counts.
     radius : float or None
         Footprint radius for collisions [m], > 0; default half the wheel separation plus 1 cm.
     wheel_kp : float

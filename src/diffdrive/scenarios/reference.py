@@ -49,7 +49,12 @@ def _default(field: dataclasses.Field[Any]) -> str:
     elif field.default_factory is not dataclasses.MISSING:
         value = field.default_factory()
         if dataclasses.is_dataclass(value):
-            return "(see below)"
+            from ..sensors import SENSOR_TYPES
+
+            names = {cls: name for name, cls in SENSOR_TYPES.items()}
+            if type(value) in names:
+                return f"`{{type: {names[type(value)]}}}`"
+            return "(its own table)"
     else:
         return "required"
     if isinstance(value, float) and math.isinf(value):
@@ -111,6 +116,25 @@ def scenario_reference() -> str:
     ]
     for name, spec in sorted(registered().items()):
         out += [f"#### `type: {name}`: {spec.summary}", "", *_table(spec.config_cls), ""]
+    out += [
+        "### `obstacles` and `bounds`",
+        "",
+        "`obstacles` is a list; each item is one of `{segment: [[x1, y1], [x2, y2]]}`, "
+        "`{polyline: [[x, y], ...]}`, `{polygon: [[x, y], ...]}` (solid, not self-intersecting) "
+        "or `{circle: {center: [x, y], radius: r}}`, in metres. `bounds: [xmin, ymin, xmax, "
+        "ymax]` puts walls around the world. A start or goal inside an obstacle is an error.",
+        "",
+        "### `sensors`",
+        "",
+        "A list of range sensors, each `{type: ..., ...}`; `mount` is `[x, y, theta]` on the "
+        "robot [m, m, rad]. Their readings reach the controller at every control sample.",
+        "",
+    ]
+    from ..sensors import SENSOR_TYPES
+
+    for name, cls in SENSOR_TYPES.items():
+        summary = (inspect.getdoc(cls) or "").split("\n", 1)[0]
+        out += [f"#### `type: {name}`: {summary.replace('``', '`')}", "", *_table(cls), ""]
     return "\n".join(out).rstrip() + "\n"
 
 
