@@ -736,7 +736,16 @@ class PathC:
 
 
 class _BehaviourC:
-    """What the C behaviours share: the readings buffer filled from an observation array."""
+    """What the C behaviours share: the readings buffer, reset and step.
+
+    A subclass sets ``config`` and ``state`` (ctypes structures) and names its C functions
+    in ``_c_reset`` and ``_c_step``.
+    """
+
+    _c_reset = ""
+    _c_step = ""
+    config: Any
+    state: Any
 
     def __init__(self) -> None:
         from .observation import MAX_READINGS
@@ -744,6 +753,31 @@ class _BehaviourC:
         self._lib = load()
         self._readings = (Reading * MAX_READINGS)()
         self._pose, self._goal, self._cmd = Pose(), Point(), Twist()
+
+    @property
+    def mode(self) -> int:
+        """Mode code (the Python behaviour's mode names index it)."""
+        return int(self.state.mode)
+
+    def reset(self) -> None:
+        """Back to the behaviour's first mode, with everything it remembered forgotten."""
+        getattr(self._lib, self._c_reset)(ctypes.byref(self.state))
+
+    def step(
+        self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any = None
+    ) -> tuple[float, float]:
+        """Return ``(v, omega)`` for the pose, the goal and an observation array (or none)."""
+        n = self._fill(x, y, theta, gx, gy, obs)
+        getattr(self._lib, self._c_step)(
+            ctypes.byref(self.config),
+            ctypes.byref(self.state),
+            ctypes.byref(self._pose),
+            ctypes.byref(self._goal),
+            self._readings,
+            n,
+            ctypes.byref(self._cmd),
+        )
+        return self._cmd.v, self._cmd.omega
 
     def _fill(self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any) -> int:
         """Copy pose, goal and the readings of ``obs`` (or none) into the C buffers."""
@@ -775,37 +809,15 @@ class SwitchingC(_BehaviourC):
         ``SwitchingConfig(...).pack()`` (15 values).
     """
 
+    _c_reset = "ddc_switching_reset"
+    _c_step = "ddc_switching_step"
+
     def __init__(self, params: Iterable[float]) -> None:
         p = _floats(params, 15, "SwitchingConfig")
         super().__init__()
         self.config = SwitchingConfigC(AvoidLimits(*p[:5]), CartesianConfigC(*p[5:11]), *p[11:])
         self.state = SwitchingState()
         self.reset()
-
-    @property
-    def mode(self) -> int:
-        """Mode code (``SWITCHING_MODES``)."""
-        return int(self.state.mode)
-
-    def reset(self) -> None:
-        """Back to go to goal."""
-        self._lib.ddc_switching_reset(ctypes.byref(self.state))
-
-    def step(
-        self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any = None
-    ) -> tuple[float, float]:
-        """Return ``(v, omega)`` for the pose, the goal and an observation array (or none)."""
-        n = self._fill(x, y, theta, gx, gy, obs)
-        self._lib.ddc_switching_step(
-            ctypes.byref(self.config),
-            ctypes.byref(self.state),
-            ctypes.byref(self._pose),
-            ctypes.byref(self._goal),
-            self._readings,
-            n,
-            ctypes.byref(self._cmd),
-        )
-        return self._cmd.v, self._cmd.omega
 
 
 class BoundaryC(_BehaviourC):
@@ -816,6 +828,9 @@ class BoundaryC(_BehaviourC):
     params : sequence of float
         ``BoundaryFollowingConfig(...).pack()`` or ``Bug2Config(...).pack()`` (19 values).
     """
+
+    _c_reset = "ddc_boundary_reset"
+    _c_step = "ddc_boundary_step"
 
     def __init__(self, params: Iterable[float]) -> None:
         p = _floats(params, 19, "BoundaryFollowingConfig")
@@ -835,28 +850,3 @@ class BoundaryC(_BehaviourC):
         )
         self.state = BoundaryState()
         self.reset()
-
-    @property
-    def mode(self) -> int:
-        """Mode code (``BOUNDARY_MODES``)."""
-        return int(self.state.mode)
-
-    def reset(self) -> None:
-        """Back to go to goal; forget the direction, d_tau and the start."""
-        self._lib.ddc_boundary_reset(ctypes.byref(self.state))
-
-    def step(
-        self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any = None
-    ) -> tuple[float, float]:
-        """Return ``(v, omega)`` for the pose, the goal and an observation array (or none)."""
-        n = self._fill(x, y, theta, gx, gy, obs)
-        self._lib.ddc_boundary_step(
-            ctypes.byref(self.config),
-            ctypes.byref(self.state),
-            ctypes.byref(self._pose),
-            ctypes.byref(self._goal),
-            self._readings,
-            n,
-            ctypes.byref(self._cmd),
-        )
-        return self._cmd.v, self._cmd.omega
