@@ -196,3 +196,19 @@ def test_bad_sweep(tmp_path):
         load_scenario(write(tmp_path, GOOD + "sweep:\n  controller.k_s: 0.1\n"))
     with pytest.raises(ScenarioError, match="did you mean 'k_s'"):
         load_scenario(write(tmp_path, GOOD + "sweep:\n  controller.k_z: [0.1, 0.2]\n"), [])
+
+
+def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
+    # YAML 1.1 reads 1e-3 as text; the loader takes it as the number it plainly is
+    sc = load_scenario(write(tmp_path, GOOD.replace("  dt: 0.002", "  dt: 2e-3")))
+    assert sc.sim.dt == 0.002
+    with pytest.raises(ScenarioError, match=r"simulation\.dt: got '2e-3x'"):
+        load_scenario(write(tmp_path, GOOD.replace("  dt: 0.002", "  dt: 2e-3x")))
+
+
+def test_too_many_steps_or_sensors_are_errors_with_the_key(tmp_path):
+    with pytest.raises(ScenarioError, match=r"simulation\.duration: .*plant steps"):
+        load_scenario(write(tmp_path, GOOD.replace("  duration: 50.0", "  duration: 1.0e9")))
+    text = GOOD + "sensors: [{type: ring, count: 40}]\n"
+    with pytest.raises(ScenarioError, match=r"sensors: at most 32"):
+        load_scenario(write(tmp_path, text))

@@ -344,3 +344,10 @@ def test_plant_stepper_matches_the_simulator_under_the_same_pwm():
     assert total[0] > total[1] > 0
     with pytest.raises(ParameterError, match="dynamic"):
         PlantStepper(Robot(), (0.0, 0.0, 0.0))
+
+
+def test_a_recording_too_large_for_memory_is_refused(cartesian):
+    sc = Scenario(cartesian, sim=SimConfig(duration=2.0e5, record_dt=0.001))
+    with pytest.raises(ParameterError, match="record_dt"):
+        simulate(sc)
+    assert simulate(sc.replace(sim=SimConfig(duration=10.0)), record=False).time.size == 2

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -59,6 +60,9 @@ TOP_LEVEL_KEYS = (
     "sweep",
 )
 _PACKAGED = "packaged"
+
+
+_FLOAT_TEXT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
 
 
 class ScenarioError(ValueError):
@@ -144,6 +148,9 @@ def _coerce(tp: Any, value: Any, source: str, path: str) -> Any:
             raise _fail(source, path, f"got {value!r}{hint}; expected {_describe(tp)}")
         return value
     if tp is float:
+        if isinstance(value, str) and _FLOAT_TEXT.fullmatch(value.strip()):
+            # YAML 1.1 reads 1e-3 (no dot) as text; it is plainly meant as a number
+            return float(value)
         if not _is_number(value):
             raise bad
         return float(value)
@@ -323,8 +330,8 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     except ParameterError as exc:
         msg = str(exc)
         first = msg.split(" ", 1)[0].rstrip(":")
-        key = first if first in ("start", "goal", "obstacles") else ""
-        if key == "obstacles":
+        key = first if first in ("start", "goal", "obstacles", "sensors") else ""
+        if key in ("obstacles", "sensors"):
             msg = msg.split(" ", 1)[1]
         raise _fail(source, key, msg) from None
 

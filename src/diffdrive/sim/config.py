@@ -9,7 +9,10 @@ from typing import Literal
 from ..controllers.base import ParameterError, check_nonnegative, check_positive
 from ..kinematics import INTEGRATORS, Integrator
 
-__all__ = ["Faults", "SimConfig"]
+__all__ = ["MAX_STEPS", "Faults", "SimConfig"]
+
+#: Most plant steps one run may take (a day of simulated time at 1 ms is 8.6e7).
+MAX_STEPS = 1e9
 
 
 @dataclass(frozen=True)
@@ -63,6 +66,11 @@ class SimConfig:
         if self.duration < self.dt:
             raise ParameterError(
                 f"duration ({self.duration} s) must be at least one step dt ({self.dt} s)"
+            )
+        if self.duration / self.dt > MAX_STEPS:
+            raise ParameterError(
+                f"duration / dt = {self.duration / self.dt:.3g} plant steps is more than "
+                f"{MAX_STEPS:.0e}; shorten the duration or raise dt"
             )
         if self.integrator not in INTEGRATORS:
             raise ParameterError(

@@ -90,6 +90,12 @@ class Scenario:
             raise ParameterError("start must be finite")
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
         object.__setattr__(self, "sensors", tuple(self.sensors))
+        from .sensing import pack_sensors
+
+        try:
+            pack_sensors(self.sensors)
+        except ParameterError as exc:
+            raise ParameterError(f"sensors: {exc}") from None
         if self.world is None:
             try:
                 world = World.from_spec(list(self.obstacles), bounds=self.bounds)

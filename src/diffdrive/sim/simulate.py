@@ -97,8 +97,18 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     return p
 
 
+#: Most recorded rows one run may keep in memory (about 1.6 GB with 20 columns).
+MAX_ROWS = 10_000_000
+
+
 def _n_rows(scenario: Scenario) -> int:
-    return scenario.sim.n_steps // scenario.sim.record_every + 2
+    rows = scenario.sim.n_steps // scenario.sim.record_every + 2
+    if rows > MAX_ROWS:
+        raise ParameterError(
+            f"{scenario.name}: recording {rows:.3g} rows is more than {MAX_ROWS:.0e}; raise "
+            "simulation.record_dt or shorten simulation.duration (or run without recording)"
+        )
+    return rows
 
 
 def _world_and_sensors(scenario: Scenario) -> tuple[Any, NDArray[np.float64]]:
