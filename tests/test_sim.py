@@ -351,3 +351,13 @@ def test_a_recording_too_large_for_memory_is_refused(cartesian):
     with pytest.raises(ParameterError, match="record_dt"):
         simulate(sc)
     assert simulate(sc.replace(sim=SimConfig(duration=10.0)), record=False).time.size == 2
+
+
+def test_continuous_wheel_loop_must_suit_the_plant_step(cartesian):
+    from diffdrive.controllers.wheel_pi import ContinuousPIConfig
+
+    robot = Robot(model="dynamic", wheel_loop=ContinuousPIConfig(g=7.5, z=1.0))
+    # eq 4.2's filter pole at 100 rad/s cannot run at a 10 ms step: refused when built
+    with pytest.raises(ParameterError, match=r"robot\.wheel_loop at the plant step"):
+        Scenario(cartesian, robot=robot, sim=SimConfig(dt=0.01))
+    assert Scenario(cartesian, robot=robot, sim=SimConfig(dt=0.001)).robot is robot

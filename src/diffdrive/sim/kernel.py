@@ -12,6 +12,7 @@ is reproducible bit for bit whether it runs alone, in a batch, or in pieces from
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit, prange
@@ -63,6 +64,13 @@ PARAM_SIZE = 64
 WHEEL_P, WHEEL_FIRMWARE, WHEEL_CONTINUOUS = 0, 1, 2
 
 STATUS_RUNNING, STATUS_GOAL, STATUS_COLLIDED, STATUS_TIMEOUT, STATUS_INVALID = 0, 1, 2, 3, 4
+
+#: Options of the loop functions (``advance``, ``run_one``, ``run_batch``). They allocate
+#: nothing (every array comes in from outside) and return scalars, so they are compiled without
+#: numba's reference counting: its increments and decrements of the array arguments that the
+#: inlined helpers pass around cost more than the arithmetic, and dropping them more than
+#: halves the time per step (bench/RESULTS.md). Functions they call keep their own options.
+_LOOP_OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy", "_nrt": False}
 
 # recorded columns
 REC_COLUMNS = (
@@ -303,7 +311,7 @@ def init_state(
     st[S_TGOAL] = math.nan
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_LOOP_OPTIONS)
 def advance(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -398,7 +406,7 @@ def finish(
     return row
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_LOOP_OPTIONS)
 def run_one(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -442,7 +450,7 @@ def run_one(
     return finish(st, n_steps, k, rec, row, obs)
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(parallel=True, **_LOOP_OPTIONS)
 def run_batch(
     st: NDArray[np.float64],
     p: NDArray[np.float64],

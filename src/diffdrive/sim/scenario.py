@@ -90,7 +90,17 @@ class Scenario:
             raise ParameterError("start must be finite")
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
         object.__setattr__(self, "sensors", tuple(self.sensors))
+        from ..controllers.wheel_pi import ContinuousPIConfig
         from .sensing import pack_sensors
+
+        if isinstance(self.robot.wheel_loop, ContinuousPIConfig):
+            # the simulator runs eq 4.2 at the plant step: check the design holds there
+            try:
+                replace(self.robot.wheel_loop, sample_time=self.sim.dt)
+            except ParameterError as exc:
+                raise ParameterError(
+                    f"robot.wheel_loop at the plant step dt = {self.sim.dt} s: {exc}"
+                ) from None
 
         try:
             pack_sensors(self.sensors)
