@@ -12,6 +12,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from .._jit import WITH_REFCOUNT
 from ..behaviours.dispatch import BEHAVIOUR_KIND_BASE, behaviour_step
 from .astolfi import ASTOLFI_KIND, ASTOLFI_MODES, AstolfiConfig, astolfi_command
 from .base import register
@@ -41,7 +42,7 @@ def goal_vector(goal: ArrayLike) -> NDArray[np.float64]:
     return np.array([g[0], g[1], 0.0, 0.0])
 
 
-@njit(cache=True)
+@njit(cache=True, **WITH_REFCOUNT)
 def control_step(
     kind: int,
     params: NDArray[np.float64],

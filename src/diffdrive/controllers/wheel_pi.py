@@ -41,6 +41,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from .._jit import WITH_REFCOUNT
 from .base import ParameterError, check_positive
 
 __all__ = [
@@ -201,7 +202,7 @@ def _clamp(value: float, lo: float, hi: float) -> float:  # pragma: no cover - c
     return value
 
 
-@njit(cache=True)
+@njit(cache=True, **WITH_REFCOUNT)
 def wheel_pi_step(
     params: NDArray[np.float64],
     state: NDArray[np.float64],

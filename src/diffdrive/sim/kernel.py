@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
+from .._jit import NO_REFCOUNT
 from ..angles import wrap_angle
 from ..controllers.dispatch import control_step
 from ..controllers.wheel_pi import wheel_pi_step
@@ -65,12 +66,9 @@ WHEEL_P, WHEEL_FIRMWARE, WHEEL_CONTINUOUS = 0, 1, 2
 
 STATUS_RUNNING, STATUS_GOAL, STATUS_COLLIDED, STATUS_TIMEOUT, STATUS_INVALID = 0, 1, 2, 3, 4
 
-#: Options of the loop functions (``advance``, ``run_one``, ``run_batch``). They allocate
-#: nothing (every array comes in from outside) and return scalars, so they are compiled without
-#: numba's reference counting: its increments and decrements of the array arguments that the
-#: inlined helpers pass around cost more than the arithmetic, and dropping them more than
-#: halves the time per step (bench/RESULTS.md). Functions they call keep their own options.
-_LOOP_OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy", "_nrt": False}
+#: Options of the loop functions (``advance``, ``run_one``, ``run_batch``): no reference
+#: counting, see :mod:`diffdrive._jit` (more than halves the time per step, bench/RESULTS.md).
+_LOOP_OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy", **NO_REFCOUNT}
 
 # recorded columns
 REC_COLUMNS = (

@@ -19,6 +19,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from .._jit import WITH_REFCOUNT
 from ..controllers.base import ParameterError
 from ..observation import FLAG_NONE, FLAG_TOO_CLOSE, FLAG_VALID, MAX_READINGS, READING_FIELDS
 from ..sensors import Nearest, Ring, SharpGP2Y0A02, Ultrasonic
@@ -123,7 +124,7 @@ def _min_ray(
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, **WITH_REFCOUNT)
 def sense_all(
     w: WorldArrays,
     sensors: NDArray[np.float64],
