@@ -171,11 +171,12 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
     Uses the simulator's kernel functions directly (``diffdrive.sim.kernel``); they are
     internals, so a change there may break this diagnostic but never the timed cases.
     """
+    from diffdrive._jit import NO_REFCOUNT
     from diffdrive.controllers.dispatch import control_step, goal_vector
     from diffdrive.observation import OBS_SIZE
     from diffdrive.sim import kernel as K
 
-    @njit
+    @njit(**NO_REFCOUNT)  # compiled like the simulator's loop, so the parts add up to it
     def parts(st, p, kind, cp, cs, goal, n, which, obs):  # pragma: no cover - compiled
         acc = 0.0
         key = np.uint64(12345)
