@@ -357,15 +357,21 @@ def _near_seam(values: Iterable[float], eps: float) -> bool:
 def _seams(
     params: np.ndarray, obs: np.ndarray, x: float, y: float, th: float, gx: float, gy: float
 ) -> list[float]:
-    """Signed distances to the seams every behaviour shares (skip the sample near one)."""
+    """Signed distances to the seams every behaviour shares (skip the sample near one).
+
+    The behaviours' last packed value is the held-turn band: with a band, the away error's
+    sign at +-pi no longer matters (the held turn decides), but the band's edge does.
+    """
     from diffdrive.behaviours.common import nearest_obstacle
 
     d_o, xo, yo = nearest_obstacle(obs, x, y, th)
     d_goal = math.hypot(gx - x, gy - y)
+    hold_band = params[-1]
     seams = [d_goal - params[2], d_goal - 2e-3]
     seams.append(abs(wrap_angle(math.atan2(gy - y, gx - x) - th)) - math.pi)
     if d_o < math.inf:
-        seams.append(abs(wrap_angle(math.atan2(y - yo, x - xo) - th)) - math.pi)
+        e = abs(wrap_angle(math.atan2(y - yo, x - xo) - th))
+        seams.append(e - math.pi if hold_band == 0.0 else e - (math.pi - hold_band))
     return seams
 
 
@@ -425,6 +431,7 @@ def switching_configs() -> list[SwitchingConfig]:
             k_theta_o=0.7,
             d_avoid=0.10,
             d_clear=0.12,
+            hold_band=0.0,
             guard_distance=0.0,
             v_max=0.1,
         ),
@@ -452,6 +459,7 @@ def boundary_configs() -> list[BoundaryFollowingConfig]:
             k_theta_o=7.0,
             d_avoid=0.04,
             d_follow=0.07,
+            hold_band=0.0,
             guard_distance=0.0,
             v_max=0.1,
         ),
@@ -477,7 +485,12 @@ def switching_rows(rng: np.random.Generator) -> list[list[float]]:
         from diffdrive.behaviours.common import nearest_obstacle
 
         d_o = nearest_obstacle(obs, x, y, th)[0]
-        return [d_o - params[-2], d_o - params[-1]] if d_o < math.inf else []
+        if not d_o < math.inf:
+            return []
+        out = [d_o - params[-3], d_o - params[-2]]
+        if state[0] == 0.0:  # the held turn may be chosen now: by the goal's side
+            out.append(wrap_angle(math.atan2(1.0 - y, 1.0 - x) - th))
+        return out
 
     rows: list[list[float]] = []
     for ci, cfg in enumerate(switching_configs()):
@@ -492,7 +505,7 @@ def switching_rows(rng: np.random.Generator) -> list[list[float]]:
                 (1.0, 1.0),
                 40,
                 seams,
-                lambda s: [s[-1]],
+                lambda s: [s[-1], s[0]],
                 rng,
             )
             for inputs, before, after, cmd in run[::3]:
@@ -531,7 +544,7 @@ def boundary_rows(rng: np.random.Generator) -> list[list[float]]:
         return out
 
     def cols(s: np.ndarray) -> list[float]:
-        return [s[-1], s[0], s[1], s[2], s[3], s[4]]
+        return [s[-1], s[0], s[1], s[2], s[3], s[4], s[5]]
 
     rows: list[list[float]] = []
     for ci, cfg in enumerate(boundary_configs()):
@@ -552,8 +565,8 @@ _READING_COLS = [f"r{i}_{f}" for i in range(READINGS_MAX) for f in "range angle 
 _SAMPLE_COLS = ["config", "x", "y", "theta", "gx", "gy", "n", *_READING_COLS]
 _LIMIT_COLS = "v_max omega_max stop_r guard_d guard_gain".split()
 _GOAL_COLS = "k_s k_theta g_v_max g_omega_max g_stop_r g_singular_r".split()
-_BOUNDARY_COLS = "k_o k_theta_o d_avoid d_follow k_d direction progress mline_tol".split()
-_BOUNDARY_STATE = "mode direction d_tau has_start start_x start_y".split()
+_BOUNDARY_COLS = "k_o k_theta_o d_avoid d_follow k_d direction progress mline_tol hold_band".split()
+_BOUNDARY_STATE = "mode direction d_tau has_start start_x start_y turn".split()
 
 SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[list[float]]]]] = [
     ("wrap", ["angle", "wrapped"], wrap_rows),
@@ -586,10 +599,14 @@ SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[li
     ("ir", ["adc", "distance", "flag"], ir_rows),
     (
         "switching_config",
-        [*_LIMIT_COLS, *_GOAL_COLS, "k_o", "k_theta_o", "d_avoid", "d_clear"],
+        [*_LIMIT_COLS, *_GOAL_COLS, "k_o", "k_theta_o", "d_avoid", "d_clear", "hold_band"],
         lambda rng: _config_rows(switching_configs()),
     ),
-    ("switching", [*_SAMPLE_COLS, "mode_in", "mode_out", "v", "omega"], switching_rows),
+    (
+        "switching",
+        [*_SAMPLE_COLS, "mode_in", "turn_in", "mode_out", "turn_out", "v", "omega"],
+        switching_rows,
+    ),
     (
         "boundary_config",
         [*_LIMIT_COLS, *_GOAL_COLS, *_BOUNDARY_COLS],

@@ -62,6 +62,19 @@ float ddc_avoid_away_error(const ddc_pose_t *pose, const ddc_point_t *obstacle)
     return ddc_wrap_to_pi(atan2f(pose->y - obstacle->y, pose->x - obstacle->x) - pose->theta);
 }
 
+float ddc_avoid_hold_turn(float e, float hold_band, int8_t entry, int8_t *turn)
+{
+    float magnitude = fabsf(e);
+    if (!(magnitude > DDC_PI - hold_band)) {
+        *turn = 0;
+        return e;
+    }
+    if (*turn == 0) {
+        *turn = entry;
+    }
+    return (float)*turn * magnitude;
+}
+
 float ddc_avoid_guard_speed(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,
                             uint8_t count, const ddc_pose_t *pose, float v)
 {

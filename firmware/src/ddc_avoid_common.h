@@ -16,6 +16,13 @@
  *
  * Limits: inside stop_radius of the goal the command is zero; otherwise v and omega are
  * clamped at v_max and omega_max (INFINITY = none) and the guard is applied to v.
+ *
+ * Held turn (beyond the thesis): facing the obstacle point head-on, the away-heading error
+ * e (eq 5.5) is +-pi and its sign flips with the least noise; with one forward sensor the
+ * point is always dead ahead and the avoid turn chatters. While |e| > pi - hold_band the
+ * turn keeps the sense taken when e entered that band (ddc_avoid_hold_turn; each behaviour
+ * says which sense it takes). hold_band < pi/2 confines the rule to headings where the avoid
+ * speed k_o d_o cos(e)^+ is zero; hold_band = 0 turns the rule off.
  */
 #ifndef DDC_AVOID_COMMON_H
 #define DDC_AVOID_COMMON_H
@@ -59,6 +66,11 @@ uint8_t ddc_avoid_nearest(const ddc_reading_t *readings, uint8_t count, const dd
 
 /* Heading error [rad] to the direction pointing away from obstacle (eqs 5.3, 5.5), wrapped. */
 float ddc_avoid_away_error(const ddc_pose_t *pose, const ddc_point_t *obstacle);
+
+/* The held-turn rule (above) on the away-heading error e [rad]: outside the band it returns e
+ * and clears *turn; inside it returns (*turn) |e|, taking *turn = entry (+1 counter-clockwise,
+ * -1 clockwise) if *turn was 0. */
+float ddc_avoid_hold_turn(float e, float hold_band, int8_t entry, int8_t *turn);
 
 /* v [m/s] limited by the guard for every obstacle point the readings see. */
 float ddc_avoid_guard_speed(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,

@@ -11,6 +11,7 @@ void ddc_boundary_reset(ddc_boundary_t *state)
     state->mode = DDC_BOUNDARY_GO_TO_GOAL;
     state->direction = 0;
     state->has_start = 0;
+    state->turn = 0;
     state->d_tau = 0.0f;
     state->start.x = 0.0f;
     state->start.y = 0.0f;
@@ -111,13 +112,17 @@ uint8_t ddc_boundary_step(const ddc_boundary_config_t *config, ddc_boundary_t *s
         }
     }
     state->mode = next;
+    if (next != DDC_BOUNDARY_AVOID) {
+        state->turn = 0;
+    }
     if (next == DDC_BOUNDARY_GO_TO_GOAL) {
         ddc_cartesian_step(&config->goal_law, pose, goal, &law);
     } else {
         float e;
         float c;
         if (next == DDC_BOUNDARY_AVOID) {
-            e = ddc_avoid_away_error(pose, &obs);
+            e = ddc_avoid_hold_turn(ddc_avoid_away_error(pose, &obs), config->hold_band,
+                                    (int8_t)(state->direction > 0 ? -1 : 1), &state->turn);
         } else {
             float bao = atan2f(pose->y - obs.y, pose->x - obs.x);
             float delta = ddc_clampf(config->k_d * (d_o - d_ref), -DDC_BOUNDARY_DELTA_MAX,

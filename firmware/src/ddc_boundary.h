@@ -8,7 +8,10 @@
  *     follow     (1)  e = wrap(beta_ao + s (pi/2 + delta) - theta), s = +1 counter-clockwise
  *                     (5.11), -1 clockwise (5.12); delta = clip(k_d (d_o - d_ref), -pi/3,
  *                     pi/3) keeps the robot in the middle of the band
- *     avoid      (2)  e = wrap(beta_ao - theta) (5.5)
+ *     avoid      (2)  e = wrap(beta_ao - theta) (5.5), with the held turn: while
+ *                     |e| > pi - hold_band, e = turn |e| with turn = -s (s = 0 counts as -1),
+ *                     the sense that puts the boundary on the side following keeps it
+ *                     (ddc_avoid_hold_turn)
  *
  * and in follow and avoid v = k_o d_o max(0, cos e), omega = k_theta_o e; the shared limits
  * and the guard (ddc_avoid_finish) apply to every mode.
@@ -29,7 +32,8 @@
  * the whole boundary: DDC_BOUNDARY_AUTO takes the side whose follow heading is nearer the
  * goal's bearing (counter-clockwise on a tie).
  *
- * The config's float order is BoundaryFollowingConfig.pack()'s; direction is a code.
+ * The config's float order is BoundaryFollowingConfig.pack()'s but for direction, a code
+ * kept last.
  */
 #ifndef DDC_BOUNDARY_H
 #define DDC_BOUNDARY_H
@@ -61,6 +65,7 @@ typedef struct {
     float k_d;                       /* distance-keeping gain [rad/m], >= 0 */
     float progress;                  /* how much closer than d_tau to leave [m], >= 0 */
     float mline_tolerance;           /* [m]; 0: boundary following, > 0: Bug2 */
+    float hold_band;                 /* avoid's held-turn band [rad], [0, pi/2); 0: off */
     uint8_t direction;               /* DDC_BOUNDARY_AUTO, _CCW or _CW */
 } ddc_boundary_config_t;
 
@@ -68,6 +73,7 @@ typedef struct {
     uint8_t mode;      /* DDC_BOUNDARY_* (first: read at offset 0) */
     int8_t direction;  /* s: +1, -1, or 0 before the first choice */
     uint8_t has_start; /* Bug2: the start is recorded */
+    int8_t turn;       /* avoid's held sense of turn: +1, -1, 0 for none */
     float d_tau;       /* goal distance on leaving go_to_goal [m] */
     ddc_point_t start; /* Bug2: the first pose after reset [m] */
 } ddc_boundary_t;

@@ -2,9 +2,12 @@
 
 #include <math.h>
 
+#include "ddc_angles.h"
+
 void ddc_switching_reset(ddc_switching_t *state)
 {
     state->mode = DDC_SWITCHING_GO_TO_GOAL;
+    state->turn = 0;
 }
 
 uint8_t ddc_switching_step(const ddc_switching_config_t *config, ddc_switching_t *state,
@@ -25,11 +28,14 @@ uint8_t ddc_switching_step(const ddc_switching_config_t *config, ddc_switching_t
     state->mode = mode;
     d_goal = ddc_avoid_goal_distance(pose, goal);
     if (mode == DDC_SWITCHING_AVOID) {
-        float e = ddc_avoid_away_error(pose, &obstacle);
+        float side = ddc_wrap_to_pi(atan2f(goal->y - pose->y, goal->x - pose->x) - pose->theta);
+        float e = ddc_avoid_hold_turn(ddc_avoid_away_error(pose, &obstacle), config->hold_band,
+                                      (int8_t)(side >= 0.0f ? 1 : -1), &state->turn);
         float c = cosf(e);
         law.v = config->k_o * d_o * (c > 0.0f ? c : 0.0f);
         law.omega = config->k_theta_o * e;
     } else {
+        state->turn = 0;
         ddc_cartesian_step(&config->goal_law, pose, goal, &law);
     }
     ddc_avoid_finish(&config->limits, readings, count, pose, law.v, law.omega, d_goal, command);

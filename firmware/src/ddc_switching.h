@@ -14,11 +14,15 @@
  *     avoid      -> go_to_goal  d_o > d_clear (nothing seen counts as infinitely far)
  *
  * The band d_avoid <= d_o <= d_clear is the hysteresis. The shared limits and the approach
- * guard (ddc_avoid_finish) are applied to either mode's command. Nothing is remembered
- * between samples but the mode.
+ * guard (ddc_avoid_finish) are applied to either mode's command.
+ *
+ * Held turn: while |e| > pi - hold_band in avoid, omega = k_theta_o turn |e| with the sense
+ * `turn` taken when e entered that band: towards the goal's side, +1 (counter-clockwise) if
+ * wrap(goal bearing - theta) >= 0, else -1 (ddc_avoid_hold_turn). The state remembers the
+ * mode and that sense (0 outside the band and outside avoid).
  *
  * The config's float order is SwitchingConfig.pack()'s: limits, cartesian block, k_o,
- * k_theta_o, d_avoid, d_clear.
+ * k_theta_o, d_avoid, d_clear, hold_band.
  */
 #ifndef DDC_SWITCHING_H
 #define DDC_SWITCHING_H
@@ -41,10 +45,12 @@ typedef struct {
     float k_theta_o;                 /* avoid turn gain [1/s], > 0 */
     float d_avoid;                   /* switch to avoid below this distance [m], > 0 */
     float d_clear;                   /* back to the goal above this distance [m], >= d_avoid */
+    float hold_band;                 /* held-turn band [rad], [0, pi/2); 0 turns it off */
 } ddc_switching_config_t;
 
 typedef struct {
     uint8_t mode; /* DDC_SWITCHING_* (first: a debugger or emulator reads it at offset 0) */
+    int8_t turn;  /* held sense of the avoid turn: +1, -1, 0 for none */
 } ddc_switching_t;
 
 void ddc_switching_reset(ddc_switching_t *state);

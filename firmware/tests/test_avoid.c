@@ -107,6 +107,28 @@ void test_avoid_guard_and_limits(void)
     CHECK(cmd.v == 0.0f && cmd.omega == 0.0f);
 }
 
+void test_avoid_hold_turn(void)
+{
+    int8_t turn = 0;
+    /* band 0.35: |e| > pi - 0.35 = 2.79 is inside; entering takes the given sense */
+    CHECK_CLOSE(ddc_avoid_hold_turn(3.0f, 0.35f, -1, &turn), -3.0, TOL, 0.0);
+    CHECK(turn == -1);
+    /* kept while inside, whatever the sign of e */
+    CHECK_CLOSE(ddc_avoid_hold_turn(3.1f, 0.35f, 1, &turn), -3.1, TOL, 0.0);
+    CHECK_CLOSE(ddc_avoid_hold_turn(-3.1f, 0.35f, 1, &turn), -3.1, TOL, 0.0);
+    CHECK(turn == -1);
+    /* outside: e itself, and the sense is forgotten */
+    CHECK_CLOSE(ddc_avoid_hold_turn(2.5f, 0.35f, 1, &turn), 2.5, TOL, 0.0);
+    CHECK(turn == 0);
+    CHECK_CLOSE(ddc_avoid_hold_turn(-3.0f, 0.35f, 1, &turn), 3.0, TOL, 0.0);
+    CHECK(turn == 1);
+    /* band 0: off, even head-on */
+    turn = 0;
+    CHECK(ddc_avoid_hold_turn(DDC_PI, 0.0f, -1, &turn) == DDC_PI);
+    CHECK(ddc_avoid_hold_turn(-DDC_PI, 0.0f, 1, &turn) == -DDC_PI);
+    CHECK(turn == 0);
+}
+
 static ddc_switching_config_t switching_config(void)
 {
     ddc_switching_config_t cfg;
@@ -117,6 +139,7 @@ static ddc_switching_config_t switching_config(void)
     cfg.k_theta_o = 1.0f;
     cfg.d_avoid = 0.12f;
     cfg.d_clear = 0.15f;
+    cfg.hold_band = 0.0f;
     return cfg;
 }
 
@@ -181,6 +204,51 @@ void test_switching_too_close_and_none(void)
     CHECK_CLOSE(cmd.v, 0.1, TOL, 0.0);
 }
 
+void test_switching_held_turn(void)
+{
+    ddc_switching_config_t cfg = switching_config();
+    ddc_switching_t st;
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t goal = {1.0f, 0.5f}; /* to the left of the heading */
+    ddc_reading_t r = reading(0.1f, 0.0f, 0.0f, 0.0f, DDC_READING_VALID); /* dead ahead */
+    ddc_twist_t cmd;
+    cfg.hold_band = 0.35f;
+    ddc_switching_reset(&st);
+    /* head-on, |e| = pi: the turn goes to the goal's side, counter-clockwise; v = 0 */
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK(st.turn == 1);
+    CHECK_CLOSE(cmd.omega, M_PI_D, 1e-6, 0.0);
+    CHECK_CLOSE(cmd.v, 0.0, TOL, 0.0);
+    /* the point 0.05 rad to the left: e = -pi + 0.05 would turn clockwise; held */
+    r.angle = 0.05f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK_CLOSE(cmd.omega, M_PI_D - 0.05, 1e-6, 0.0);
+    /* the goal moves to the right: the sense taken on entry is kept */
+    goal.y = -0.5f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK(st.turn == 1);
+    /* 0.5 rad to the left: out of the band, the plain law, and the sense is forgotten */
+    r.angle = 0.5f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK(st.turn == 0);
+    CHECK_CLOSE(cmd.omega, -(M_PI_D - 0.5), 1e-6, 0.0);
+    /* head-on again, the goal now on the right: clockwise */
+    r.angle = 0.0f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK(st.turn == -1);
+    CHECK_CLOSE(cmd.omega, -M_PI_D, 1e-6, 0.0);
+    /* back to the goal: forgotten */
+    r.range = 0.2f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_GO_TO_GOAL);
+    CHECK(st.turn == 0);
+    /* band 0 (the thesis law): nothing is held */
+    cfg.hold_band = 0.0f;
+    r.range = 0.1f;
+    CHECK(ddc_switching_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_SWITCHING_AVOID);
+    CHECK(st.turn == 0);
+    CHECK_CLOSE(fabs((double)cmd.omega), M_PI_D, 1e-6, 0.0);
+}
+
 static ddc_boundary_config_t boundary_config(void)
 {
     ddc_boundary_config_t cfg;
@@ -193,6 +261,7 @@ static ddc_boundary_config_t boundary_config(void)
     cfg.k_d = 10.0f;
     cfg.progress = 0.01f;
     cfg.mline_tolerance = 0.0f;
+    cfg.hold_band = 0.0f;
     cfg.direction = DDC_BOUNDARY_AUTO;
     return cfg;
 }
@@ -280,6 +349,42 @@ void test_boundary_direction_fixed_and_bug2(void)
     CHECK(st.start.x == 0.0f); /* recorded once */
 }
 
+void test_boundary_held_turn(void)
+{
+    ddc_boundary_config_t cfg = boundary_config();
+    ddc_boundary_t st;
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t goal = {1.0f, 0.0f};
+    ddc_reading_t r = reading(0.08f, 0.0f, 0.0f, 0.0f, DDC_READING_VALID); /* dead ahead */
+    ddc_twist_t cmd;
+    cfg.hold_band = 0.35f;
+    cfg.direction = DDC_BOUNDARY_CW;
+    ddc_boundary_reset(&st);
+    /* closer than d_avoid, head-on: clockwise round the boundary (s = -1) turns left */
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_AVOID);
+    CHECK(st.direction == -1 && st.turn == 1);
+    CHECK_CLOSE(cmd.omega, 3.0 * M_PI_D, 1e-5, 0.0);
+    CHECK_CLOSE(cmd.v, 0.0, TOL, 0.0);
+    /* 0.05 rad to the left (e = -pi + 0.05): still left */
+    r.angle = 0.05f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_AVOID);
+    CHECK_CLOSE(cmd.omega, 3.0 * (M_PI_D - 0.05), 1e-5, 0.0);
+    /* beyond d_ref: follow, and the held turn is forgotten */
+    r.range = 0.125f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_FOLLOW);
+    CHECK(st.turn == 0);
+    /* counter-clockwise (s = +1): turns right */
+    cfg.direction = DDC_BOUNDARY_CCW;
+    ddc_boundary_reset(&st);
+    r.range = 0.08f;
+    r.angle = 0.0f;
+    CHECK(ddc_boundary_step(&cfg, &st, &pose, &goal, &r, 1, &cmd) == DDC_BOUNDARY_AVOID);
+    CHECK(st.direction == 1 && st.turn == -1);
+    CHECK_CLOSE(cmd.omega, -3.0 * M_PI_D, 1e-5, 0.0);
+    ddc_boundary_reset(&st);
+    CHECK(st.turn == 0);
+}
+
 static ddc_avoid_limits_t limits_from(const double *p)
 {
     ddc_avoid_limits_t l;
@@ -333,6 +438,7 @@ void test_switching_vectors(void)
         cfg[i].k_theta_o = (float)p[12];
         cfg[i].d_avoid = (float)p[13];
         cfg[i].d_clear = (float)p[14];
+        cfg[i].hold_band = (float)p[15];
     }
     for (i = 0; i < DDC_VEC_SWITCHING_N; ++i) {
         const double *r = ddc_vec_switching[i];
@@ -345,13 +451,15 @@ void test_switching_vectors(void)
         uint8_t n = row_inputs(r, 1, &pose, &goal, readings);
         uint8_t mode;
         st.mode = (uint8_t)r[out];
+        st.turn = (int8_t)r[out + 1];
         mode = ddc_switching_step(&cfg[(int)r[0]], &st, &pose, &goal, readings, n, &cmd);
-        if (mode != (uint8_t)r[out + 1]) {
-            DDC_FAIL_AT("switching row %d: mode %u, expected %u", i, mode, (unsigned)r[out + 1]);
+        if (mode != (uint8_t)r[out + 2] || st.turn != (int8_t)r[out + 3]) {
+            DDC_FAIL_AT("switching row %d: mode %u turn %d, expected %u %d", i, mode, st.turn,
+                        (unsigned)r[out + 2], (int)r[out + 3]);
         }
         CHECK(st.mode == mode);
-        CHECK_CLOSE(cmd.v, r[out + 2], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
-        CHECK_CLOSE(cmd.omega, r[out + 3], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.v, r[out + 4], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.omega, r[out + 5], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
     }
 }
 
@@ -371,11 +479,12 @@ void test_boundary_vectors(void)
         cfg[i].direction = (uint8_t)p[16];
         cfg[i].progress = (float)p[17];
         cfg[i].mline_tolerance = (float)p[18];
+        cfg[i].hold_band = (float)p[19];
     }
     for (i = 0; i < DDC_VEC_BOUNDARY_N; ++i) {
         const double *r = ddc_vec_boundary[i];
         const int in = 7 + 5 * DDC_VEC_READINGS_MAX;
-        const int out = in + 6;
+        const int out = in + 7;
         ddc_reading_t readings[DDC_VEC_READINGS_MAX];
         ddc_pose_t pose;
         ddc_point_t goal;
@@ -389,17 +498,20 @@ void test_boundary_vectors(void)
         st.has_start = (uint8_t)r[in + 3];
         st.start.x = (float)r[in + 4];
         st.start.y = (float)r[in + 5];
+        st.turn = (int8_t)r[in + 6];
         mode = ddc_boundary_step(&cfg[(int)r[0]], &st, &pose, &goal, readings, n, &cmd);
-        if (mode != (uint8_t)r[out] || st.direction != (int8_t)r[out + 1]) {
-            DDC_FAIL_AT("boundary row %d: mode %u direction %d, expected %u %d", i, mode,
-                        st.direction, (unsigned)r[out], (int)r[out + 1]);
+        if (mode != (uint8_t)r[out] || st.direction != (int8_t)r[out + 1]
+            || st.turn != (int8_t)r[out + 6]) {
+            DDC_FAIL_AT("boundary row %d: mode %u direction %d turn %d, expected %u %d %d", i,
+                        mode, st.direction, st.turn, (unsigned)r[out], (int)r[out + 1],
+                        (int)r[out + 6]);
         }
         CHECK(st.mode == mode);
         CHECK_CLOSE(st.d_tau, r[out + 2], DDC_VEC_ATOL, DDC_VEC_RTOL);
         CHECK(st.has_start == (uint8_t)r[out + 3]);
         CHECK_CLOSE(st.start.x, r[out + 4], DDC_VEC_ATOL, DDC_VEC_RTOL);
         CHECK_CLOSE(st.start.y, r[out + 5], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK_CLOSE(cmd.v, r[out + 6], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
-        CHECK_CLOSE(cmd.omega, r[out + 7], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.v, r[out + 7], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.omega, r[out + 8], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
     }
 }

@@ -26,11 +26,14 @@
     X(test_ir_vectors)                                                                     \
     X(test_reading_points)                                                                 \
     X(test_avoid_guard_and_limits)                                                         \
+    X(test_avoid_hold_turn)                                                                \
     X(test_switching_modes)                                                                \
     X(test_switching_too_close_and_none)                                                   \
+    X(test_switching_held_turn)                                                            \
     X(test_switching_vectors)                                                              \
     X(test_boundary_follow_and_leave)                                                      \
     X(test_boundary_direction_fixed_and_bug2)                                              \
+    X(test_boundary_held_turn)                                                             \
     X(test_boundary_vectors)
 
 #define DDC_DECLARE_TEST(name) void name(void);

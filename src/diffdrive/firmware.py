@@ -222,13 +222,14 @@ class SwitchingConfigC(ctypes.Structure):
         ("k_theta_o", ctypes.c_float),
         ("d_avoid", ctypes.c_float),
         ("d_clear", ctypes.c_float),
+        ("hold_band", ctypes.c_float),
     )
 
 
 class SwitchingState(ctypes.Structure):
-    """``ddc_switching_t``: the mode code."""
+    """``ddc_switching_t``: the mode code and the held sense of the avoid turn."""
 
-    _fields_ = (("mode", ctypes.c_uint8),)
+    _fields_ = (("mode", ctypes.c_uint8), ("turn", ctypes.c_int8))
 
 
 class BoundaryConfigC(ctypes.Structure):
@@ -244,17 +245,19 @@ class BoundaryConfigC(ctypes.Structure):
         ("k_d", ctypes.c_float),
         ("progress", ctypes.c_float),
         ("mline_tolerance", ctypes.c_float),
+        ("hold_band", ctypes.c_float),
         ("direction", ctypes.c_uint8),
     )
 
 
 class BoundaryState(ctypes.Structure):
-    """``ddc_boundary_t``: mode, direction ``s``, Bug2's start, ``d_tau``."""
+    """``ddc_boundary_t``: mode, direction ``s``, Bug2's start, avoid's held turn, ``d_tau``."""
 
     _fields_ = (
         ("mode", ctypes.c_uint8),
         ("direction", ctypes.c_int8),
         ("has_start", ctypes.c_uint8),
+        ("turn", ctypes.c_int8),
         ("d_tau", ctypes.c_float),
         ("start", Point),
     )
@@ -806,14 +809,14 @@ class SwitchingC(_BehaviourC):
     Parameters
     ----------
     params : sequence of float
-        ``SwitchingConfig(...).pack()`` (15 values).
+        ``SwitchingConfig(...).pack()`` (16 values).
     """
 
     _c_reset = "ddc_switching_reset"
     _c_step = "ddc_switching_step"
 
     def __init__(self, params: Iterable[float]) -> None:
-        p = _floats(params, 15, "SwitchingConfig")
+        p = _floats(params, 16, "SwitchingConfig")
         super().__init__()
         self.config = SwitchingConfigC(AvoidLimits(*p[:5]), CartesianConfigC(*p[5:11]), *p[11:])
         self.state = SwitchingState()
@@ -826,16 +829,16 @@ class BoundaryC(_BehaviourC):
     Parameters
     ----------
     params : sequence of float
-        ``BoundaryFollowingConfig(...).pack()`` or ``Bug2Config(...).pack()`` (19 values).
+        ``BoundaryFollowingConfig(...).pack()`` or ``Bug2Config(...).pack()`` (20 values).
     """
 
     _c_reset = "ddc_boundary_reset"
     _c_step = "ddc_boundary_step"
 
     def __init__(self, params: Iterable[float]) -> None:
-        p = _floats(params, 19, "BoundaryFollowingConfig")
+        p = _floats(params, 20, "BoundaryFollowingConfig")
         super().__init__()
-        k_o, k_theta_o, d_avoid, d_follow, k_d, direction, progress, mline = p[11:]
+        k_o, k_theta_o, d_avoid, d_follow, k_d, direction, progress, mline, hold_band = p[11:]
         self.config = BoundaryConfigC(
             AvoidLimits(*p[:5]),
             CartesianConfigC(*p[5:11]),
@@ -846,6 +849,7 @@ class BoundaryC(_BehaviourC):
             k_d,
             progress,
             mline,
+            hold_band,
             int(direction),
         )
         self.state = BoundaryState()

@@ -278,3 +278,74 @@ def test_modes_are_registered():
     assert reg["boundary_following"].modes == BOUNDARY_MODES
     assert reg["vfh"].modes == VFH_MODES
     assert np.all([reg[n].kind >= 20 for n in ("go_to_goal", "avoid", "blending", "bug2")])
+
+
+# ---- the held turn head-on -----------------------------------------------------------------
+
+
+def test_switching_holds_the_head_on_turn_towards_the_goal_side():
+    c = make_controller("switching", d_avoid=0.1, d_clear=0.15, hold_band=0.35)
+    k = c.config.k_theta_o
+    left, right = [1.0, 0.5], [1.0, -0.5]
+    v, w, m = step(c, obstacle_at(0.05), goal=left)
+    assert m == SWITCHING_MODES.index("avoid")
+    assert v == 0.0
+    assert w == pytest.approx(math.pi * k)  # counter-clockwise: the goal is on the left
+    assert c.state[0] == 1.0
+    # a hair to the left, e = -pi + 0.05: the plain law would turn clockwise
+    _, w, _ = step(c, obstacle_at(0.05, 0.05), goal=left)
+    assert w == pytest.approx((math.pi - 0.05) * k)
+    # the goal moves to the right: the sense taken on entry is kept
+    _, w, _ = step(c, obstacle_at(0.05, 0.05), goal=right)
+    assert w > 0.0
+    # out of the band: the plain law, and the sense is forgotten
+    _, w, _ = step(c, obstacle_at(0.05, 0.5), goal=right)
+    assert w == pytest.approx(-(math.pi - 0.5) * k)
+    assert c.state[0] == 0.0
+    # head-on again with the goal on the right: clockwise
+    _, w, _ = step(c, obstacle_at(0.05), goal=right)
+    assert w == pytest.approx(-math.pi * k)
+    assert c.state[0] == -1.0
+    # back to the goal: forgotten
+    _, _, m = step(c, obstacle_at(0.2), goal=right)
+    assert m == SWITCHING_MODES.index("go_to_goal")
+    assert c.state[0] == 0.0
+
+
+@pytest.mark.parametrize(("direction", "turn"), [("cw", 1.0), ("ccw", -1.0)])
+def test_boundary_avoid_turns_head_on_the_way_round_the_boundary(direction, turn):
+    c = make_controller("boundary_following", direction=direction, hold_band=0.35)
+    k = c.config.k_theta_o
+    v, w, m = step(c, obstacle_at(0.05))
+    assert m == BOUNDARY_MODES.index("avoid")
+    assert v == 0.0
+    assert w == pytest.approx(turn * math.pi * k)
+    assert c.state[5] == turn
+    # just off the other side of dead ahead: still the same way
+    _, w, _ = step(c, obstacle_at(0.05, 0.05 * turn))
+    assert w == pytest.approx(turn * (math.pi - 0.05) * k)
+    # beyond d_ref: follow, and the held turn is forgotten
+    _, _, m = step(c, obstacle_at(0.125))
+    assert m == BOUNDARY_MODES.index("follow")
+    assert c.state[5] == 0.0
+
+
+@pytest.mark.parametrize("name", ["switching", "boundary_following", "bug2"])
+def test_head_on_turn_does_not_flip_with_the_noise(name):
+    # the point dead ahead, a micro-radian either side: the away error flips between +-pi
+    angles = [1e-6, -1e-6] * 4
+    held = make_controller(name, hold_band=0.35)
+    thesis = make_controller(name, hold_band=0.0)
+    held_w = [step(held, obstacle_at(0.05, a))[1] for a in angles]
+    thesis_w = [step(thesis, obstacle_at(0.05, a))[1] for a in angles]
+    assert len({math.copysign(1.0, w) for w in held_w}) == 1
+    assert len({math.copysign(1.0, w) for w in thesis_w}) == 2  # the chatter it removes
+
+
+@pytest.mark.parametrize("name", ["switching", "boundary_following", "bug2"])
+@pytest.mark.parametrize("band", [-0.1, math.pi / 2, 2.0, True, "wide", math.nan])
+def test_hold_band_outside_its_range_is_rejected(name, band):
+    from diffdrive.controllers.base import ParameterError
+
+    with pytest.raises(ParameterError, match="hold_band"):
+        make_controller(name, hold_band=band)

@@ -111,3 +111,62 @@ def test_a_scenario_file_can_name_the_c_behaviour(fw):
     (sc,) = load_scenarios("thesis/fig5.9", ["controller.type=firmware.boundary_following"])
     assert sc.controller.name == "firmware.boundary_following"
     assert simulate(sc).status == "goal"
+
+
+class _Limited:
+    """The sketch's outer loop: a behaviour, then a rate limiter on v and omega."""
+
+    def __init__(self, law, tick, limits):
+        self.law, self.tick, self.limits = law, tick, limits
+        self.value = [0.0, 0.0]
+
+    def reset(self):
+        self.law.reset()
+        self.value = [0.0, 0.0]
+
+    def __call__(self, t, pose, goal, obs=None, *_):
+        command = self.law(t, pose, goal, self.tick, obs)
+        for i, (target, (top, rate)) in enumerate(zip(command, self.limits, strict=True)):
+            wanted = min(max(target, -top), top)
+            step = rate * self.tick
+            self.value[i] = max(self.value[i] - step, min(self.value[i] + step, wanted))
+        return tuple(self.value)
+
+
+def test_one_forward_sensor_head_on_c_and_python_agree_with_the_held_turn(fw):
+    # the avoid_obstacles sketch's world, law and limiter: one Sharp sensor at the centre sees
+    # the wall dead ahead, where the sign of the away error is float rounding. The held turn
+    # makes it irrelevant; with hold_band = 0 the C law (float) flipped its turn where the
+    # Python one (double) did not, and the paths parted by about 9 mm.
+    from diffdrive import hil
+
+    k = hil.read_sketch("avoid_obstacles")
+    v = k.values
+    params = {
+        "k_s": v["K_S"],
+        "k_theta": v["K_THETA"],
+        "k_o": v["K_O"],
+        "k_theta_o": v["K_THETA_O"],
+        "d_avoid": v["D_AVOID"],
+        "d_follow": v["D_FOLLOW"],
+        "k_d": v["K_D"],
+        "progress": v["PROGRESS"],
+        "guard_distance": v["GUARD_DISTANCE"],
+        "guard_gain": v["GUARD_GAIN"],
+        "v_max": v["V_MAX"],
+        "omega_max": v["OMEGA_MAX"],
+        "stop_radius": k.stop_radius,
+        "direction": "cw",
+        "hold_band": v["HOLD_BAND"],
+    }
+    limits = ((v["V_MAX"], v["ACCEL_MAX"]), (v["OMEGA_MAX"], v["ALPHA_MAX"]))
+    sc = hil.default_scenario("avoid_obstacles")
+    runs = [
+        simulate(sc.replace(controller=_Limited(make_controller(name, **params), k.tick, limits)))
+        for name in ("boundary_following", "firmware.boundary_following")
+    ]
+    n = min(len(r.time) for r in runs)
+    position = float(np.max(np.hypot(*(runs[0].pose[:n, :2] - runs[1].pose[:n, :2]).T)))
+    assert position < POSITION_TOL, f"positions differ by {position:.3e} m"
+    assert all(r.status == "goal" and not r.collided for r in runs)
+    assert runs[0].min_clearance == pytest.approx(runs[1].min_clearance, abs=POSITION_TOL)

@@ -176,6 +176,8 @@ def test_avoid_obstacles_passes_the_wall():
     assert traj.mode_switches >= 1  # it saw the wall and followed it
     assert not traj.collided
     assert traj.status == "goal"
+    # about 25 mm with avoid's held turn (HOLD_BAND); 8 mm when the head-on turn chattered
+    assert traj.min_clearance >= 0.015
 
 
 def test_avoid_obstacles_sees_the_wall():

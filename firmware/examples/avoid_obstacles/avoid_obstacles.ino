@@ -7,8 +7,9 @@
  * ahead, so "auto" has no side to prefer and picks by noise), with the distance-keeping term;
  * avoid when nearer than D_AVOID; leave when closer to the goal than on arrival and the way
  * is clear. A single forward sensor always puts the obstacle dead ahead, where the away
- * heading of a switching law is +-pi and its turn flips sign from sample to sample; the
- * follow heading is +-pi/2 from it, a turn with a steady sign.
+ * heading of the avoid law is +-pi and its turn would flip sign from sample to sample; the
+ * follow heading is +-pi/2 from it, a turn with a steady sign, and in avoid the held turn
+ * (HOLD_BAND) keeps the robot turning left, the way that leaves the wall on its right.
  *
  * Differences from listing A.3, on purpose: the IR count is converted to a distance by the
  * sensor's characteristic, with "too close" and "out of range" told apart (too close puts
@@ -29,6 +30,7 @@ static const float D_AVOID = 0.35f;       /* avoid below this obstacle distance 
 static const float D_FOLLOW = 0.60f;      /* follow a blocking obstacle below this [m] */
 static const float K_D = 20.0f;           /* distance-keeping gain [rad/m] */
 static const float PROGRESS = 0.01f;      /* leave when this much closer than on arrival [m] */
+static const float HOLD_BAND = 0.35f;     /* avoid keeps its turn within this of head-on [rad] */
 static const float GUARD_DISTANCE = 0.07f; /* no approach inside this [m] */
 static const float GUARD_GAIN = 1.0f;     /* approach rate beyond it [1/s] */
 static const float V_MAX = 0.10f;         /* [m/s] */
@@ -78,6 +80,7 @@ void setup()
     behaviour.k_d = K_D;
     behaviour.progress = PROGRESS;
     behaviour.mline_tolerance = 0.0f;
+    behaviour.hold_band = HOLD_BAND;
     behaviour.direction = DDC_BOUNDARY_CW;
     ddc_ir_config_sharp(&ir);
     limits.v.max_value = V_MAX;

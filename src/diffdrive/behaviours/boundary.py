@@ -13,7 +13,12 @@ follow
     exactly perpendicular to the nearest point drifts off a convex boundary. Speed
     ``v = k_o d_o cos(e)^+`` (eq 5.6 projected on the heading), turn ``omega = k_theta_o e``.
 avoid
-    Eqs 5.3-5.7: turn away and back off, when closer than ``d_avoid``.
+    Eqs 5.3-5.7: turn away and back off, when closer than ``d_avoid``. Beyond the thesis,
+    while the away-heading error is within ``hold_band`` of ``+-pi`` (the obstacle point
+    about dead ahead) the turn keeps one sense (:mod:`diffdrive.behaviours.common`):
+    clockwise for ``s = +1`` and counter-clockwise for ``s = -1``, the way that puts the
+    boundary on the side that following it keeps (``s = 0``, never chosen, counts as
+    ``-1``).
 
 The direction ``s`` is chosen once, when the robot leaves go_to_goal, and kept until it
 returns to it (the thesis's fix for a robot that runs up and down a wall). ``auto`` takes
@@ -43,7 +48,8 @@ meets the line from its start to the goal again, closer to the goal than where i
 start is the first pose it is fed after a reset.
 
 The state floats: ``[0]`` the direction ``s`` (0 before the first choice), ``[1]`` ``d_tau``,
-``[2]`` 1 once the start is recorded (bug2), ``[3], [4]`` the start, ``[-1]`` the mode.
+``[2]`` 1 once the start is recorded (bug2), ``[3], [4]`` the start, ``[5]`` the held turn of
+avoid (+1, -1; 0 outside the band and outside avoid), ``[-1]`` the mode.
 """
 
 from __future__ import annotations
@@ -59,7 +65,16 @@ from numpy.typing import NDArray
 from ..angles import wrap_angle
 from ..controllers.base import LimitsMixin, ParameterError, check_nonnegative, check_positive
 from ..controllers.cartesian import cartesian_command
-from .common import P_FIRST, away_error, check_guard, finish_command, nearest_obstacle, pack_common
+from .common import (
+    P_FIRST,
+    away_error,
+    check_guard,
+    check_hold_band,
+    finish_command,
+    held_away_error,
+    nearest_obstacle,
+    pack_common,
+)
 from .laws import GOAL_BLOCK, goal_block
 
 __all__ = [
@@ -104,6 +119,14 @@ class BoundaryFollowingConfig(LimitsMixin):
         How the robot goes round: chosen at entry, or always one way.
     progress : float
         How much closer [m] than ``d_tau`` the robot must be to leave, >= 0.
+    hold_band : float
+        Held-turn band of avoid [rad], in ``[0, pi/2)``: while the obstacle point is within
+        this of dead ahead the avoid turn keeps the sense that goes round the boundary the
+        chosen way. 0 turns the rule off (eq 5.7 alone), and then the turn flips sign from
+        sample to sample when a single forward sensor puts the point dead ahead; a band
+        narrower than the jitter of the point's bearing still lets it flip. Wider bands make
+        the robot turn the long way round, through up to ``pi + hold_band``, when the point
+        lies just off the other side of dead ahead.
     guard_distance, guard_gain : float
         The approach guard (:mod:`diffdrive.behaviours.common`); 0 turns it off.
     v_max, omega_max, stop_radius : float
@@ -119,6 +142,7 @@ class BoundaryFollowingConfig(LimitsMixin):
     k_d: float = 10.0
     direction: Literal["auto", "ccw", "cw"] = "auto"
     progress: float = 0.01
+    hold_band: float = 0.35
     guard_distance: float = 0.07
     guard_gain: float = 1.0
     v_max: float = 0.15
@@ -129,6 +153,7 @@ class BoundaryFollowingConfig(LimitsMixin):
         check_positive(self, "k_s", "k_theta", "k_o", "k_theta_o", "d_avoid", "d_follow")
         check_nonnegative(self, "k_d", "progress")
         check_guard(self)
+        check_hold_band(self)
         self.check_limits()
         if self.d_follow <= self.d_avoid:
             raise ParameterError(
@@ -157,6 +182,7 @@ class BoundaryFollowingConfig(LimitsMixin):
                 _DIRECTIONS[self.direction],
                 self.progress,
                 self.mline_tolerance_value(),
+                self.hold_band,
             ]
         )
 
@@ -207,6 +233,7 @@ def boundary_command(
     b = GOAL_BLOCK
     k_o, k_theta_o, d_avoid, d_follow = g[b], g[b + 1], g[b + 2], g[b + 3]
     k_d, direction, progress, mline = g[b + 4], g[b + 5], g[b + 6], g[b + 7]
+    hold_band = g[b + 8]
     gx, gy = goal[0], goal[1]
     if mline > 0.0 and state[2] == 0.0:
         state[2] = 1.0
@@ -256,12 +283,15 @@ def boundary_command(
         elif d_o > d_ref:
             new = FOLLOW
     state[ms] = new
+    if new != AVOID:
+        state[5] = 0.0
     if new == GO:
         v, omega = cartesian_command(g, x, y, theta, gx, gy)
         return finish_command(params, obs, x, y, theta, v, omega, d_goal)
     bao = math.atan2(y - yo, x - xo)
     if new == AVOID:
         e = away_error(x, y, theta, xo, yo)
+        e, state[5] = held_away_error(e, state[5], -1.0 if state[0] > 0.0 else 1.0, hold_band)
     else:
         delta = min(max(k_d * (d_o - d_ref), -_DELTA_MAX), _DELTA_MAX)
         e = wrap_angle(bao + state[0] * (0.5 * math.pi + delta) - theta)

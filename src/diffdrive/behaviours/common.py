@@ -21,6 +21,18 @@ Guard (beyond the thesis)
     the nearest point seen then cannot fall below ``guard_distance`` by more than one control
     step's travel: a guarantee of clearance as long as the sensors see the obstacle that
     matters (the ideal ``nearest`` sensor always does).
+
+Held turn (beyond the thesis)
+    Facing the obstacle point head-on, the away-heading error ``e_ao`` (eq 5.5) is ``+-pi``,
+    and its sign, hence the sense of the avoid turn ``k_theta_o e_ao``, flips with the least
+    noise in the reading or the heading. With one forward-looking sensor the point seen is
+    always dead ahead, so the turn chatters from sample to sample and the robot hardly turns
+    at all. :func:`held_away_error` keeps the sense of the turn fixed while ``|e_ao| >
+    pi - hold_band``: the behaviour picks it when the error enters that band (each behaviour
+    says how) and turns that way, at the rate of ``|e_ao|``, until the error leaves the
+    band. ``hold_band < pi/2`` keeps the rule to headings where the avoid speed ``k_o d_o
+    cos(e_ao)^+`` is zero, so it changes which way the robot turns on the spot and nothing
+    else; ``hold_band = 0`` turns the rule off.
 """
 
 from __future__ import annotations
@@ -44,8 +56,10 @@ __all__ = [
     "P_V_MAX",
     "away_error",
     "check_guard",
+    "check_hold_band",
     "finish_command",
     "guard_speed",
+    "held_away_error",
     "nearest_obstacle",
     "obstacle_point",
     "pack_common",
@@ -53,6 +67,7 @@ __all__ = [
 
 P_V_MAX, P_OMEGA_MAX, P_STOP, P_GUARD, P_GUARD_GAIN = 0, 1, 2, 3, 4
 P_FIRST = 5
+_HALF_PI = 0.5 * math.pi
 
 
 def pack_common(config: object) -> list[float]:
@@ -72,6 +87,16 @@ def check_guard(config: object) -> None:
     gain = getattr(config, "guard_gain", 1.0)
     if isinstance(gain, bool) or not isinstance(gain, int | float) or not gain > 0:
         raise ParameterError(f"guard_gain must be a number > 0 [1/s], got {gain!r}")
+
+
+def check_hold_band(config: object) -> None:
+    """Validate ``hold_band``: a number of radians in ``[0, pi/2)``."""
+    band = getattr(config, "hold_band", 0.0)
+    if isinstance(band, bool) or not isinstance(band, int | float) or not 0.0 <= band < _HALF_PI:
+        raise ParameterError(
+            f"hold_band must be a number in [0, pi/2) [rad] (0 turns the held turn off), "
+            f"got {band!r}"
+        )
 
 
 @njit(cache=True)
@@ -161,3 +186,21 @@ def finish_command(
 def away_error(x: float, y: float, theta: float, xo: float, yo: float) -> float:  # pragma: no cover
     """Heading error to the direction pointing away from ``(xo, yo)`` (eqs 5.3, 5.5), wrapped."""
     return wrap_angle(math.atan2(y - yo, x - xo) - theta)
+
+
+@njit(cache=True)
+def held_away_error(
+    e: float, held: float, entry: float, hold_band: float
+) -> tuple[float, float]:  # pragma: no cover - compiled
+    """The away-heading error ``e`` [rad] with the held-turn rule (module notes).
+
+    ``held`` is the sense of turn kept so far (+1 counter-clockwise, -1 clockwise, 0 for
+    none) and ``entry`` the one to take if ``e`` enters the band now. Returns the error to
+    steer by, ``held |e|`` inside the band and ``e`` outside it, and the new ``held`` (0
+    outside the band).
+    """
+    if not abs(e) > math.pi - hold_band:
+        return e, 0.0
+    if held == 0.0:
+        held = entry
+    return held * abs(e), held
