@@ -22,24 +22,38 @@ MARKERS = ("<!-- scenario-reference:start -->", "<!-- scenario-reference:end -->
 
 
 def attribute_docs(cls: type) -> dict[str, str]:
-    """Map field names to their text in the numpydoc ``Attributes`` section of ``cls``."""
-    doc = inspect.getdoc(cls) or ""
+    """Map field names to their text in the numpydoc ``Attributes`` sections of ``cls``.
+
+    A field that a class does not describe takes the text of the nearest base class that does.
+    """
+    out: dict[str, str] = {}
+    for klass in reversed(cls.__mro__):
+        out.update({k: v for k, v in _own_attribute_docs(klass).items() if v})
+    return out
+
+
+def _own_attribute_docs(cls: type) -> dict[str, str]:
+    doc = cls.__dict__.get("__doc__") or ""
+    doc = inspect.cleandoc(doc)
     m = re.search(r"^Attributes\n-+\n(.*?)(?:\n\S[^\n]*\n-+\n|\Z)", doc, re.S | re.M)
     if not m:
         return {}
     out: dict[str, str] = {}
-    name: str | None = None
+    names: list[str] = []
     lines: list[str] = []
+
+    def flush() -> None:
+        for n in names:  # "a, b : float" documents two fields at once
+            out[n] = " ".join(lines).strip()
+
     for line in m.group(1).splitlines():
-        head = re.match(r"^(\w+)\s*:", line)
+        head = re.match(r"^(\w+(?:\s*,\s*\w+)*)\s*:", line)
         if head and not line.startswith(" "):
-            if name:
-                out[name] = " ".join(lines).strip()
-            name, lines = head.group(1), []
-        elif name is not None:
+            flush()
+            names, lines = [n.strip() for n in head.group(1).split(",")], []
+        elif names:
             lines.append(line.strip())
-    if name:
-        out[name] = " ".join(lines).strip()
+    flush()
     return out
 
 
