@@ -91,10 +91,7 @@ def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path
         from .plotting.trajectory import save_figure
 
         ax = traj.plot(world=world)
-        tmp = out / ".trajectory.tmp.png"
-        save_figure(ax.figure, tmp)
-        tmp.replace(out / "trajectory.png")
-        written.append(out / "trajectory.png")
+        written.append(save_figure(ax.figure, out / "trajectory.png"))
     return written
 
 
@@ -148,8 +145,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             ax.set_aspect("equal", adjustable="datalim")
             ax.legend(fontsize="small")
             ax.set_title(base_name)
-            save_figure(ax.figure, out / "trajectory.png")
-            written.append(out / "trajectory.png")
+            written.append(save_figure(ax.figure, out / "trajectory.png"))
     if not args.quiet:
         from rich.table import Table
 

@@ -253,6 +253,3 @@ def build_controller(spec: ControllerSpec, params: Mapping[str, Any] | Any) -> A
     if spec.factory is not None:
         return spec.factory(config)
     return Controller(spec, config)
-
-
-PythonController = Callable[[float, NDArray[np.float64], NDArray[np.float64]], tuple[float, float]]

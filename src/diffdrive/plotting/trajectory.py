@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -17,10 +18,23 @@ def new_figure(width: float = 6.0, height: float = 5.0) -> Any:
     return Figure(figsize=(width, height), layout="constrained")
 
 
-def save_figure(fig: Any, path: Any, **kwargs: Any) -> None:
-    """Save ``fig`` to ``path`` (format from the suffix), 120 dpi by default."""
+def save_figure(fig: Any, path: Any, **kwargs: Any) -> Path:
+    """Save ``fig`` to ``path`` (format from the suffix), 120 dpi by default.
+
+    The file is written under a temporary name and renamed, so it is never half-written.
+    """
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
     kwargs.setdefault("dpi", 120)
-    fig.savefig(path, **kwargs)
+    kwargs.setdefault("format", target.suffix.lstrip(".") or "png")
+    tmp = target.with_name(f".{target.name}.tmp")
+    try:
+        fig.savefig(tmp, **kwargs)
+        tmp.replace(target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return target
 
 
 def draw_world(ax: Any, world: Any, *, color: str = "0.25") -> None:

@@ -29,7 +29,6 @@ law's angles keep swinging round the approach direction.
 from __future__ import annotations
 
 import math
-import time
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -253,18 +252,6 @@ def _fmt_list(values: Sequence[Any]) -> str:
     return ", ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in values)
 
 
-def _timed(func: Callable[[Path], FigureResult]) -> Callable[[Path], FigureResult]:
-    def run(out: Path) -> FigureResult:
-        t0 = time.perf_counter()
-        result = func(out)
-        result.seconds = time.perf_counter() - t0
-        return result
-
-    run.__name__ = func.__name__
-    run.__doc__ = func.__doc__
-    return run
-
-
 # ---- the wheel-speed loop (Figs 4.3-4.6, Table 4.1) -------------------------------------------
 _LOOP_CLAIM = (
     "Three PI designs with a double low-pass filter at 100 rad/s (eq 4.2, Table 4.1) control "
@@ -281,12 +268,7 @@ def _designs() -> tuple[inner_loop.Design, ...]:
     return inner_loop.THESIS_TABLE_4_1
 
 
-def _save(fig: Any, out: Path, stem: str) -> list[str]:
-    return save_figure_files(fig, out, stem)
-
-
 @figure("fig4.3", "Wheel-speed loop G: Bode plot", chapter=4)
-@_timed
 def fig_4_3(out: Path) -> FigureResult:
     """Bode plot of the open wheel-speed loops, with their margins."""
     import control
@@ -312,11 +294,9 @@ def fig_4_3(out: Path) -> FigureResult:
     ok = all(r["closed_loop_stable"] and r["phase_margin_deg"] > 0 for r in rows)
     verdict: Verdict = "agrees" if ok else "differs"
     return FigureResult(
-        id="fig4.3",
-        title="Wheel-speed loop G: Bode plot",
         caption="Bode magnitude and phase of G = P K (eq 4.3) for the three Table 4.1 designs "
         "on the eq 4.1 plant.",
-        files=_save(draw(), out, "fig4.3"),
+        files=save_figure_files(draw(), out, "fig4.3"),
         parameters={"plant": "eq 4.1", "designs": [[d.g, d.z] for d in _designs()]},
         claim=_LOOP_CLAIM + " The thesis gives the plot without margins.",
         measured={"designs": rows},
@@ -332,7 +312,6 @@ def fig_4_3(out: Path) -> FigureResult:
 
 
 @figure("fig4.4", "Wheel-speed closed loop H: Bode magnitude", chapter=4)
-@_timed
 def fig_4_4(out: Path) -> FigureResult:
     """Bode magnitude of the closed wheel-speed loops, with DC gain and bandwidth."""
     import control
@@ -356,10 +335,8 @@ def fig_4_4(out: Path) -> FigureResult:
         )
     ok = all(abs(r["dc_gain"] - 1.0) < 1e-6 for r in rows)
     return FigureResult(
-        id="fig4.4",
-        title="Wheel-speed closed loop H: Bode magnitude",
         caption="Closed-loop magnitude of H = G / (1 + G) (eq 4.4) for the Table 4.1 designs.",
-        files=_save(draw(), out, "fig4.4"),
+        files=save_figure_files(draw(), out, "fig4.4"),
         parameters={"plant": "eq 4.1", "designs": [[d.g, d.z] for d in _designs()]},
         claim=_LOOP_CLAIM + " The closed loops follow the speed reference at low frequency.",
         measured={"designs": rows},
@@ -374,7 +351,6 @@ def fig_4_4(out: Path) -> FigureResult:
 
 
 @figure("fig4.5", "Wheel-speed step response", chapter=4)
-@_timed
 def fig_4_5(out: Path) -> FigureResult:
     """Step responses of the wheel-speed loop, judged against Table 4.1."""
     from ..plotting.analysis_figures import fig_4_5 as draw
@@ -384,10 +360,8 @@ def fig_4_5(out: Path) -> FigureResult:
     cells += [r["overshoot_verdict"] == "agrees" for r in rows]
     verdict: Verdict = "agrees" if all(cells) else "partly" if any(cells) else "differs"
     return FigureResult(
-        id="fig4.5",
-        title="Wheel-speed step response",
         caption="Unit-step responses of the three Table 4.1 designs on the eq 4.1 plant.",
-        files=_save(draw(), out, "fig4.5"),
+        files=save_figure_files(draw(), out, "fig4.5"),
         parameters={"plant": "eq 4.1", "settling_band": metrics.SETTLING_BAND},
         claim="The step responses have the settling times and overshoots of Table 4.1.",
         measured={"designs": rows},
@@ -413,7 +387,6 @@ def _table_explanation(rows: Sequence[dict[str, Any]]) -> str:
 
 
 @figure("fig4.6", "Wheel-speed control action", chapter=4)
-@_timed
 def fig_4_6(out: Path) -> FigureResult:
     """Controller output for a unit speed step."""
     import control
@@ -440,10 +413,8 @@ def fig_4_6(out: Path) -> FigureResult:
         math.isclose(r["final_command"], r["expected_final_command"], rel_tol=0.01) for r in rows
     )
     return FigureResult(
-        id="fig4.6",
-        title="Wheel-speed control action",
         caption="Controller output for a unit speed-reference step, Table 4.1 designs.",
-        files=_save(draw(), out, "fig4.6"),
+        files=save_figure_files(draw(), out, "fig4.6"),
         parameters={"plant": "eq 4.1"},
         claim=_LOOP_CLAIM + " The figure shows the command each design needs for a unit step.",
         measured={"designs": rows},
@@ -459,19 +430,16 @@ def fig_4_6(out: Path) -> FigureResult:
 
 
 @figure("table4.1", "Table 4.1: wheel-loop designs, claimed and computed", chapter=4)
-@_timed
 def table_4_1(out: Path) -> FigureResult:
     """Table 4.1 computed on the eq 4.1 plant and checked in the simulator."""
     rows = [dict(r) for r in _table_rows()]
     sim_rows = _simulated_wheel_steps()
-    files = _save(_table_figure(rows, sim_rows), out, "table4.1")
+    files = save_figure_files(_table_figure(rows, sim_rows), out, "table4.1")
     cells = [r["settling_verdict"] == "agrees" for r in rows]
     cells += [r["overshoot_verdict"] == "agrees" for r in rows]
     verdict: Verdict = "agrees" if all(cells) else "partly" if any(cells) else "differs"
     sim_ok = all(r["within_10_pct"] for r in sim_rows)
     return FigureResult(
-        id="table4.1",
-        title="Table 4.1: wheel-loop designs, claimed and computed",
         caption="Settling time (2 % band) and overshoot of each design, computed from the "
         "transfer functions of eqs 4.1-4.4, next to the thesis's claims; last columns: the "
         "simulator's dynamic model with the eq 4.2 loop, against the analysis of its own plant.",
@@ -605,7 +573,7 @@ def _heading_rows() -> tuple[tuple[dict[str, float], ...], tuple[dict[str, float
 
 
 def _heading_result(
-    fig_id: str, title: str, caption: str, draw: Callable[[], Any], out: Path, keys: list[str]
+    fig_id: str, caption: str, draw: Callable[[], Any], out: Path, keys: list[str]
 ) -> FigureResult:
     full, printed = _heading_rows()
     rows = []
@@ -628,10 +596,8 @@ def _heading_result(
         for r in rows
     )
     return FigureResult(
-        id=fig_id,
-        title=title,
         caption=caption,
-        files=_save(draw(), out, fig_id),
+        files=save_figure_files(draw(), out, fig_id),
         parameters={"gains": list(heading.HEADING_GAINS), "inner_loop": "design 1 on eq 4.1"},
         claim=_HEADING_CLAIM,
         measured={"gains": rows, "eq_4_9_check": check},
@@ -644,14 +610,12 @@ def _heading_result(
 
 
 @figure("fig4.9", "Heading loop G_theta: Bode plot", chapter=4)
-@_timed
 def fig_4_9(out: Path) -> FigureResult:
     """Bode plot of the heading loop, margins against the printed eq 4.9 plant."""
     from ..plotting.analysis_figures import fig_4_9 as draw
 
     return _heading_result(
         "fig4.9",
-        "Heading loop G_theta: Bode plot",
         "Bode magnitude and phase of G_theta = g P_theta (eq 4.11), g = 0.5, 1, 2.",
         draw,
         out,
@@ -660,14 +624,12 @@ def fig_4_9(out: Path) -> FigureResult:
 
 
 @figure("fig4.10", "Heading closed loop H_theta: Bode magnitude", chapter=4)
-@_timed
 def fig_4_10(out: Path) -> FigureResult:
     """Closed heading loop magnitude; bandwidths against eq 4.9."""
     from ..plotting.analysis_figures import fig_4_10 as draw
 
     return _heading_result(
         "fig4.10",
-        "Heading closed loop H_theta: Bode magnitude",
         "Magnitude of H_theta = G_theta / (1 + G_theta) (eq 4.12), g = 0.5, 1, 2.",
         draw,
         out,
@@ -676,14 +638,12 @@ def fig_4_10(out: Path) -> FigureResult:
 
 
 @figure("fig4.11", "Heading step response", chapter=4)
-@_timed
 def fig_4_11(out: Path) -> FigureResult:
     """Heading step responses; settling and overshoot against eq 4.9."""
     from ..plotting.analysis_figures import fig_4_11 as draw
 
     return _heading_result(
         "fig4.11",
-        "Heading step response",
         "Heading response to a unit heading step, g = 0.5, 1, 2.",
         draw,
         out,
@@ -692,14 +652,12 @@ def fig_4_11(out: Path) -> FigureResult:
 
 
 @figure("fig4.12", "Heading control action", chapter=4)
-@_timed
 def fig_4_12(out: Path) -> FigureResult:
     """Turn-rate command for a heading step; settling against eq 4.9."""
     from ..plotting.analysis_figures import fig_4_12 as draw
 
     return _heading_result(
         "fig4.12",
-        "Heading control action",
         "Turn-rate command for a unit heading step (it starts at g and decays), g = 0.5, 1, 2.",
         draw,
         out,
@@ -809,7 +767,6 @@ def _sweep_job(
     system: str,
     name: str,
     draw: Callable[..., Any],
-    title: str,
     caption: str,
     claim: str,
     out: Path,
@@ -832,10 +789,8 @@ def _sweep_job(
         )
     first = scenarios[0]
     return FigureResult(
-        id=fig_id,
-        title=title,
         caption=caption,
-        files=_save(draw(list(trajs), _labels(scenarios)), out, fig_id),
+        files=save_figure_files(draw(list(trajs), _labels(scenarios)), out, fig_id),
         scenarios=[name],
         parameters={
             "k_s": [r["k_s"] for r in rows],
@@ -879,15 +834,14 @@ def _make_sweep_jobs() -> None:
             system: str = system,
             name: str = name,
             draw: Callable[..., Any] = draw,
-            title: str = title,
             caption: str = caption,
             claim: str = claim,
             focus: str = focus,
         ) -> FigureResult:
-            return _sweep_job(fig_id, system, name, draw, title, caption, claim, out, focus)
+            return _sweep_job(fig_id, system, name, draw, caption, claim, out, focus)
 
         job.__name__ = "fig_" + fig_id[3:].replace(".", "_")
-        figure(fig_id, title, chapter=4)(_timed(job))
+        figure(fig_id, title, chapter=4)(job)
 
 
 _make_sweep_jobs()
@@ -895,7 +849,6 @@ _make_sweep_jobs()
 
 # ---- the square path (Fig 4.29) -------------------------------------------------------------
 @figure("fig4.29", "Path tracking: the square", chapter=4)
-@_timed
 def fig_4_29(out: Path) -> FigureResult:
     """The 1 m square tracked as a sequence of cartesian goals."""
     from ..plotting.control_figures import fig_4_29 as draw
@@ -915,11 +868,9 @@ def fig_4_29(out: Path) -> FigureResult:
     reached = traj.reached_goal
     verdict: Verdict = "agrees" if corners_ok and reached else "partly" if reached else "differs"
     return FigureResult(
-        id="fig4.29",
-        title="Path tracking: the square",
         caption="The 1 m x 1 m square followed as a sequence of cartesian goals with a 0.10 m "
         "look-ahead (k_s = 0.2, k_theta = 1); circles show the look-ahead round each corner.",
-        files=_save(draw(traj, waypoints, lookahead), out, "fig4.29"),
+        files=save_figure_files(draw(traj, waypoints, lookahead), out, "fig4.29"),
         scenarios=[name],
         parameters={
             "waypoints": waypoints,
@@ -972,7 +923,7 @@ def _deviation(path: NDArray[np.float64], ideal: NDArray[np.float64]) -> float:
 
 
 def _hardware_job(
-    fig_id: str, name: str, out: Path, claim: str, draw: Callable[..., Any], title: str
+    fig_id: str, name: str, out: Path, claim: str, draw: Callable[..., Any]
 ) -> FigureResult:
     sc = load_scenario(name)
     traj = simulate(sc)
@@ -1008,14 +959,12 @@ def _hardware_job(
         )
     verdict: Verdict = "agrees" if ok else "partly" if traj.reached_goal else "differs"
     return FigureResult(
-        id=fig_id,
-        title=title,
         caption=(
             "The hardware run simulated as the robot would have run it (dynamic model, 100 ms "
             "loop on 20-tick single-channel odometry, firmware wheel PI, 0.10 m/s cap, 0.04 m "
             "stop radius): true path, odometry path and the ideal kinematic path."
         ),
-        files=_save(draw(traj, ideal, stop_radius=stop_radius), out, fig_id),
+        files=save_figure_files(draw(traj, ideal, stop_radius=stop_radius), out, fig_id),
         scenarios=[name],
         parameters={
             "controller": _controller_name(sc),
@@ -1045,7 +994,6 @@ def _hardware_job(
 
 
 @figure("fig4.20", "Cartesian run on the robot (simulated)", chapter=4)
-@_timed
 def fig_4_20(out: Path) -> FigureResult:
     """The cartesian hardware run of section 4.3.4, simulated."""
     from ..plotting.control_figures import fig_4_20 as draw
@@ -1057,12 +1005,10 @@ def fig_4_20(out: Path) -> FigureResult:
         "On the robot, with k_s = 0.4 and k_theta = 0.5, the path from (0, 0) to (100, 100) cm "
         "followed the simulated one and reached the goal.",
         draw,
-        "Cartesian run on the robot (simulated)",
     )
 
 
 @figure("fig4.28", "Posture run on the robot (simulated)", chapter=4)
-@_timed
 def fig_4_28(out: Path) -> FigureResult:
     """The posture hardware run of section 4.4.4, simulated."""
     from ..plotting.control_figures import fig_4_28 as draw
@@ -1074,5 +1020,4 @@ def fig_4_28(out: Path) -> FigureResult:
         "On the robot the posture law took it from (0, 0, 0) to (100 cm, 100 cm, 0), following "
         "the simulated path (text: k_s = 0.4, k_theta = 0.5; sketch A.2: heading gain 1).",
         draw,
-        "Posture run on the robot (simulated)",
     )

@@ -16,10 +16,7 @@ the goal, "handles concave obstacles" by runs that reach it there and in the Fig
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
 from dataclasses import asdict, replace
-from functools import wraps
 from pathlib import Path
 from typing import Any
 
@@ -29,17 +26,6 @@ from ..compare import heading_reversals
 from .jobs import FigureResult, Verdict, figure, save_figure_files
 
 __all__: list[str] = []
-
-
-def _timed(func: Callable[[Path], FigureResult]) -> Callable[[Path], FigureResult]:
-    @wraps(func)
-    def run(out: Path) -> FigureResult:
-        t0 = time.perf_counter()
-        result = func(out)
-        result.seconds = round(time.perf_counter() - t0, 3)
-        return result
-
-    return run
 
 
 def _numbers(traj: Any) -> dict[str, Any]:
@@ -77,7 +63,6 @@ def _files(fig: Any, out: Path, stem: str) -> list[str]:
 
 
 @figure("fig5.4", "Switching control: xy path", chapter=5)
-@_timed
 def fig_5_4(out: Path) -> FigureResult:
     """Switching past the wall, with and without hysteresis; switching in the U-trap."""
     from ..behaviours import SWITCHING_MODES
@@ -101,8 +86,6 @@ def fig_5_4(out: Path) -> FigureResult:
     held = [works, oscillates, fails_concave]
     verdict: Verdict = "agrees" if all(held) else "partly" if any(held) else "differs"
     return FigureResult(
-        id="fig5.4",
-        title="Switching control: xy path",
         caption="Switching between go to goal and avoid past the wall x = 50 cm, 30-70 cm, with "
         "listing A.6's constants (coloured by mode: the run with the 10-12 cm hysteresis band; "
         "dashed: the listing's single 10 cm threshold).",
@@ -132,7 +115,6 @@ def fig_5_4(out: Path) -> FigureResult:
 
 
 @figure("fig5.6", "Blending function sigma(d_o)", chapter=5)
-@_timed
 def fig_5_6(out: Path) -> FigureResult:
     """The blending function at gamma = 0.5 /cm."""
     from ..behaviours import blending_sigma
@@ -145,8 +127,6 @@ def fig_5_6(out: Path) -> FigureResult:
     at = {f"sigma_at_{v:g}cm": round(float(blending_sigma(v, gamma)), 4) for v in (0, 2, 5, 10)}
     verdict: Verdict = "partly" if increasing else "agrees"
     return FigureResult(
-        id="fig5.6",
-        title="Blending function sigma(d_o)",
         caption="sigma(d_o) = 1 - exp(-gamma d_o) at gamma = 0.5 /cm (50 /m) against the obstacle "
         "distance d_o in cm.",
         files=_files(sigma_figure(gamma), out, "fig5.6"),
@@ -166,7 +146,6 @@ def fig_5_6(out: Path) -> FigureResult:
 
 
 @figure("fig5.7", "Blended control: xy path", chapter=5)
-@_timed
 def fig_5_7(out: Path) -> FigureResult:
     """Blending past the wall (listing A.7) against switching, and blending in the U-trap."""
     from ..plotting.avoidance_figures import mode_path_figure
@@ -191,8 +170,6 @@ def fig_5_7(out: Path) -> FigureResult:
         return "reaches the goal" if m["reached_goal"] else m["status"]
 
     return FigureResult(
-        id="fig5.7",
-        title="Blended control: xy path",
         caption="Blending go to goal and avoid by sigma(d_o) past the wall, listing A.7's "
         "constants (gamma = 0.2 /cm), with Fig 5.4's switching run (single threshold) dashed.",
         files=_files(fig, out, "fig5.7"),
@@ -220,7 +197,6 @@ def fig_5_7(out: Path) -> FigureResult:
 
 
 @figure("fig5.9", "Boundary following: xy path", chapter=5)
-@_timed
 def fig_5_9(out: Path) -> FigureResult:
     """Boundary following in the Fig 5.9 world and the U-trap; switching there for contrast."""
     from ..behaviours import BOUNDARY_MODES
@@ -250,8 +226,6 @@ def fig_5_9(out: Path) -> FigureResult:
     )
     verdict: Verdict = "agrees" if handles else "differs"
     return FigureResult(
-        id="fig5.9",
-        title="Boundary following: xy path",
         caption="Boundary following (coloured by mode) round the four walls reconstructed from "
         "listing A.8, with its constants; switching with its defaults dashed.",
         files=_files(fig, out, "fig5.9"),
@@ -291,7 +265,6 @@ def fig_5_9(out: Path) -> FigureResult:
 
 
 @figure("compare", "Every behaviour on every world", chapter=5)
-@_timed
 def compare_job(out: Path) -> FigureResult:
     """The comparison table (``compare.csv``, ``compare.md``) and its figure."""
     from ..compare import COLUMNS, COMPARE_WORLDS, run_compare
@@ -310,8 +283,6 @@ def compare_job(out: Path) -> FigureResult:
         by_behaviour, key=lambda k: (by_behaviour[k]["reached"], -by_behaviour[k]["collided"])
     )
     return FigureResult(
-        id="compare",
-        title="Every behaviour on every world",
         caption="Reached goal, time, path length, minimum clearance, collisions, mode switches and "
         "heading reversals of every behaviour (default parameters, default robot) on every "
         "packaged world.",

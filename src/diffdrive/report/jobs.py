@@ -18,6 +18,7 @@ separate processes.
 
 from __future__ import annotations
 
+import functools
 import importlib
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -47,9 +48,9 @@ class FigureResult:
     Attributes
     ----------
     id : str
-        ``"fig4.16"``, ``"table4.1"``, ...
+        ``"fig4.16"``, ``"table4.1"``, ...; filled in from the registry when left empty.
     title : str
-        One line.
+        One line; from the registry when left empty.
     caption : str
         What the figure shows (our words).
     files : list of str
@@ -68,8 +69,8 @@ class FigureResult:
         Why we agree or differ.
     """
 
-    id: str
-    title: str
+    id: str = ""
+    title: str = ""
     caption: str = ""
     files: list[str] = field(default_factory=list)
     scenarios: list[str] = field(default_factory=list)
@@ -101,13 +102,26 @@ _JOBS: dict[str, Job] = {}
 def figure(
     fig_id: str, title: str, *, chapter: int
 ) -> Callable[[Callable[[Path], FigureResult]], Callable[[Path], FigureResult]]:
-    """Register a function ``f(out_dir) -> FigureResult`` as the job for ``fig_id``."""
+    """Register a function ``f(out_dir) -> FigureResult`` as the job for ``fig_id``.
+
+    The job's result gets the registered id and title when it leaves them empty.
+    """
 
     def deco(func: Callable[[Path], FigureResult]) -> Callable[[Path], FigureResult]:
         if fig_id in _JOBS:
             raise ValueError(f"figure job {fig_id!r} is registered twice")
-        _JOBS[fig_id] = Job(fig_id, title, chapter, func)
-        return func
+
+        @functools.wraps(func)
+        def job(out: Path) -> FigureResult:
+            result = func(out)
+            if result.id and result.id != fig_id:
+                raise ValueError(f"job {fig_id} returned the result of {result.id}")
+            result.id = fig_id
+            result.title = result.title or title
+            return result
+
+        _JOBS[fig_id] = Job(fig_id, title, chapter, job)
+        return job
 
     return deco
 
@@ -131,12 +145,8 @@ def jobs() -> dict[str, Job]:
 
 def save_figure_files(fig: Any, out: Path, stem: str) -> list[str]:
     """Save a matplotlib Figure as ``stem.png`` and ``stem.svg`` in ``out``; return the names."""
-    out.mkdir(parents=True, exist_ok=True)
-    names = []
-    for ext in ("png", "svg"):
-        path = out / f"{stem}.{ext}"
-        tmp = out / f".{stem}.tmp.{ext}"
-        fig.savefig(tmp, dpi=110 if ext == "png" else None, format=ext)
-        tmp.replace(path)
-        names.append(path.name)
-    return names
+    from ..plotting.trajectory import save_figure
+
+    save_figure(fig, out / f"{stem}.png", dpi=110)
+    save_figure(fig, out / f"{stem}.svg")
+    return [f"{stem}.png", f"{stem}.svg"]
