@@ -1,6 +1,6 @@
 # Hardware in the loop: the firmware's AVR programs on simavr against the Python plant.
 #
-#   make            build/libhil.so (loaded by diffdrive.hil) and build/hil_selftest
+#   make            build/libhil.so (loaded by diffdrive.embedded.hil) and build/hil_selftest
 #   make selftest   the harness on go_to_point.elf without a plant: no phantom ticks, one
 #                   interrupt per edge, sleep between ticks
 #   make check      deps + firmware ELFs + selftest + the short closed-loop HIL tests

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import subprocess
 
-from diffdrive import hil
+from diffdrive.embedded import hil
 
 
 def main() -> None:

@@ -105,7 +105,7 @@ def test_bad_suffix_is_an_error_before_running(scenario_file, tmp_path, name):
 
 def test_errors_are_caught_by_the_cli_handler(tmp_path):
     # the CLI reports ParameterError/ScenarioError as one line; AnimationError is the former
-    from diffdrive.controllers.base import ParameterError
+    from diffdrive.params import ParameterError
 
     assert issubclass(AnimationError, ParameterError)
     with pytest.raises(ScenarioError):

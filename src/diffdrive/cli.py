@@ -290,7 +290,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 def cmd_hil(args: argparse.Namespace) -> int:
     """Run a firmware example on the emulated ATmega328P against the simulated robot."""
-    from .hil import HILError, run_hil
+    from .embedded.hil import HILError, run_hil
 
     scenario: Any = None
     if args.scenario:
@@ -477,7 +477,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     import warnings
 
-    from .controllers.base import ParameterError
+    from .params import ParameterError
     from .report.build import ReproduceError
     from .scenarios import ScenarioError
 

@@ -243,7 +243,7 @@ def run_compare(
         One row per (world, behaviour), keys :data:`COLUMNS`.
     """
     from .behaviours import BEHAVIOURS
-    from .controllers.base import make_controller
+    from .registry import make_controller
     from .robot import Robot
     from .scenarios import load_scenario
     from .sim import simulate_batch

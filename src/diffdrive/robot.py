@@ -10,9 +10,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Literal
 
-from .controllers.base import ParameterError, check_nonnegative, check_positive
 from .controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from .motors import MotorParams
+from .params import ParameterError, check_nonnegative, check_positive
 
 __all__ = ["PLANT_MODELS", "PlantModel", "Robot"]
 

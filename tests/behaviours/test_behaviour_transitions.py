@@ -57,7 +57,7 @@ def test_switching_avoid_clears_when_nothing_is_seen():
 
 
 def test_switching_without_band_is_rejected_when_inverted():
-    from diffdrive.controllers.base import ParameterError
+    from diffdrive.params import ParameterError
 
     with pytest.raises(ParameterError, match="d_clear"):
         make_controller("switching", d_avoid=0.2, d_clear=0.1)
@@ -345,7 +345,7 @@ def test_head_on_turn_does_not_flip_with_the_noise(name):
 @pytest.mark.parametrize("name", ["switching", "boundary_following", "bug2"])
 @pytest.mark.parametrize("band", [-0.1, math.pi / 2, 2.0, True, "wide", math.nan])
 def test_hold_band_outside_its_range_is_rejected(name, band):
-    from diffdrive.controllers.base import ParameterError
+    from diffdrive.params import ParameterError
 
     with pytest.raises(ParameterError, match="hold_band"):
         make_controller(name, hold_band=band)

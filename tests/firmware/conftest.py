@@ -41,8 +41,8 @@ def libddc() -> Path:
 
 @pytest.fixture
 def fw(libddc: Path, monkeypatch: pytest.MonkeyPatch):
-    """``diffdrive.firmware`` pointed at the freshly built library."""
-    from diffdrive import firmware
+    """``diffdrive.embedded.binding`` pointed at the freshly built library."""
+    from diffdrive.embedded import binding as firmware
 
     monkeypatch.setenv(firmware.ENV_VAR, str(libddc))
     firmware.load()

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from diffdrive import firmware
+from diffdrive.embedded import binding as firmware
 
 
 def test_missing_library_names_the_fix(tmp_path, monkeypatch):

@@ -15,9 +15,9 @@ import pytest
 
 from diffdrive.behaviours import BOUNDARY_MODES, SWITCHING_MODES
 from diffdrive.controllers import make_controller, registered
-from diffdrive.controllers.base import build_controller, get_controller
 from diffdrive.controllers.conformance import CHECK_DT, check_controller
 from diffdrive.observation import make_observation
+from diffdrive.registry import build_controller, get_controller
 from diffdrive.scenarios import load_scenarios
 from diffdrive.sim import simulate
 
@@ -40,7 +40,7 @@ def test_registered_with_the_python_keys_and_modes():
 
 @pytest.mark.parametrize("name", list(BEHAVIOURS))
 def test_missing_library_names_the_fix(tmp_path, monkeypatch, name):
-    from diffdrive import firmware
+    from diffdrive.embedded import binding as firmware
 
     monkeypatch.setenv(firmware.ENV_VAR, str(tmp_path / "missing.so"))
     with pytest.raises(firmware.FirmwareError, match=r"make -C firmware shared"):
@@ -138,7 +138,7 @@ def test_one_forward_sensor_head_on_c_and_python_agree_with_the_held_turn(fw):
     # the wall dead ahead, where the sign of the away error is float rounding. The held turn
     # makes it irrelevant; with hold_band = 0 the C law (float) flipped its turn where the
     # Python one (double) did not, and the paths parted by about 9 mm.
-    from diffdrive import hil
+    from diffdrive.embedded import hil
 
     k = hil.read_sketch("avoid_obstacles")
     v = k.values

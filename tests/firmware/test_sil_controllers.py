@@ -36,7 +36,7 @@ def test_registered_as_python_side_controllers_with_the_python_keys():
 def test_import_does_not_load_the_library():
     code = (
         "import diffdrive, diffdrive.controllers, diffdrive.sim, diffdrive.scenarios\n"
-        "from diffdrive import firmware\n"
+        "from diffdrive.embedded import binding as firmware\n"
         "assert 'firmware.cartesian' in diffdrive.controllers.registered()\n"
         "print(firmware._load.cache_info().currsize)\n"
     )
@@ -46,7 +46,7 @@ def test_import_does_not_load_the_library():
 
 @pytest.mark.parametrize("name", SIL)
 def test_missing_library_fails_when_built_and_names_the_fix(tmp_path, monkeypatch, name):
-    from diffdrive import firmware
+    from diffdrive.embedded import binding as firmware
 
     monkeypatch.setenv(firmware.ENV_VAR, str(tmp_path / "missing.so"))
     with pytest.raises(firmware.FirmwareError, match=r"make -C firmware shared"):
@@ -54,7 +54,7 @@ def test_missing_library_fails_when_built_and_names_the_fix(tmp_path, monkeypatc
 
 
 def test_missing_library_is_a_scenario_error_naming_the_fix(tmp_path, monkeypatch):
-    from diffdrive import firmware
+    from diffdrive.embedded import binding as firmware
 
     monkeypatch.setenv(firmware.ENV_VAR, str(tmp_path / "missing.so"))
     data = {"goal": [1.0, 1.0], "controller": {"type": "firmware.cartesian", "k_s": 0.3}}
@@ -63,7 +63,7 @@ def test_missing_library_is_a_scenario_error_naming_the_fix(tmp_path, monkeypatc
 
 
 def test_a_wrong_build_is_reported_too(tmp_path, monkeypatch):
-    from diffdrive import firmware
+    from diffdrive.embedded import binding as firmware
 
     bogus = tmp_path / "libddc.so"
     bogus.write_text("not a shared library")

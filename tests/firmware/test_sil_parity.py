@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from diffdrive.controllers import make_controller
-from diffdrive.controllers.base import build_controller, get_controller
+from diffdrive.registry import build_controller, get_controller
 from diffdrive.scenarios import list_packaged, load_scenarios
 from diffdrive.sim import Scenario, SimConfig, simulate
 

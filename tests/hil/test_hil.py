@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from diffdrive import hil
+from diffdrive.embedded import hil
 from diffdrive.sim.kernel import REC_COLUMNS
 from diffdrive.world import World, raycast
 

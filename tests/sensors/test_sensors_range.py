@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from diffdrive.controllers.base import ParameterError
+from diffdrive.params import ParameterError
 from diffdrive.sensors import (
     Nearest,
     Ring,

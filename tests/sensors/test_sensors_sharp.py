@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from diffdrive.controllers.base import ParameterError
+from diffdrive.params import ParameterError
 from diffdrive.sensors import (
     SHARP_TABLE_DISTANCE_M,
     SHARP_TABLE_VOLTAGE_V,

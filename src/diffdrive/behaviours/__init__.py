@@ -4,7 +4,6 @@ Go to goal, avoid, switching, blending, boundary following, VFH and Bug2: each a
 config, a compiled step and a registry entry, usable as ``controller.type`` in a scenario.
 """
 
-from ..controllers import dispatch as _controllers  # noqa: F401  (registers everything)
 from .boundary import BOUNDARY_MODES, BoundaryFollowingConfig, Bug2Config
 from .dispatch import BEHAVIOUR_MODES, BEHAVIOURS, SAFE_BEHAVIOURS
 from .laws import AvoidConfig, BlendingConfig, GoToGoalConfig, blending_sigma

@@ -44,8 +44,8 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..controllers.base import ParameterError, check_nonnegative
 from ..observation import FLAG_NONE, FLAG_TOO_CLOSE, READING_FIELDS, reading_point
+from ..params import ParameterError, check_nonnegative
 
 __all__ = [
     "P_FIRST",

@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from ..controllers.base import register
+from ..registry import register
 from .boundary import (
     BOUNDARY_KIND,
     BOUNDARY_MODES,
@@ -120,6 +120,10 @@ _SPECS = {
     "vfh": (VFHConfig, VFH_KIND),
     "bug2": (Bug2Config, BUG2_KIND),
 }
-for _name in BEHAVIOURS:
-    _cls, _kind = _SPECS[_name]
-    register(_name, _cls, _kind, _SUMMARIES[_name], modes=BEHAVIOUR_MODES[_name])
+
+
+def register_behaviours() -> None:
+    """Register the compiled behaviours; called by the registry."""
+    for name in BEHAVIOURS:
+        cls, kind = _SPECS[name]
+        register(name, cls, kind, _SUMMARIES[name], modes=BEHAVIOUR_MODES[name])

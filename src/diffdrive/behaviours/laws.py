@@ -42,8 +42,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from ..controllers.base import LimitsMixin, check_nonnegative, check_positive
 from ..controllers.cartesian import cartesian_command
+from ..params import LimitsMixin, check_nonnegative, check_positive
 from .common import (
     P_FIRST,
     away_error,

@@ -28,8 +28,8 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..controllers.base import LimitsMixin, ParameterError, check_nonnegative, check_positive
 from ..controllers.cartesian import cartesian_command
+from ..params import LimitsMixin, ParameterError, check_nonnegative, check_positive
 from .common import (
     P_FIRST,
     away_error,

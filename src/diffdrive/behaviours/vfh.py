@@ -47,7 +47,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..controllers.base import LimitsMixin, ParameterError, check_nonnegative, check_positive
+from ..params import LimitsMixin, ParameterError, check_nonnegative, check_positive
 from .common import P_FIRST, check_guard, finish_command, obstacle_point, pack_common
 from .laws import GOAL_BLOCK, goal_block
 

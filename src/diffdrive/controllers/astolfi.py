@@ -43,7 +43,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from .base import LimitsMixin, ParameterError
+from ..params import LimitsMixin, ParameterError
 from .cartesian import saturate
 
 __all__ = ["ASTOLFI_KIND", "ASTOLFI_MODES", "AstolfiConfig", "astolfi_command"]

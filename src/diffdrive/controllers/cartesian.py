@@ -22,7 +22,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from .base import LimitsMixin, check_positive
+from ..params import LimitsMixin, check_positive
 
 __all__ = ["CARTESIAN_KIND", "CartesianConfig", "cartesian_command"]
 

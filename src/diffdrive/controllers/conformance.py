@@ -21,7 +21,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..kinematics import step_pose
-from .base import CONTROLLER_STATE_SIZE, Controller, make_controller, registered
+from ..registry import make_controller, registered
+from .base import CONTROLLER_STATE_SIZE, Controller
 
 __all__ = ["ConformanceError", "check_controller", "check_registered"]
 

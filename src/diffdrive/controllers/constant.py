@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .base import ParameterError
+from ..params import ParameterError
 
 __all__ = ["CONSTANT_KIND", "ConstantConfig"]
 

@@ -1,7 +1,7 @@
 """The one compiled entry point the simulator calls for every built-in controller.
 
 Adding a controller: write its compiled command function, give it a new kernel id, add one
-branch to :func:`control_step` and one :func:`~diffdrive.controllers.base.register` line.
+branch to :func:`control_step` and one :func:`~diffdrive.registry.register` line.
 """
 
 from __future__ import annotations
@@ -13,9 +13,8 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from .._jit import WITH_REFCOUNT
-from ..behaviours.dispatch import BEHAVIOUR_KIND_BASE, behaviour_step
+from ..behaviours.dispatch import BEHAVIOUR_KIND_BASE, behaviour_step, register_behaviours
 from .astolfi import ASTOLFI_KIND, ASTOLFI_MODES, AstolfiConfig, astolfi_command
-from .base import register
 from .cartesian import CARTESIAN_KIND, CartesianConfig, cartesian_command
 from .constant import CONSTANT_KIND, ConstantConfig
 from .cruise import CRUISE_KIND, CruiseConfig, cruise_command
@@ -29,7 +28,7 @@ from .path import (
 )
 from .posture import POSTURE_KIND, POSTURE_MODES, PostureConfig, posture_command
 
-__all__ = ["control_step", "goal_vector"]
+__all__ = ["control_step", "goal_vector", "register_builtins"]
 
 
 def goal_vector(goal: ArrayLike) -> NDArray[np.float64]:
@@ -79,25 +78,27 @@ def control_step(
     return math.nan, math.nan
 
 
-register("constant", ConstantConfig, CONSTANT_KIND, "open-loop constant v and omega")
-register("cartesian", CartesianConfig, CARTESIAN_KIND, "go to a point (eqs 4.20-4.29)")
-register(
-    "posture",
-    PostureConfig,
-    POSTURE_KIND,
-    "go to a pose by a running reference (4.34-4.46)",
-    modes=POSTURE_MODES,
-)
-register(
-    "astolfi",
-    AstolfiConfig,
-    ASTOLFI_KIND,
-    "go to a pose in polar coordinates (Astolfi)",
-    modes=ASTOLFI_MODES,
-)
-register("path", PathConfig, PATH_KIND, "waypoints as cartesian goals with a look-ahead (4.5)")
-register("pure_pursuit", PurePursuitConfig, PURE_PURSUIT_KIND, "pure pursuit along waypoints")
-register("cruise", CruiseConfig, CRUISE_KIND, "commanded speed and heading (eq 4.10)")
+def register_builtins() -> None:
+    """Register the compiled controllers and behaviours; called by the registry."""
+    from ..registry import register
 
-# the firmware C controllers in the loop (the library loads when one is built)
-from . import sil as _sil  # noqa: E402, F401
+    register_behaviours()
+    register("constant", ConstantConfig, CONSTANT_KIND, "open-loop constant v and omega")
+    register("cartesian", CartesianConfig, CARTESIAN_KIND, "go to a point (eqs 4.20-4.29)")
+    register(
+        "posture",
+        PostureConfig,
+        POSTURE_KIND,
+        "go to a pose by a running reference (4.34-4.46)",
+        modes=POSTURE_MODES,
+    )
+    register(
+        "astolfi",
+        AstolfiConfig,
+        ASTOLFI_KIND,
+        "go to a pose in polar coordinates (Astolfi)",
+        modes=ASTOLFI_MODES,
+    )
+    register("path", PathConfig, PATH_KIND, "waypoints as cartesian goals with a look-ahead (4.5)")
+    register("pure_pursuit", PurePursuitConfig, PURE_PURSUIT_KIND, "pure pursuit along waypoints")
+    register("cruise", CruiseConfig, CRUISE_KIND, "commanded speed and heading (eq 4.10)")

@@ -32,7 +32,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from .base import LimitsMixin, ParameterError, check_positive
+from ..params import LimitsMixin, ParameterError, check_positive
 from .cartesian import cartesian_command, saturate
 
 __all__ = [

@@ -47,7 +47,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from .base import LimitsMixin, ParameterError, check_positive
+from ..params import LimitsMixin, ParameterError, check_positive
 from .cartesian import saturate
 
 __all__ = ["POSTURE_KIND", "POSTURE_MODES", "PostureConfig", "posture_command"]

@@ -42,7 +42,7 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from .._jit import WITH_REFCOUNT
-from .base import ParameterError, check_positive
+from ..params import ParameterError, check_positive
 
 __all__ = [
     "CONTINUOUS_FORM",

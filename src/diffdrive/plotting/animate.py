@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..controllers.base import ParameterError
+from ..params import ParameterError
 
 __all__ = ["ANIMATION_SUFFIXES", "AnimationError", "animate", "frame_indices", "mode_labels"]
 

@@ -17,7 +17,7 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
-from ..controllers.base import did_you_mean
+from ..params import did_you_mean
 from ..sim.trajectory import atomic_write_text
 from .html import render_index
 from .jobs import FigureResult, jobs

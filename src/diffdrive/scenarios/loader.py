@@ -26,9 +26,10 @@ from typing import Any
 
 import yaml
 
-from ..controllers.base import ParameterError, build_controller, did_you_mean, get_controller
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..motors import MotorParams
+from ..params import ParameterError, did_you_mean
+from ..registry import build_controller, get_controller
 from ..robot import Robot
 from ..sensors import sensor_from_spec
 from ..sim.config import Faults, SimConfig

@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ..controllers.base import ParameterError, config_from_mapping, did_you_mean
+from ..params import ParameterError, config_from_mapping, did_you_mean
 from .base import Sensor, check_mount, mount_origin_kernel, obstacle_point, sensor_rays
 from .nearest import Nearest, NearestReading
 from .ring import Ring, RingReading

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from ..controllers.base import ParameterError
+from ..params import ParameterError
 
 __all__ = [
     "Sensor",

@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..controllers.base import ParameterError
+from ..params import ParameterError
 from ..world import World, nearest_point
 from .base import check_mount, sensor_rays
 

@@ -15,7 +15,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..controllers.base import ParameterError, check_nonnegative
+from ..params import ParameterError, check_nonnegative
 from ..world import World
 from .sharp import SharpGP2Y0A02
 from .ultrasonic import Ultrasonic

@@ -42,7 +42,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from ..controllers.base import ParameterError, check_nonnegative, check_positive
+from ..params import ParameterError, check_nonnegative, check_positive
 from ..world import World, raycast
 from .base import check_mount, sensor_rays
 

@@ -17,7 +17,7 @@ from typing import Literal, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..controllers.base import ParameterError, check_nonnegative, check_positive
+from ..params import ParameterError, check_nonnegative, check_positive
 from ..world import World, raycast
 from .base import check_mount, sensor_rays
 

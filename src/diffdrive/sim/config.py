@@ -6,8 +6,8 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-from ..controllers.base import ParameterError, check_nonnegative, check_positive
 from ..kinematics import INTEGRATORS, Integrator
+from ..params import ParameterError, check_nonnegative, check_positive
 
 __all__ = ["MAX_STEPS", "Faults", "SimConfig"]
 

@@ -10,7 +10,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..controllers.base import Controller, ParameterError
+from ..controllers.base import Controller
+from ..params import ParameterError
 from ..robot import Robot
 from ..world import World, WorldError, check_free
 from .config import Faults, SimConfig

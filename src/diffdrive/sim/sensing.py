@@ -20,8 +20,8 @@ from numba import njit
 from numpy.typing import NDArray
 
 from .._jit import WITH_REFCOUNT
-from ..controllers.base import ParameterError
 from ..observation import FLAG_NONE, FLAG_TOO_CLOSE, FLAG_VALID, MAX_READINGS, READING_FIELDS
+from ..params import ParameterError
 from ..sensors import Nearest, Ring, SharpGP2Y0A02, Ultrasonic
 from ..sensors.sharp import (
     SHARP_MAX_RANGE,

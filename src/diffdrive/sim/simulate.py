@@ -11,12 +11,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..controllers.base import CONTROLLER_STATE_SIZE, Controller, ParameterError
+from ..controllers.base import CONTROLLER_STATE_SIZE, Controller
 from ..controllers.dispatch import goal_vector
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..kinematics import INTEGRATORS
 from ..motors import MotorParams, motor_discrete
 from ..observation import OBS_SIZE
+from ..params import ParameterError
 from ..robot import PLANT_MODELS
 from . import kernel as K
 from .scenario import Scenario

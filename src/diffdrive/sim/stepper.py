@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..controllers.base import ParameterError
+from ..params import ParameterError
 from ..robot import Robot
 from . import kernel as K
 from .config import Faults, SimConfig

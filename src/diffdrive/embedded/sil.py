@@ -2,13 +2,14 @@
 
 ``firmware.cartesian``, ``firmware.posture`` and ``firmware.path`` take exactly the keys of
 ``cartesian``, ``posture`` and ``path`` (they share the config classes) and compute each command
-with the C core of ``firmware/`` loaded from the host shared library (:mod:`diffdrive.firmware`),
-in single precision as on the robot. The simulator runs them through its Python path, one call
-per control sample, so a scenario can swap ``type: cartesian`` for ``type: firmware.cartesian``
+with the C core of ``firmware/`` loaded from the host shared library
+(:mod:`diffdrive.embedded.binding`), in single precision as on the robot. The simulator runs them
+through its Python path, one call per
+control sample, so a scenario can swap ``type: cartesian`` for ``type: firmware.cartesian``
 and compare the two closed loops.
 
 The library is loaded when a controller is built, never when this module is imported; a
-missing or mismatched library raises :class:`~diffdrive.firmware.FirmwareError` then, whose
+missing or mismatched library raises :class:`~diffdrive.embedded.binding.FirmwareError` then, whose
 message names the fix (``make -C firmware shared``).
 
 The heading is wrapped to (-pi, pi] in double precision before it reaches the C code, as the
@@ -28,15 +29,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import firmware
 from ..angles import wrap_angle
 from ..behaviours.boundary import BOUNDARY_MODES, BoundaryFollowingConfig
 from ..behaviours.switching import SWITCHING_MODES, SwitchingConfig
-from .base import CONTROLLER_STATE_SIZE, ControllerSpec, get_controller, register
-from .cartesian import CartesianConfig
-from .dispatch import goal_vector
-from .path import PathConfig
-from .posture import PostureConfig
+from ..controllers.base import CONTROLLER_STATE_SIZE
+from ..controllers.cartesian import CartesianConfig
+from ..controllers.dispatch import goal_vector
+from ..controllers.path import PathConfig
+from ..controllers.posture import PostureConfig
+from ..registry import ControllerSpec, get_controller, register
+from . import binding as firmware
 
 
 def _observation(extra: tuple[Any, ...]) -> NDArray[np.float64] | None:
@@ -79,7 +81,7 @@ class FirmwareController:
 
     Raises
     ------
-    diffdrive.firmware.FirmwareError
+    diffdrive.embedded.binding.FirmwareError
         If the firmware library is missing or does not match; the message names the fix.
     """
 
@@ -263,7 +265,10 @@ _MODES = {
     "firmware.boundary_following": BOUNDARY_MODES,
 }
 
-for _name, _config_cls, _cls, _summary in _ENTRIES:
-    register(
-        _name, _config_cls, -1, _summary, factory=_factory(_name, _cls), modes=_MODES.get(_name, ())
-    )
+
+def register_sil() -> None:
+    """Register the firmware's C controllers (``firmware.*``); called by the registry."""
+    for name, config_cls, cls, summary in _ENTRIES:
+        register(
+            name, config_cls, -1, summary, factory=_factory(name, cls), modes=_MODES.get(name, ())
+        )

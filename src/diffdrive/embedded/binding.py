@@ -350,7 +350,7 @@ _SIGNATURES: dict[str, tuple[object, list[object]]] = {
 
 def default_library_path() -> Path:
     """Return ``firmware/build/libddc.so`` of the source tree this module lives in."""
-    return Path(__file__).resolve().parents[2] / "firmware" / "build" / "libddc.so"
+    return Path(__file__).resolve().parents[3] / "firmware" / "build" / "libddc.so"
 
 
 def library_path() -> Path:
@@ -751,7 +751,7 @@ class _BehaviourC:
     state: Any
 
     def __init__(self) -> None:
-        from .observation import MAX_READINGS
+        from ..observation import MAX_READINGS
 
         self._lib = load()
         self._readings = (Reading * MAX_READINGS)()
@@ -784,7 +784,7 @@ class _BehaviourC:
 
     def _fill(self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any) -> int:
         """Copy pose, goal and the readings of ``obs`` (or none) into the C buffers."""
-        from .observation import MAX_READINGS, OBS_SIZE, READING_FIELDS
+        from ..observation import MAX_READINGS, OBS_SIZE, READING_FIELDS
 
         self._pose.x, self._pose.y, self._pose.theta = x, y, theta
         self._goal.x, self._goal.y = gx, gy

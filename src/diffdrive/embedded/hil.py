@@ -43,12 +43,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .angles import wrap_to_pi
-from .controllers.base import ParameterError
-from .robot import Robot
-from .scenarios import load_scenario
-from .sim.scenario import Scenario
-from .sim.trajectory import Trajectory, atomic_write_text
+from ..angles import wrap_to_pi
+from ..params import ParameterError
+from ..robot import Robot
+from ..scenarios import load_scenario
+from ..sim.scenario import Scenario
+from ..sim.trajectory import Trajectory, atomic_write_text
 
 __all__ = [
     "EXAMPLES",
@@ -99,7 +99,7 @@ class HILError(RuntimeError):
 
 
 def _repo_root() -> Path:
-    return Path(__file__).resolve().parents[2]
+    return Path(__file__).resolve().parents[3]
 
 
 def library_path() -> Path:
@@ -110,7 +110,7 @@ def library_path() -> Path:
 
 def _check_example(example: str) -> str:
     if example not in EXAMPLES:
-        from .controllers.base import did_you_mean
+        from ..params import did_you_mean
 
         raise ParameterError(
             f"unknown example {example!r}{did_you_mean(example, list(EXAMPLES))}; "
@@ -376,9 +376,9 @@ def default_scenario(example: str) -> Scenario:
     ``avoid_obstacles`` gets the thesis's wall and a forward Sharp sensor at the robot's
     centre (where the sketch places what it sees).
     """
-    from .controllers.wheel_pi import FirmwarePIConfig
-    from .sensors import SharpGP2Y0A02
-    from .sim.config import SimConfig
+    from ..controllers.wheel_pi import FirmwarePIConfig
+    from ..sensors import SharpGP2Y0A02
+    from ..sim.config import SimConfig
 
     k = read_sketch(example)
     robot = Robot(
@@ -464,7 +464,7 @@ class HILResult:
 
 
 def _sensor(scenario: Scenario) -> Any:
-    from .sensors import SharpGP2Y0A02
+    from ..sensors import SharpGP2Y0A02
 
     for s in scenario.sensors:
         if isinstance(s, SharpGP2Y0A02):
@@ -478,8 +478,8 @@ def _sharp_millivolts(sensor: Any, world: Any, pose: NDArray[np.float64], rng: A
     The same model as :meth:`~diffdrive.sensors.SharpGP2Y0A02.sense`, through the compiled
     kernels (one reading per emulated millisecond).
     """
-    from .sensors.sharp import sharp_voltage_kernel
-    from .world.queries import raycast_kernel
+    from ..sensors.sharp import sharp_voltage_kernel
+    from ..world.queries import raycast_kernel
 
     mx, my, mth = sensor.mount
     c, s = math.cos(pose[2]), math.sin(pose[2])
@@ -529,8 +529,8 @@ def simulate_hil(
         ``cycles_per_encoder_interrupt``, the encoder edges driven and the handler entries
         counted (equal when no tick is lost or invented), ``firmware_stopped_at``.
     """
-    from .sim.stepper import PlantStepper
-    from .world.queries import world_distance_kernel
+    from ..sim.stepper import PlantStepper
+    from ..world.queries import world_distance_kernel
 
     _check_example(example)
     sc = _scenario(example, scenario)
@@ -729,8 +729,8 @@ def encoder_interrupt_load(
         ``cycles_per_interrupt``, ``encoder_interrupt_share`` and ``interrupt_share`` (all
         handlers) of the window's cycles, and the edges driven and interrupts counted.
     """
-    from .controllers.wheel_pi import FirmwarePIConfig
-    from .sim.stepper import PlantStepper
+    from ..controllers.wheel_pi import FirmwarePIConfig
+    from ..sim.stepper import PlantStepper
 
     rb = robot or Robot(model="dynamic", encoder="single", wheel_loop=FirmwarePIConfig())
     plant = PlantStepper(rb, (0.0, 0.0, 0.0), dt=0.001)
@@ -815,7 +815,7 @@ class _SketchLoop:
             (v.get("OMEGA_MAX", math.inf), v.get("ALPHA_MAX", math.inf)),
         )
         if c_limiter:
-            from .firmware import LimiterC
+            from .binding import LimiterC
 
             self._lim: list[Any] = [LimiterC(a, b) for a, b in lims]
         else:
@@ -872,8 +872,8 @@ def sil_reference(
     (Trajectory, str)
         The run and which law ran (``"firmware.cartesian"``, ``"cartesian"``, ...).
     """
-    from .controllers.base import make_controller
-    from .controllers.wheel_pi import FirmwarePIConfig
+    from ..controllers.wheel_pi import FirmwarePIConfig
+    from ..registry import make_controller
 
     if example not in ("go_to_point", "go_to_pose"):
         raise ParameterError(f"no software-in-the-loop reference for {example!r}")
@@ -908,7 +908,7 @@ def sil_reference(
         stop_at_goal=False,
         duration=float(sc.sim.duration if duration is None else duration),
     )
-    from .sim import simulate
+    from ..sim import simulate
 
     ref = Scenario(
         loop,
