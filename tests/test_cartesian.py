@@ -6,17 +6,20 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from diffdrive.controllers import CartesianConfig, ParameterError, make_controller, registered
+from diffdrive.law import command
 from diffdrive.sim import Scenario, SimConfig, simulate
 
 
 def test_law_values():
     c = make_controller("cartesian", k_s=0.4, k_theta=0.5)
     # goal straight ahead at 1 m: v = k_s d, omega = 0
-    assert c(0.0, [0, 0, 0], [1.0, 0.0], 0.01) == pytest.approx((0.4, 0.0))
+    assert command(c, 0.0, [0, 0, 0], [1.0, 0.0], 0.01)[:2] == pytest.approx((0.4, 0.0))
     # goal at 90 degrees to the left: cos(e) = 0, omega = k_theta pi/2
-    assert c(0.0, [0, 0, 0], [0.0, 2.0], 0.01) == pytest.approx((0.0, 0.5 * math.pi / 2), abs=1e-12)
+    assert command(c, 0.0, [0, 0, 0], [0.0, 2.0], 0.01)[:2] == pytest.approx(
+        (0.0, 0.5 * math.pi / 2), abs=1e-12
+    )
     # goal behind: e wrapped to pi, v = -k_s d (reverses), omega = k_theta pi
-    v, om = c(0.0, [0, 0, 0], [-1.0, 0.0], 0.01)
+    v, om = command(c, 0.0, [0, 0, 0], [-1.0, 0.0], 0.01)[:2]
     assert v == pytest.approx(-0.4)
     assert om == pytest.approx(0.5 * math.pi)
 
@@ -24,23 +27,23 @@ def test_law_values():
 def test_heading_error_is_wrapped():
     # robot heading 3 rad, goal at bearing -3 rad: the short way is +0.283 rad, not -6 rad
     c = make_controller("cartesian", k_s=0.4, k_theta=1.0)
-    _, om = c(0.0, [0, 0, 3.0], [math.cos(-3.0), math.sin(-3.0)], 0.01)
+    _, om = command(c, 0.0, [0, 0, 3.0], [math.cos(-3.0), math.sin(-3.0)], 0.01)[:2]
     assert om == pytest.approx(2 * math.pi - 6.0)
 
 
 def test_near_goal_singular_region_and_stop_radius():
     c = make_controller("cartesian", k_s=0.5, k_theta=1.0, singular_radius=0.01, stop_radius=0.002)
     # inside the singular radius: v = k_s d, omega = 0 (eqs 4.28-4.29), whatever the bearing
-    v, om = c(0.0, [0, 0, 0], [0.0, 0.005], 0.01)
+    v, om = command(c, 0.0, [0, 0, 0], [0.0, 0.005], 0.01)[:2]
     assert (v, om) == pytest.approx((0.0025, 0.0))
-    assert c(0.0, [0, 0, 0], [0.001, 0.0], 0.01) == (0.0, 0.0)
+    assert command(c, 0.0, [0, 0, 0], [0.001, 0.0], 0.01)[:2] == (0.0, 0.0)
 
 
 def test_limits_saturate():
     c = make_controller("cartesian", k_s=1.0, k_theta=2.0, v_max=0.1, omega_max=0.5)
-    v, om = c(0.0, [0, 0, 0], [0.0, 5.0], 0.01)
+    v, om = command(c, 0.0, [0, 0, 0], [0.0, 5.0], 0.01)[:2]
     assert om == 0.5
-    v, om = c(0.0, [0, 0, 0], [5.0, 0.0], 0.01)
+    v, om = command(c, 0.0, [0, 0, 0], [5.0, 0.0], 0.01)[:2]
     assert v == 0.1
 
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from diffdrive.controllers import ParameterError, make_controller
+from diffdrive.law import command
 from diffdrive.robot import Robot
 from diffdrive.sim import Faults, Scenario, SimConfig, simulate, simulate_batch
 
@@ -87,7 +88,7 @@ def test_python_controller_gives_the_same_bits_as_the_builtin(cartesian):
     ref = simulate(sc)
 
     def law(t, pose, goal):
-        return cartesian(t, pose, goal, 0.01)
+        return command(cartesian, t, pose, goal, 0.01)[:2]
 
     got = simulate(sc.replace(controller=law))
     assert np.array_equal(ref.to_array(), got.to_array())

@@ -32,6 +32,8 @@ from diffdrive.controllers.cartesian import CartesianConfig, cartesian_command
 from diffdrive.controllers.path import PathConfig, path_command
 from diffdrive.controllers.posture import REVERSE_HYSTERESIS, PostureConfig, posture_command
 from diffdrive.controllers.wheel_pi import FirmwarePIConfig, wheel_pi_step
+from diffdrive.law import state_size
+from diffdrive.observation import pack_observation
 from diffdrive.odometry import odometry_increment
 from diffdrive.sensors import sharp
 from diffdrive.world import World, nearest_point, raycast
@@ -376,7 +378,7 @@ def _seams(
 
 
 def _rollout(
-    kind: int,
+    law: str,
     params: np.ndarray,
     world: World,
     sensor: str,
@@ -388,19 +390,21 @@ def _rollout(
     rng: np.random.Generator,
 ) -> list[tuple[list[float], list[float], list[float], list[float]]]:
     """Closed-loop samples ``(inputs, state before, state after, command)`` of one behaviour."""
-    from diffdrive.behaviours.dispatch import behaviour_step
+    from diffdrive.registry import get_controller
+
+    step = get_controller(law).step
 
     x, y, th = start
     gx, gy = goal
     g = np.array([gx, gy, 0.0, 0.0])
-    state = np.zeros(CONTROLLER_STATE_SIZE)
+    state = np.zeros(state_size(get_controller(law)))
     out = []
     for k in range(steps):
         readings = _sense(world, sensor, x, y, th)
         obs = _obs(readings)
         before = state_cols(state)
         seams = _seams(params, obs, x, y, th, gx, gy) + extra_seams(params, state, obs, x, y, th)
-        v, omega = behaviour_step(kind, params, state, x, y, th, g, 0.1 * k, 0.1, obs)
+        v, omega, _ = step(params, state, pack_observation(0.1 * k, (x, y, th), g[:2], obs), 0.1)
         if not _near_seam(seams, 1e-3):
             inputs = [x, y, th, gx, gy, float(len(readings)), *_padded(readings)]
             out.append((inputs, before, state_cols(state), [v, omega]))
@@ -479,7 +483,6 @@ def boundary_configs() -> list[BoundaryFollowingConfig]:
 
 
 def switching_rows(rng: np.random.Generator) -> list[list[float]]:
-    from diffdrive.behaviours.switching import SWITCHING_KIND
 
     def seams(params, state, obs, x, y, th):
         from diffdrive.behaviours.common import nearest_obstacle
@@ -497,7 +500,7 @@ def switching_rows(rng: np.random.Generator) -> list[list[float]]:
         for w, _, sensor, start in _behaviour_runs():
             world = World.from_spec(BEHAVIOUR_WORLDS[w])
             run = _rollout(
-                SWITCHING_KIND,
+                "switching",
                 cfg.pack(),
                 world,
                 sensor,
@@ -514,7 +517,6 @@ def switching_rows(rng: np.random.Generator) -> list[list[float]]:
 
 
 def boundary_rows(rng: np.random.Generator) -> list[list[float]]:
-    from diffdrive.behaviours.boundary import BOUNDARY_KIND, BUG2_KIND
     from diffdrive.behaviours.common import nearest_obstacle
 
     def seams(params, state, obs, x, y, th):
@@ -548,7 +550,7 @@ def boundary_rows(rng: np.random.Generator) -> list[list[float]]:
 
     rows: list[list[float]] = []
     for ci, cfg in enumerate(boundary_configs()):
-        kind = BUG2_KIND if isinstance(cfg, Bug2Config) else BOUNDARY_KIND
+        kind = "bug2" if isinstance(cfg, Bug2Config) else "boundary_following"
         for w, _, sensor, start in _behaviour_runs():
             world = World.from_spec(BEHAVIOUR_WORLDS[w])
             run = _rollout(kind, cfg.pack(), world, sensor, start, (1.0, 1.0), 60, seams, cols, rng)

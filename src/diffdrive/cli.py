@@ -97,7 +97,7 @@ def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path
 
 def cmd_run(args: argparse.Namespace) -> int:
     """Run a scenario (or each run of a sweep) and write trajectory, summary and figure."""
-    from .controllers.base import Controller
+    from .controllers.base import CompiledController
     from .scenarios import load_scenarios
     from .sim import simulate, simulate_batch
     from .sim.trajectory import atomic_write_text
@@ -113,7 +113,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     try:
         if len(scenarios) == 1:
             trajs = [simulate(scenarios[0])]
-        elif all(isinstance(sc.controller, Controller) for sc in scenarios):
+        elif all(isinstance(sc.controller, CompiledController) for sc in scenarios):
             try:
                 trajs = simulate_batch(scenarios)
             except ValueError:  # runs that cannot share a batch run one by one

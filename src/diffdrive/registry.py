@@ -5,10 +5,10 @@ No law module imports this one at import time of a lower layer (sensors, world, 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Any
 
+from .law import Law
 from .params import ParameterError, config_from_mapping, did_you_mean
 
 __all__ = [
@@ -22,25 +22,13 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class ControllerSpec:
-    """A registered controller: its name, config class and compiled-kernel id.
-
-    A controller written in Python (or calling C through ctypes) has ``kind = -1`` and a
-    ``factory(config)`` that returns a callable ``f(t, pose, goal) -> (v, omega)`` with a
-    ``reset()``; the simulator runs it through its Python path.
-    """
-
-    name: str
-    config_cls: type
-    kind: int
-    summary: str
-    factory: Callable[[Any], Any] | None = None
-    modes: tuple[str, ...] = ()
+#: A registered law (the name the registry has always used for it).
+ControllerSpec = Law
 
 
 _REGISTRY: dict[str, ControllerSpec] = {}
 _BUILTINS_LOADED = False
+_BUILTIN_NAMES: set[str] = set()
 
 
 def load_builtins() -> None:
@@ -54,31 +42,34 @@ def load_builtins() -> None:
 
     register_builtins()
     register_sil()
+    _BUILTIN_NAMES.update(_REGISTRY)
 
 
-def register(
-    name: str,
-    config_cls: type,
-    kind: int,
-    summary: str,
-    factory: Callable[[Any], Any] | None = None,
-    modes: tuple[str, ...] = (),
-) -> ControllerSpec:
-    """Register a controller under ``name``; a second registration of a name is an error.
+def register(law: Law, *, replace: bool = False) -> Law:
+    """Register ``law`` under its name and return it.
 
-    Compiled controllers give their kernel id ``kind >= 0``; Python-side ones give
-    ``kind = -1`` and a ``factory``. ``modes`` names the mode codes the controller writes
-    to the last float of its state (code ``i`` is ``modes[i]``).
+    A second registration of a name is an error unless ``replace`` is true (for a user
+    re-running a notebook cell); a built-in law is never replaced. The law's step must be
+    compiled (``numba.njit``) with the one signature ``step(params, state, obs, dt) ->
+    (v, omega, mode)``, or the law gives a ``factory`` that builds a Python-side controller.
+
+    Examples
+    --------
+    See ``docs/examples/unicycle_pd.py`` for a law defined outside the package.
     """
-    if name in _REGISTRY:
-        raise ValueError(f"controller {name!r} is already registered")
-    if kind >= 0 and any(s.kind == kind for s in _REGISTRY.values()):
-        raise ValueError(f"kernel id {kind} is already used")
-    if (kind < 0) != (factory is not None):
-        raise ValueError("a Python-side controller (kind -1) needs a factory, and only it")
-    spec = ControllerSpec(name, config_cls, kind, summary, factory, tuple(modes))
-    _REGISTRY[name] = spec
-    return spec
+    load_builtins()
+    if not isinstance(law, Law):
+        raise ParameterError(
+            f"register() takes a diffdrive.law.Law, got {type(law).__name__}; "
+            "declare the law with Law(name, config_cls, summary, step, state=..., modes=...)"
+        )
+    old = _REGISTRY.get(law.name)
+    if old is not None and not (replace and law.name not in _BUILTIN_NAMES):
+        raise ParameterError(f"a law named {law.name!r} is already registered")
+    if not hasattr(law.config_cls, "__dataclass_fields__"):
+        raise ParameterError(f"law {law.name!r}: config_cls must be a dataclass (use @declare)")
+    _REGISTRY[law.name] = law
+    return law
 
 
 def registered() -> dict[str, ControllerSpec]:
@@ -101,10 +92,10 @@ def get_controller(name: str) -> ControllerSpec:
 
 
 def make_controller(name: str, **params: Any) -> Any:
-    """Build a registered controller by name with keyword parameters.
+    """Build a registered law's controller by name with keyword parameters.
 
-    Returns a :class:`Controller` for a compiled controller, or what the spec's factory
-    builds (a callable with ``reset()``) for a Python-side one.
+    Returns a :class:`~diffdrive.controllers.base.CompiledController` for a compiled law, or
+    what the law's factory builds (a controller with ``reset()``) for a Python-side one.
     """
     load_builtins()
     return build_controller(get_controller(name), params)
@@ -119,6 +110,6 @@ def build_controller(spec: ControllerSpec, params: Mapping[str, Any] | Any) -> A
         config = config_from_mapping(spec.config_cls, params)
     if spec.factory is not None:
         return spec.factory(config)
-    from .controllers.base import Controller
+    from .controllers.base import CompiledController
 
-    return Controller(spec, config)
+    return CompiledController(spec, config)

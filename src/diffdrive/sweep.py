@@ -267,14 +267,14 @@ def _run_chunk(source: str, text: str, points: Sequence[Sequence[str]]) -> list[
     Points whose scenarios can share a batch (same steps, world and sensors, built-in
     controllers) run as one :func:`~diffdrive.sim.simulate_batch`; others run alone.
     """
-    from .controllers.base import Controller
+    from .controllers.base import CompiledController
     from .sim import simulate, simulate_batch
 
     scenarios = _scenarios(source, text, points)
     groups: dict[str, list[int]] = {}
     single: list[int] = []
     for i, sc in enumerate(scenarios):
-        if isinstance(sc.controller, Controller):
+        if isinstance(sc.controller, CompiledController):
             groups.setdefault(_batch_key(sc), []).append(i)
         else:
             single.append(i)

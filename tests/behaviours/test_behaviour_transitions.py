@@ -2,11 +2,11 @@
 
 import math
 
-import numpy as np
 import pytest
 
 from diffdrive.behaviours import BOUNDARY_MODES, SWITCHING_MODES, VFH_MODES
 from diffdrive.controllers import make_controller
+from diffdrive.law import command
 from diffdrive.observation import FLAG_TOO_CLOSE, make_observation
 
 GOAL = [1.0, 0.0]
@@ -18,8 +18,9 @@ def obstacle_at(distance, angle=0.0):
 
 
 def step(c, obs, pose=(0.0, 0.0, 0.0), goal=GOAL):
-    v, w = c(0.0, list(pose), goal, 0.01, obs)
-    return v, w, int(c.state[-1])
+    v, w, m = command(c, 0.0, list(pose), goal, 0.01, obs)
+    assert m == int(c.state[-1])  # the mode returned is the one the machine keeps
+    return v, w, m
 
 
 def mode(names, name):
@@ -277,7 +278,7 @@ def test_modes_are_registered():
     assert reg["switching"].modes == SWITCHING_MODES
     assert reg["boundary_following"].modes == BOUNDARY_MODES
     assert reg["vfh"].modes == VFH_MODES
-    assert np.all([reg[n].kind >= 20 for n in ("go_to_goal", "avoid", "blending", "bug2")])
+    assert all(reg[n].compiled for n in ("go_to_goal", "avoid", "blending", "bug2"))
 
 
 # ---- the held turn head-on -----------------------------------------------------------------

@@ -6,21 +6,22 @@ import numpy as np
 import pytest
 from numba import njit
 
-from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
-from diffdrive.controllers.dispatch import control_step, goal_vector
 from diffdrive.kinematics import step_pose
+from diffdrive.law import goal_vector, state_size
 from diffdrive.observation import OBS_SIZE
 
 
-# Not cached: numba's cache does not notice changes in the functions a kernel calls from other
-# modules (numba issue #1833), and this loop calls every built-in controller.
+# Not cached: the law's step is an argument here (a first-class function), which numba
+# cannot cache; this loop only exists for the tests.
 @njit
-def _loop(kind, params, state, x, y, theta, goal, dt, n_steps):
+def _loop(step, params, state, x, y, theta, goal, dt, n_steps):
     out = np.empty((n_steps + 1, 5))
     obs = np.zeros(OBS_SIZE)
+    obs[4:8] = goal
     out[0, 0], out[0, 1], out[0, 2] = x, y, theta
     for k in range(n_steps):
-        v, omega = control_step(kind, params, state, x, y, theta, goal, k * dt, dt, obs)
+        obs[0], obs[1], obs[2], obs[3] = k * dt, x, y, theta
+        v, omega, _ = step(params, state, obs, dt)
         out[k, 3], out[k, 4] = v, omega
         x, y, theta = step_pose(x, y, theta, v, omega, dt, 1)  # exact arc
         out[k + 1, 0], out[k + 1, 1], out[k + 1, 2] = x, y, theta
@@ -31,9 +32,9 @@ def _loop(kind, params, state, x, y, theta, goal, dt, n_steps):
 def run_closed_loop(controller, start, goal, dt, n_steps):
     """Rows ``(x, y, theta, v, omega)``: the pose at step k and the command issued there."""
     controller.reset()
-    state = np.zeros(CONTROLLER_STATE_SIZE)
+    state = np.zeros(state_size(controller.law))
     out = _loop(
-        controller.spec.kind,
+        controller.law.step,
         controller.params,
         state,
         float(start[0]),

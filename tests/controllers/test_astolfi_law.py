@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from diffdrive.angles import wrap_to_pi
 from diffdrive.controllers import ParameterError, make_controller
 from diffdrive.controllers.astolfi import ASTOLFI_MODES
+from diffdrive.law import command
 
 K = {"k_rho": 0.5, "k_alpha": 1.5, "k_beta": -0.5}  # linearisation (s + 0.5)^3
 DT = 0.01
@@ -40,11 +41,11 @@ def test_strong_stability_condition_warns():
 def test_law_values():
     c = make_controller("astolfi", **K)
     # goal 1 m ahead, same heading: alpha = beta = 0
-    assert c(0.0, [0, 0, 0], [1.0, 0.0, 0.0], DT) == pytest.approx((0.5, 0.0))
+    assert command(c, 0.0, [0, 0, 0], [1.0, 0.0, 0.0], DT)[:2] == pytest.approx((0.5, 0.0))
     # goal 1 m to the left with heading 0: alpha = pi/2 (forwards, the closed end of the
     # range), beta = -pi/2: omega = 1.5 pi/2 + (-0.5)(-pi/2) = pi
     c.reset()
-    v, om = c(0.0, [0, 0, 0], [0.0, 1.0, 0.0], DT)
+    v, om = command(c, 0.0, [0, 0, 0], [0.0, 1.0, 0.0], DT)[:2]
     assert (v, om) == pytest.approx((0.5, math.pi))
     assert c.state[0] == 1.0
 
@@ -53,7 +54,7 @@ def test_goal_behind_is_reached_backwards_on_a_straight_line(closed_loop):
     # goal 1 m behind with the robot's heading: alpha = pi -> reverse; in the turned frame
     # alpha = beta = 0, so omega = 0 and rho_{k+1} = (1 - k_rho dt) rho_k
     c = make_controller("astolfi", **K)
-    v, om = c(0.0, [0, 0, 0], [-1.0, 0.0, 0.0], DT)
+    v, om = command(c, 0.0, [0, 0, 0], [-1.0, 0.0, 0.0], DT)[:2]
     assert (v, om) == pytest.approx((-0.5, 0.0))
     assert ASTOLFI_MODES[int(c.state[-1])] == "reverse"
     out = closed_loop(c, (0.0, 0.0, 0.0), (-1.0, 0.0, 0.0), DT, 300)
@@ -85,15 +86,15 @@ def test_direction_follows_alpha_and_is_kept(closed_loop, x, y, theta):
 def test_goal_without_heading_ignores_beta():
     c = make_controller("astolfi", **K)
     # goal to the left, no heading: beta = 0, omega = k_alpha alpha = 1.5 pi/2
-    assert c(0.0, [0, 0, 0], [0.0, 1.0], DT) == pytest.approx((0.5, 0.75 * math.pi))
+    assert command(c, 0.0, [0, 0, 0], [0.0, 1.0], DT)[:2] == pytest.approx((0.5, 0.75 * math.pi))
 
 
 def test_final_turn_and_limits():
     c = make_controller("astolfi", **K, singular_radius=0.01, v_max=0.1, omega_max=0.3)
-    v, om = c(0.0, [0, 0, 0], [0.005, 0.0, 0.2], DT)
+    v, om = command(c, 0.0, [0, 0, 0], [0.005, 0.0, 0.2], DT)[:2]
     # inside the singular radius: v = k_rho d, omega = (k_alpha - k_rho) * 0.2
     assert (v, om) == pytest.approx((0.0025, 0.2))
-    v, om = c(0.0, [0, 0, 0], [-2.0, 1.0, 3.0], DT)
+    v, om = command(c, 0.0, [0, 0, 0], [-2.0, 1.0, 3.0], DT)[:2]
     assert abs(v) == pytest.approx(0.1)
     assert abs(om) <= 0.3
 

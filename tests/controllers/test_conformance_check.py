@@ -5,6 +5,7 @@ import pytest
 
 from diffdrive.controllers import conformance, make_controller, registered
 from diffdrive.controllers.conformance import ConformanceError, check_controller, check_registered
+from diffdrive.law import Command
 
 MINE = ("posture", "astolfi", "path", "pure_pursuit", "cruise")
 SQUARE = [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]
@@ -26,26 +27,28 @@ class _Broken:
     """Wraps a real controller and breaks one rule."""
 
     calls = 0
+    observes = True
 
     def __init__(self, inner, how):
         self.inner, self.how = inner, how
         self.config, self.params, self.state = inner.config, inner.params, inner.state
+        self.law = inner.law
 
     def reset(self):
         self.inner.reset()
         if self.how == "reset":
             self.state[0] = 1.0
 
-    def __call__(self, t, pose, goal, dt):
-        v, om = self.inner(t, pose, goal, dt)
+    def __call__(self, obs):
+        v, om, mode = self.inner(obs)
         if self.how == "limit":
-            return 2.0 * self.config.v_max, om
-        if self.how == "nan" and pose[0] == 0.0 and pose[1] == 0.0:
-            return math.nan, om
+            return Command(2.0 * self.config.v_max, om, mode)
+        if self.how == "nan" and obs.pose[0] == 0.0 and obs.pose[1] == 0.0:
+            return Command(math.nan, om, mode)
         if self.how == "nondeterministic":
             type(self).calls += 1
-            return v, om + 1e-12 * type(self).calls
-        return v, om
+            return Command(v, om + 1e-12 * type(self).calls, mode)
+        return Command(v, om, mode)
 
 
 @pytest.mark.parametrize(

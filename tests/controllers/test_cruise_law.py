@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from diffdrive.controllers import ParameterError, make_controller
+from diffdrive.law import command
 
 DT = 0.01
 
@@ -11,13 +12,13 @@ DT = 0.01
 def test_speed_and_proportional_heading_loop():
     c = make_controller("cruise", speed=0.1, heading=1.0, k_theta=2.0)
     # eq 4.10: omega = g (heading - theta)
-    assert c(0.0, [0, 0, 0.25], [0, 0], DT) == pytest.approx((0.1, 2.0 * 0.75))
+    assert command(c, 0.0, [0, 0, 0.25], [0, 0], DT)[:2] == pytest.approx((0.1, 2.0 * 0.75))
 
 
 def test_heading_error_takes_the_short_way():
     # heading 3 rad, robot at -3 rad: the error is 6 - 2 pi = -0.283 rad, not +6 rad
     c = make_controller("cruise", speed=0.1, heading=3.0, k_theta=1.0)
-    _, om = c(0.0, [0, 0, -3.0], [0, 0], DT)
+    _, om = command(c, 0.0, [0, 0, -3.0], [0, 0], DT)[:2]
     assert om == pytest.approx(6.0 - 2 * math.pi)
 
 
@@ -35,10 +36,12 @@ def test_stop_radius_and_limits():
     c = make_controller(
         "cruise", speed=0.3, heading=math.pi, stop_radius=0.05, v_max=0.2, omega_max=0.5
     )
-    assert c(0.0, [0, 0, 0], [0.04, 0.0], DT) == (0.0, 0.0)
-    assert c(0.0, [0, 0, 0], [1.0, 0.0], DT) == pytest.approx((0.2, 0.5))
+    assert command(c, 0.0, [0, 0, 0], [0.04, 0.0], DT)[:2] == (0.0, 0.0)
+    assert command(c, 0.0, [0, 0, 0], [1.0, 0.0], DT)[:2] == pytest.approx((0.2, 0.5))
     # zero stop radius: cruises even on the goal
-    assert make_controller("cruise")(0.0, [0, 0, 0], [0.0, 0.0], DT) == pytest.approx((0.1, 0.0))
+    assert command(make_controller("cruise"), 0.0, [0, 0, 0], [0.0, 0.0], DT)[:2] == pytest.approx(
+        (0.1, 0.0)
+    )
 
 
 @pytest.mark.parametrize(

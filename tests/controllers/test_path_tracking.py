@@ -7,6 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from diffdrive.controllers import ParameterError, make_controller
+from diffdrive.law import command
 
 # the thesis's square (Fig 4.29: 100 x 100 cm, look-ahead 10 cm), in metres, closed
 SQUARE = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]
@@ -29,18 +30,18 @@ def first_pass_steps(out, waypoints, radius):
 def test_path_switches_goal_inside_the_lookahead():
     c = make_controller("path", waypoints=SQUARE, lookahead=LOOKAHEAD, k_s=0.2, k_theta=1.0)
     # at the start (on waypoint 0) the goal is already waypoint 1, 1 m straight ahead
-    assert c(0.0, [0.0, 0.0, 0.0], [9.0, 9.0], DT) == pytest.approx((0.2, 0.0))
+    assert command(c, 0.0, [0.0, 0.0, 0.0], [9.0, 9.0], DT)[:2] == pytest.approx((0.2, 0.0))
     assert c.state[0] == 1.0
     assert c.state[-1] == 1.0  # the waypoint index is the mode code
     # 0.11 m short of waypoint 1: still driving at it, v = k_s d
-    assert c(0.0, [0.89, 0.0, 0.0], [9.0, 9.0], DT) == pytest.approx((0.2 * 0.11, 0.0))
+    assert command(c, 0.0, [0.89, 0.0, 0.0], [9.0, 9.0], DT)[:2] == pytest.approx((0.2 * 0.11, 0.0))
     # 0.09 m short: waypoint 2 (1, 1) is the goal, 0.91 m to the left
-    v, om = c(0.0, [0.91, 0.0, 0.0], [9.0, 9.0], DT)
+    v, om = command(c, 0.0, [0.91, 0.0, 0.0], [9.0, 9.0], DT)[:2]
     beta = math.atan2(1.0, 0.09)
     assert c.state[0] == 2.0
     assert (v, om) == pytest.approx((0.2 * math.hypot(0.09, 1.0) * math.cos(beta), beta))
     # index never goes back, even far from the path
-    c(0.0, [5.0, 5.0, 0.0], [0, 0], DT)
+    command(c, 0.0, [5.0, 5.0, 0.0], [0, 0], DT)[:2]
     assert c.state[0] == 2.0
 
 
@@ -65,31 +66,31 @@ def test_path_validation():
 
 def test_pure_pursuit_curvature_to_the_lookahead_point():
     c = make_controller("pure_pursuit", waypoints=[[0, 0], [2, 0]], lookahead=0.2, speed=0.1)
-    c(0.0, [0.0, 0.0, 0.0], [0, 0], DT)  # passes waypoint 0
+    command(c, 0.0, [0.0, 0.0, 0.0], [0, 0], DT)[:2]  # passes waypoint 0
     c.reset()
-    c(0.0, [0.0, 0.05, 0.0], [0, 0], DT)
+    command(c, 0.0, [0.0, 0.05, 0.0], [0, 0], DT)[:2]
     # 0.05 m left of the segment, heading along it: the target is (x + sqrt(L^2 - h^2), 0),
     # sin(alpha) = -h / L, so omega = 2 v sin(alpha) / L = -2 v h / L^2 = -0.25
-    v, om = c(0.0, [0.5, 0.05, 0.0], [0, 0], DT)
+    v, om = command(c, 0.0, [0.5, 0.05, 0.0], [0, 0], DT)[:2]
     assert (v, om) == pytest.approx((0.1, -2 * 0.1 * 0.05 / 0.2**2))
     # on the segment, heading along it: straight on
-    assert c(0.0, [0.6, 0.0, 0.0], [0, 0], DT) == pytest.approx((0.1, 0.0))
+    assert command(c, 0.0, [0.6, 0.0, 0.0], [0, 0], DT)[:2] == pytest.approx((0.1, 0.0))
     # target behind: turn on the spot, omega = k_theta alpha = 1.0 * pi
-    v, om = c(0.0, [0.6, 0.0, math.pi], [0, 0], DT)
+    v, om = command(c, 0.0, [0.6, 0.0, math.pi], [0, 0], DT)[:2]
     assert v == 0.0
     assert abs(om) == pytest.approx(math.pi)
 
 
 def test_pure_pursuit_final_approach_slows_to_a_stop():
     c = make_controller("pure_pursuit", waypoints=[[0, 0], [2, 0]], lookahead=0.2, speed=0.1)
-    c(0.0, [0.0, 0.0, 0.0], [0, 0], DT)
-    c(0.0, [1.95, 0.0, 0.0], [0, 0], DT)  # end within the look-ahead: final approach
+    command(c, 0.0, [0.0, 0.0, 0.0], [0, 0], DT)[:2]
+    command(c, 0.0, [1.95, 0.0, 0.0], [0, 0], DT)[:2]  # end within the look-ahead: final approach
     assert c.state[0] == 2.0
     # v = min(speed, k_s l) = 0.4 * 0.05
-    assert c(0.0, [1.95, 0.0, 0.0], [0, 0], DT) == pytest.approx((0.02, 0.0))
+    assert command(c, 0.0, [1.95, 0.0, 0.0], [0, 0], DT)[:2] == pytest.approx((0.02, 0.0))
     s = make_controller("pure_pursuit", waypoints=[[0, 0], [2, 0]], lookahead=0.2, stop_radius=0.06)
-    s(0.0, [0.0, 0.0, 0.0], [0, 0], DT)
-    assert s(0.0, [1.95, 0.0, 0.0], [0, 0], DT) == (0.0, 0.0)
+    command(s, 0.0, [0.0, 0.0, 0.0], [0, 0], DT)[:2]
+    assert command(s, 0.0, [1.95, 0.0, 0.0], [0, 0], DT)[:2] == (0.0, 0.0)
 
 
 coord = st.floats(-2.0, 2.0, allow_nan=False)

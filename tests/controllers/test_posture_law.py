@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from diffdrive.angles import wrap_to_pi
 from diffdrive.controllers import ParameterError, make_controller
 from diffdrive.controllers.posture import POSTURE_MODES
+from diffdrive.law import command
 
 K_S, K_THETA = 0.5, 1.5  # well damped: s^2 + s + 0.75, roots -0.5 +- 0.71j
 DT = 0.01
@@ -40,7 +41,7 @@ def test_matches_running_reference_equations(pose, goal):
     alpha_d = wrap_to_pi(math.atan2(goal[1] - pose[1], goal[0] - pose[0]) - goal[2])
     assert abs(alpha_d) <= math.pi / 2
     c = make_controller("posture", k_s=K_S, k_theta=K_THETA)
-    v, om = c(0.0, pose, goal, DT)
+    v, om = command(c, 0.0, pose, goal, DT)[:2]
     assert c.state[0] == 1.0
     assert (v, om) == pytest.approx(reference_law(pose, goal, K_S, K_THETA), abs=1e-12)
 
@@ -50,7 +51,7 @@ def test_reverse_mode_flips_only_the_speed():
     # same e_theta, so omega is unchanged and v changes sign
     pose, goal = (1.5, -1.0, -2.5), (0.0, 0.0, 0.4)
     c = make_controller("posture", k_s=K_S, k_theta=K_THETA)
-    v, om = c(0.0, pose, goal, DT)
+    v, om = command(c, 0.0, pose, goal, DT)[:2]
     v_fwd, om_fwd = reference_law(pose, goal, K_S, K_THETA)
     assert c.state[0] == -1.0
     assert (v, om) == pytest.approx((-v_fwd, om_fwd), abs=1e-12)
@@ -61,7 +62,7 @@ def test_value_at_a_hand_worked_pose():
     # reference at (0, sqrt 2) (the sketch's cos-for-sin would put it at (0, 0)),
     # e_theta = pi/2: v = k_s sqrt(2) cos(pi/2) = 0, omega = k_theta pi/2
     c = make_controller("posture", k_s=K_S, k_theta=K_THETA)
-    v, om = c(0.0, [0, 0, 0], [1.0, 1.0, 0.0], DT)
+    v, om = command(c, 0.0, [0, 0, 0], [1.0, 1.0, 0.0], DT)[:2]
     assert v == pytest.approx(0.0, abs=1e-12)
     assert om == pytest.approx(K_THETA * math.pi / 2)
 
@@ -81,7 +82,7 @@ def test_on_the_approach_line_the_distance_decays_geometrically(closed_loop):
 def test_robot_ahead_of_goal_reverses_into_it(closed_loop):
     # at (2, 0) facing +x with goal (0, 0, 0): alpha_d = pi, so the controller backs up
     c = make_controller("posture", k_s=K_S, k_theta=K_THETA)
-    v, om = c(0.0, [2.0, 0.0, 0.0], [0.0, 0.0, 0.0], DT)
+    v, om = command(c, 0.0, [2.0, 0.0, 0.0], [0.0, 0.0, 0.0], DT)[:2]
     assert (v, om) == pytest.approx((-K_S * 2.0, 0.0))
     assert POSTURE_MODES[int(c.state[-1])] == "reverse"
     out = closed_loop(c, (2.0, 0.0, 0.0), (0.0, 0.0, 0.0), DT, 200)
@@ -103,25 +104,27 @@ def test_goal_without_heading_is_the_cartesian_law():
     rng = np.random.default_rng(4)
     for pose in rng.uniform(-2, 2, size=(50, 3)):
         p.reset()
-        assert p(0.0, pose, [0.3, -0.1], DT) == pytest.approx(c(0.0, pose, [0.3, -0.1], DT))
+        assert command(p, 0.0, pose, [0.3, -0.1], DT)[:2] == pytest.approx(
+            command(c, 0.0, pose, [0.3, -0.1], DT)[:2]
+        )
 
 
 def test_singular_region_turns_onto_goal_heading_and_stop_radius():
     c = make_controller("posture", k_s=K_S, k_theta=K_THETA, singular_radius=0.01)
     # 5 mm straight ahead, heading error pi/2: v = k_s d cos 0, omega = k_theta pi/2 (4.45-4.46)
-    v, om = c(0.0, [0.0, 0.0, 0.0], [0.005, 0.0, math.pi / 2], DT)
+    v, om = command(c, 0.0, [0.0, 0.0, 0.0], [0.005, 0.0, math.pi / 2], DT)[:2]
     assert (v, om) == pytest.approx((K_S * 0.005, K_THETA * math.pi / 2))
     assert POSTURE_MODES[int(c.state[-1])] == "final-turn"
     # goal 5 mm behind: the projected speed is negative, never driving away
-    v, _ = c(0.0, [0.0, 0.0, 0.0], [-0.005, 0.0, 0.0], DT)
+    v, _ = command(c, 0.0, [0.0, 0.0, 0.0], [-0.005, 0.0, 0.0], DT)[:2]
     assert v == pytest.approx(-K_S * 0.005)
     s = make_controller("posture", k_s=K_S, k_theta=K_THETA, stop_radius=0.04)
-    assert s(0.0, [0.0, 0.0, 0.0], [0.03, 0.0, 1.0], DT) == (0.0, 0.0)
+    assert command(s, 0.0, [0.0, 0.0, 0.0], [0.03, 0.0, 1.0], DT)[:2] == (0.0, 0.0)
 
 
 def test_limits_saturate():
     c = make_controller("posture", k_s=K_S, k_theta=K_THETA, v_max=0.1, omega_max=0.2)
-    v, om = c(0.0, [0, 0, 0], [-2.0, 0.5, 2.0], DT)
+    v, om = command(c, 0.0, [0, 0, 0], [-2.0, 0.5, 2.0], DT)[:2]
     assert abs(v) <= 0.1
     assert abs(om) == pytest.approx(0.2)
 

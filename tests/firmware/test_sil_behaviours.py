@@ -16,6 +16,7 @@ import pytest
 from diffdrive.behaviours import BOUNDARY_MODES, SWITCHING_MODES
 from diffdrive.controllers import make_controller, registered
 from diffdrive.controllers.conformance import CHECK_DT, check_controller
+from diffdrive.law import Command, command
 from diffdrive.observation import make_observation
 from diffdrive.registry import build_controller, get_controller
 from diffdrive.scenarios import load_scenarios
@@ -31,7 +32,7 @@ BEHAVIOURS = {
 def test_registered_with_the_python_keys_and_modes():
     reg = registered()
     for name, base in BEHAVIOURS.items():
-        assert reg[name].kind == -1
+        assert not reg[name].compiled
         assert reg[name].config_cls is reg[base].config_cls
         assert reg[name].modes == reg[base].modes
     assert reg["firmware.switching"].modes == SWITCHING_MODES
@@ -58,31 +59,29 @@ def _readings_world():
 
 
 @pytest.mark.parametrize("name", list(BEHAVIOURS))
-def test_observation_in_either_place_and_none(fw, name):
+def test_readings_reach_the_c_behaviour_and_none_means_blind(fw, name):
     obs = _readings_world()
     a = make_controller(name)
-    b = make_controller(name)
     ref = make_controller(BEHAVIOURS[name])
     pose, goal = [0.0, 0.0, 0.2], [1.0, 0.0]
-    fourth = a(0.0, pose, goal, obs)  # as the simulator calls it
-    fifth = b(0.0, pose, goal, CHECK_DT, obs)  # as a built-in controller is called
-    expected = ref(0.0, pose, goal, CHECK_DT, obs)
-    assert fourth == fifth
-    np.testing.assert_allclose(fourth, expected, atol=1e-5)
-    assert a.state[-1] == b.state[-1] == ref.state[-1] != 0.0  # it saw the wall
-    # a scalar fourth argument (the conformance check's dt) means no readings
+    got = command(a, 0.0, pose, goal, CHECK_DT, obs)
+    expected = command(ref, 0.0, pose, goal, CHECK_DT, obs)
+    np.testing.assert_allclose(got[:2], expected[:2], atol=1e-5)
+    assert got.mode == expected.mode == a.state[-1] == ref.state[-1] != 0.0  # it saw the wall
+    # no readings: the behaviour is blind and goes to the goal
     a.reset()
-    blind = a(0.0, pose, goal, CHECK_DT)
-    np.testing.assert_allclose(blind, ref.__class__(ref.spec, ref.config)(0.0, pose, goal, 0.1))
+    blind = command(a, 0.0, pose, goal, CHECK_DT)
+    fresh = ref.__class__(ref.spec, ref.config)
+    np.testing.assert_allclose(blind[:2], command(fresh, 0.0, pose, goal, 0.1)[:2], atol=1e-5)
     assert a.state[-1] == 0.0
-    with pytest.raises(ValueError, match="observation array"):
-        a(0.0, pose, goal, np.zeros(3))
+    with pytest.raises(ValueError, match="readings block"):
+        command(a, 0.0, pose, goal, CHECK_DT, np.array([3.0, 1.0]))
 
 
 def test_boundary_state_is_mirrored(fw):
     c = make_controller("firmware.boundary_following", direction="cw")
     obs = make_observation([(0.12, 0.0)])
-    c(0.0, [0.0, 0.0, 0.0], [1.0, 0.0], obs)
+    command(c, 0.0, [0.0, 0.0, 0.0], [1.0, 0.0], 0.1, obs)
     assert c.state[-1] == BOUNDARY_MODES.index("follow")
     assert c.state[0] == -1.0
     assert c.state[1] == pytest.approx(1.0)
@@ -124,13 +123,15 @@ class _Limited:
         self.law.reset()
         self.value = [0.0, 0.0]
 
-    def __call__(self, t, pose, goal, obs=None, *_):
-        command = self.law(t, pose, goal, self.tick, obs)
-        for i, (target, (top, rate)) in enumerate(zip(command, self.limits, strict=True)):
+    observes = True
+
+    def __call__(self, obs):
+        wanted_cmd = self.law(obs._replace(dt=self.tick))[:2]
+        for i, (target, (top, rate)) in enumerate(zip(wanted_cmd, self.limits, strict=True)):
             wanted = min(max(target, -top), top)
             step = rate * self.tick
             self.value[i] = max(self.value[i] - step, min(self.value[i] + step, wanted))
-        return tuple(self.value)
+        return Command(self.value[0], self.value[1], 0)
 
 
 def test_one_forward_sensor_head_on_c_and_python_agree_with_the_held_turn(fw):

@@ -11,7 +11,8 @@ import pytest
 
 from diffdrive.controllers import make_controller, registered
 from diffdrive.controllers.conformance import check_controller
-from diffdrive.observation import OBS_SIZE
+from diffdrive.law import command
+from diffdrive.observation import make_observation
 from diffdrive.scenarios import ScenarioError, parse_scenario
 from diffdrive.sim import Scenario, simulate
 
@@ -28,7 +29,7 @@ def test_registered_as_python_side_controllers_with_the_python_keys():
     reg = registered()
     for name in SIL:
         spec = reg[name]
-        assert spec.kind == -1
+        assert not spec.compiled
         assert spec.factory is not None
         assert spec.config_cls is reg[name.removeprefix("firmware.")].config_cls
 
@@ -99,8 +100,8 @@ def test_commands_match_the_python_controller_open_loop(fw, name):
     c.reset()
     py.reset()
     for pose in _poses(rng):
-        vc, wc = c(0.0, pose, goal)
-        vp, wp = py(0.0, pose, goal, 0.01)
+        vc, wc = command(c, 0.0, pose, goal, 0.01)[:2]
+        vp, wp = command(py, 0.0, pose, goal, 0.01)[:2]
         assert vc == pytest.approx(vp, rel=1e-5, abs=1e-5), pose
         assert wc == pytest.approx(wp, rel=1e-5, abs=1e-5), pose
         np.testing.assert_array_equal(c.state, py.state)
@@ -108,37 +109,40 @@ def test_commands_match_the_python_controller_open_loop(fw, name):
 
 def test_heading_is_wrapped_before_it_reaches_the_c_code(fw):
     c = make_controller("firmware.cartesian", k_s=0.3, k_theta=0.8)
-    turned = c(0.0, [0.0, 0.0, 0.3 + 40.0 * math.pi], [1.0, 1.0])
-    assert turned == pytest.approx(c(0.0, [0.0, 0.0, 0.3], [1.0, 1.0]), rel=1e-6)
+    turned = command(c, 0.0, [0.0, 0.0, 0.3 + 40.0 * math.pi], [1.0, 1.0], 0.01)[:2]
+    assert turned == pytest.approx(command(c, 0.0, [0.0, 0.0, 0.3], [1.0, 1.0], 0.01)[:2], rel=1e-6)
 
 
 def test_posture_state_and_reset(fw):
     c = make_controller("firmware.posture", k_s=0.3, k_theta=0.9)
     # in front of the goal, facing away: drives backwards
-    v, _ = c(0.0, [1.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    v, _ = command(c, 0.0, [1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.01)[:2]
     assert v < 0.0
     assert c.state[0] == -1.0
     assert c.state[-1] == 1.0  # reverse
     c.reset()
     assert not c.state.any()
-    v, _ = c(0.0, [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    v, _ = command(c, 0.0, [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.01)[:2]
     assert v > 0.0
     assert c.state[0] == 1.0
 
 
 def test_path_advances_and_resets(fw):
     c = make_controller("firmware.path", **PARAMS["firmware.path"])
-    c(0.0, [0.95, 0.0, 0.0], [0.0, 0.0])
+    command(c, 0.0, [0.95, 0.0, 0.0], [0.0, 0.0], 0.01)[:2]
     assert c.state[0] == 1.0
     c.reset()
     assert not c.state.any()
-    c(0.0, [0.0, 0.0, 0.0], [0.0, 0.0])
+    command(c, 0.0, [0.0, 0.0, 0.0], [0.0, 0.0], 0.01)[:2]
     assert c.state[0] == 0.0
 
 
-def test_extra_argument_is_ignored(fw):
+def test_readings_are_ignored_by_the_go_to_goal_law(fw):
     c = make_controller("firmware.cartesian", k_s=0.3, k_theta=0.8)
-    assert c(0.0, [0, 0, 0], [1, 1], np.zeros(OBS_SIZE)) == c(0.0, [0, 0, 0], [1, 1])
+    wall = make_observation([(0.05, 0.0)])
+    seeing = command(c, 0.0, [0, 0, 0], [1, 1], 0.1, wall)
+    assert seeing == command(c, 0.0, [0, 0, 0], [1, 1], 0.1)
+    assert seeing.v > 0.0  # it drives on: the cartesian law is blind
 
 
 def test_runs_in_the_simulator_from_a_scenario_mapping(fw):

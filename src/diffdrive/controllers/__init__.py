@@ -2,14 +2,14 @@
 
 from ..params import ParameterError
 from ..registry import get_controller, make_controller, registered
-from .base import Controller
+from .base import CompiledController
 from .cartesian import CartesianConfig
 from .constant import ConstantConfig
 
 __all__ = [
     "CartesianConfig",
+    "CompiledController",
     "ConstantConfig",
-    "Controller",
     "ParameterError",
     "get_controller",
     "make_controller",

@@ -8,17 +8,16 @@ the same compiled step inside its loop.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
+from typing import Protocol
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
-if TYPE_CHECKING:
-    from ..registry import ControllerSpec
+from ..law import Command, Law, Observation, state_size
 
-__all__ = ["CONTROLLER_STATE_SIZE", "ConfigLike", "Controller"]
+__all__ = ["CONTROLLER_STATE_SIZE", "CompiledController", "ConfigLike"]
 
-#: Floats of per-robot controller state the compiled kernels may use.
+#: Floats of per-robot controller state the firmware's C twins keep (their Python side).
 CONTROLLER_STATE_SIZE = 16
 
 
@@ -30,56 +29,60 @@ class ConfigLike(Protocol):
         ...
 
 
-class Controller:
-    """A built-in controller: a config, its compiled step, and its state.
+class CompiledController:
+    """A compiled law with its configuration and state, in the one call convention.
 
-    Calling it as ``controller(t, pose, goal, dt)`` returns ``(v, omega)`` and advances its
-    state; ``reset()`` clears the state (never the gains).
+    ``controller(obs) -> Command`` runs the law's compiled step once on an
+    :class:`~diffdrive.law.Observation` and advances its state; ``reset()`` clears the state
+    (never the gains). The simulator runs the same step inside its compiled loop.
 
     Examples
     --------
+    >>> import numpy as np
+    >>> from diffdrive.law import Observation
     >>> from diffdrive.registry import make_controller
     >>> c = make_controller("cartesian", k_s=0.4, k_theta=0.5)
-    >>> v, omega = c(0.0, [0.0, 0.0, 0.0], [1.0, 0.0], 0.01)
-    >>> round(v, 3), omega
-    (0.4, 0.0)
+    >>> cmd = c(Observation(0.0, 0.01, np.zeros(3), np.array([1.0, 0.0]), None))
+    >>> round(cmd.v, 3), cmd.omega, cmd.mode
+    (0.4, 0.0, 0)
     """
 
-    def __init__(self, spec: ControllerSpec, config: ConfigLike) -> None:
-        self.spec = spec
+    observes = True
+
+    def __init__(self, law: Law, config: ConfigLike) -> None:
+        self.law = law
         self.config = config
         self.params = np.ascontiguousarray(config.pack(), dtype=np.float64)
-        self.state = np.zeros(CONTROLLER_STATE_SIZE)
+        self.state = np.zeros(state_size(law))
+
+    @property
+    def spec(self) -> Law:
+        """The law (its registry entry)."""
+        return self.law
 
     @property
     def name(self) -> str:
         """The registered name."""
-        return self.spec.name
+        return self.law.name
+
+    @property
+    def modes(self) -> tuple[str, ...]:
+        """The law's mode names."""
+        return self.law.modes
 
     def reset(self) -> None:
         """Clear the controller's state; the configuration is kept."""
         self.state[:] = 0.0
 
-    def __call__(
-        self,
-        t: float,
-        pose: ArrayLike,
-        goal: ArrayLike,
-        dt: float,
-        obs: ArrayLike | None = None,
-    ) -> tuple[float, float]:
-        """Return the command ``(v [m/s], omega [rad/s])`` for ``pose`` and ``goal``.
-
-        ``obs`` is an observation array (:mod:`diffdrive.observation`); none by default.
-        """
-        from ..observation import OBS_SIZE
-        from .dispatch import control_step, goal_vector
-
-        p = np.asarray(pose, dtype=float)
-        o = np.zeros(OBS_SIZE) if obs is None else np.asarray(obs, dtype=float)
-        return control_step(
-            self.spec.kind, self.params, self.state, p[0], p[1], p[2], goal_vector(goal), t, dt, o
-        )
+    def __call__(self, obs: Observation) -> Command:
+        """The command for ``obs`` (one sample of the law's compiled step)."""
+        if not isinstance(obs, Observation):
+            raise TypeError(
+                "a controller takes one Observation(t, dt, pose, goal, readings); "
+                f"got {type(obs).__name__}"
+            )
+        v, w, mode = self.law.step(self.params, self.state, obs.array(), float(obs.dt))
+        return Command(float(v), float(w), int(mode))
 
     def __repr__(self) -> str:
-        return f"Controller({self.spec.name!r}, {self.config!r})"
+        return f"CompiledController({self.law.name!r}, {self.config!r})"

@@ -15,71 +15,58 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..params import LimitsMixin, check_positive
+from ..law import declare, index_of, param
 
-__all__ = ["CARTESIAN_KIND", "CartesianConfig", "cartesian_command"]
-
-CARTESIAN_KIND = 1
+__all__ = ["C", "CartesianConfig", "cartesian_command", "saturate"]
 
 
-@dataclass(frozen=True)
-class CartesianConfig(LimitsMixin):
-    """Gains and limits of the cartesian (go-to-point) law.
+@declare
+class CartesianConfig:
+    """Gains and limits of the cartesian (go-to-point) law."""
 
-    Attributes
-    ----------
-    k_s : float
-        Distance gain [1/s], > 0: ``v = k_s d cos(e_theta)``.
-    k_theta : float
-        Heading gain [1/s], > 0. Below ``k_s`` the linearisation (eq 4.32) is unstable: the
-        robot circles instead of turning onto the goal (a warning names eq 4.33).
-    v_max : float
-        Speed limit [m/s], > 0; ``inf`` (the default) means no limit.
-    omega_max : float
-        Turn-rate limit [rad/s], > 0; ``inf`` means no limit.
-    stop_radius : float
-        Distance to the goal [m] inside which the command is zero, >= 0 (firmware: 0.04).
-    singular_radius : float
-        Distance [m] inside which the pointing angle is ignored (eqs 4.28-4.29), >= 0.
-    """
+    k_s: float = param(0.4, unit="1/s", gt=0, doc="Distance gain: v = k_s d cos(e_theta)")
+    k_theta: float = param(
+        0.5,
+        unit="1/s",
+        gt=0,
+        doc="Heading gain; below k_s the linearisation (eq 4.32) is unstable and the robot "
+        "circles instead of turning onto the goal (a warning names eq 4.33)",
+    )
+    v_max: float = param(math.inf, unit="m/s", gt=0, inf=True, doc="Speed limit")
+    omega_max: float = param(math.inf, unit="rad/s", gt=0, inf=True, doc="Turn-rate limit")
+    stop_radius: float = param(
+        0.0,
+        unit="m",
+        ge=0,
+        doc="Distance to the goal inside which the command is zero (firmware: 0.04)",
+    )
+    singular_radius: float = param(
+        1e-3,
+        unit="m",
+        ge=0,
+        doc="Distance inside which the pointing angle is ignored (eqs 4.28-4.29)",
+    )
 
-    k_s: float = 0.4
-    k_theta: float = 0.5
-    v_max: float = math.inf
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-    singular_radius: float = 1e-3
-
-    def __post_init__(self) -> None:
-        check_positive(self, "k_s", "k_theta")
-        self.check_limits()
+    def check(self) -> None:
+        """Warn outside the stability region of eq 4.33."""
         if self.k_theta <= self.k_s:
             warnings.warn(
                 f"cartesian gains k_theta={self.k_theta} <= k_s={self.k_s}: outside the "
                 "stability region k_theta > k_s > 0 of eq 4.33",
                 RuntimeWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
 
-    def pack(self) -> NDArray[np.float64]:
-        """Parameters in the order :func:`cartesian_command` reads them."""
-        return np.array(
-            [
-                self.k_s,
-                self.k_theta,
-                self.v_max,
-                self.omega_max,
-                self.stop_radius,
-                self.singular_radius,
-            ]
-        )
+
+#: Offsets of the cartesian parameters in a packed array (shared by the laws that reuse
+#: :func:`cartesian_command` on a prefix of their own parameters).
+C = index_of(CartesianConfig)
 
 
 @njit(cache=True)
@@ -97,14 +84,14 @@ def cartesian_command(
     params: NDArray[np.float64], x: float, y: float, theta: float, gx: float, gy: float
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """Return ``(v, omega)`` of the cartesian law for pose ``(x, y, theta)``, goal ``(gx, gy)``."""
-    k_s, k_theta = params[0], params[1]
+    k_s, k_theta = params[C.k_s], params[C.k_theta]
     ex, ey = gx - x, gy - y
     d = math.sqrt(ex * ex + ey * ey)
-    if d <= params[4]:
+    if d <= params[C.stop_radius]:
         return 0.0, 0.0
-    if d <= params[5]:
-        return saturate(k_s * d, params[2]), 0.0
+    if d <= params[C.singular_radius]:
+        return saturate(k_s * d, params[C.v_max]), 0.0
     e_theta = wrap_angle(math.atan2(ey, ex) - theta)
     v = k_s * d * math.cos(e_theta)
     omega = k_theta * e_theta
-    return saturate(v, params[2]), saturate(omega, params[3])
+    return saturate(v, params[C.v_max]), saturate(omega, params[C.omega_max])

@@ -784,15 +784,19 @@ class _BehaviourC:
 
     def _fill(self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any) -> int:
         """Copy pose, goal and the readings of ``obs`` (or none) into the C buffers."""
-        from ..observation import MAX_READINGS, OBS_SIZE, READING_FIELDS
+        from ..observation import MAX_READINGS, READING_FIELDS, READINGS_SIZE
 
         self._pose.x, self._pose.y, self._pose.theta = x, y, theta
         self._goal.x, self._goal.y = gx, gy
         if obs is None:
             return 0
         o = np.asarray(obs, dtype=float)
-        if o.ndim != 1 or o.shape[0] != OBS_SIZE:
-            raise ValueError(f"obs must be an observation array of {OBS_SIZE} floats")
+        if o.ndim != 1 or o.shape[0] < 1 + READING_FIELDS * int(o[0] if o.size else 0):
+            raise ValueError(
+                f"obs must be a readings block (count, then {READING_FIELDS} floats a reading)"
+            )
+        if o.shape[0] > READINGS_SIZE:
+            raise ValueError(f"obs must be a readings block of at most {READINGS_SIZE} floats")
         n = int(o[0])
         if not 0 <= n <= MAX_READINGS:
             raise ValueError(f"obs holds {n} readings, at most {MAX_READINGS} fit")

@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
+from ..law import command
 from ..params import ParameterError
 from ..robot import Robot
 from ..scenarios import load_scenario
@@ -828,7 +829,7 @@ class _SketchLoop:
             lim.reset()
 
     def __call__(self, t: float, pose: Any, goal: Any) -> tuple[float, float]:
-        v, w = self.law(t, pose, goal, self.k.tick)
+        v, w = command(self.law, t, pose, goal, self.k.tick)[:2]
         if self.posture:
             stopped = int(self.law.state[-1]) == 3
         else:

@@ -27,32 +27,17 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from ..angles import wrap_angle
 from ..behaviours.boundary import BOUNDARY_MODES, BoundaryFollowingConfig
 from ..behaviours.switching import SWITCHING_MODES, SwitchingConfig
-from ..controllers.base import CONTROLLER_STATE_SIZE
 from ..controllers.cartesian import CartesianConfig
-from ..controllers.dispatch import goal_vector
 from ..controllers.path import PathConfig
 from ..controllers.posture import PostureConfig
+from ..law import Command, Law, Observation, goal_vector, state_size
 from ..registry import ControllerSpec, get_controller, register
 from . import binding as firmware
-
-
-def _observation(extra: tuple[Any, ...]) -> NDArray[np.float64] | None:
-    """The observation array among the extra call arguments, or None.
-
-    The simulator passes the observation as the fourth argument; the conformance check passes
-    a sample time there and :class:`~diffdrive.controllers.base.Controller` takes ``dt``
-    fourth and ``obs`` fifth. A scalar or ``None`` is not an observation.
-    """
-    for value in extra:
-        if value is not None and np.ndim(value) == 1:
-            return np.asarray(value, dtype=float)
-    return None
-
 
 __all__ = [
     "FirmwareBoundary",
@@ -65,12 +50,10 @@ __all__ = [
 
 
 class FirmwareController:
-    """A C controller of the firmware behind the interface of a built-in one.
+    """A C controller of the firmware in the one call convention of the package.
 
-    Calling it as ``controller(t, pose, goal)`` returns ``(v [m/s], omega [rad/s])``; a fourth
-    positional argument (the simulator's observation array, or a sample time) is accepted and
-    ignored, since the go-to-goal laws use neither. ``reset()`` clears the state, never the
-    gains.
+    ``controller(obs) -> Command`` with ``obs`` an :class:`~diffdrive.law.Observation`;
+    ``reset()`` clears the state, never the gains.
 
     Parameters
     ----------
@@ -85,11 +68,13 @@ class FirmwareController:
         If the firmware library is missing or does not match; the message names the fix.
     """
 
+    observes = True
+
     def __init__(self, spec: ControllerSpec, config: Any) -> None:
         self.spec = spec
         self.config = config
         self.params: NDArray[np.float64] = np.ascontiguousarray(config.pack(), dtype=np.float64)
-        self.state: NDArray[np.float64] = np.zeros(CONTROLLER_STATE_SIZE)
+        self.state: NDArray[np.float64] = np.zeros(state_size(spec))
         self._setup()
 
     def _setup(self) -> None:
@@ -104,12 +89,16 @@ class FirmwareController:
         """Clear the controller's state; the configuration is kept."""
         self.state[:] = 0.0
 
-    def __call__(
-        self, t: float, pose: ArrayLike, goal: ArrayLike, *_: object
-    ) -> tuple[float, float]:
-        """Return the command ``(v, omega)`` for ``pose`` ``[x, y, theta]`` and ``goal``."""
-        p = np.asarray(pose, dtype=float)
-        return self._step(float(p[0]), float(p[1]), wrap_angle(float(p[2])), goal_vector(goal))
+    @property
+    def modes(self) -> tuple[str, ...]:
+        """The law's mode names."""
+        return self.spec.modes
+
+    def __call__(self, obs: Observation) -> Command:
+        """The command for the pose and goal of ``obs``."""
+        p = np.asarray(obs.pose, dtype=float)
+        v, w = self._step(float(p[0]), float(p[1]), wrap_angle(float(p[2])), goal_vector(obs.goal))
+        return Command(v, w, int(self.state[-1]))
 
     def _step(
         self, x: float, y: float, theta: float, goal: NDArray[np.float64]
@@ -121,13 +110,10 @@ class FirmwareController:
 
 
 class FirmwareBehaviour(FirmwareController):
-    """A C obstacle-avoidance behaviour: the call's observation array reaches the C code.
+    """A C obstacle-avoidance behaviour: the observation's readings reach the C code.
 
-    ``controller(t, pose, goal, obs)`` as the simulator calls it; a scalar fourth argument
-    (a sample time, as the conformance check passes) means no readings, and an observation
-    may also come fifth, after ``dt``, as for the built-in controllers. The mode code is
-    mirrored into ``state[-1]``. The single-precision command is clamped to the config's
-    ``v_max`` and ``omega_max`` in double: ``float(0.15)`` is a hair above 0.15.
+    The mode code is mirrored into ``state[-1]``. The single-precision command is clamped to
+    the config's ``v_max`` and ``omega_max`` in double: ``float(0.15)`` is a hair above 0.15.
     """
 
     _c: Any
@@ -137,23 +123,22 @@ class FirmwareBehaviour(FirmwareController):
         super().reset()
         self._c.reset()
 
-    def __call__(
-        self, t: float, pose: ArrayLike, goal: ArrayLike, *extra: Any
-    ) -> tuple[float, float]:
-        """Return ``(v, omega)`` for ``pose`` ``[x, y, theta]``, ``goal`` and the readings."""
-        p = np.asarray(pose, dtype=float)
-        g = goal_vector(goal)
+    def __call__(self, obs: Observation) -> Command:
+        """The command for the pose, goal and readings of ``obs``."""
+        p = np.asarray(obs.pose, dtype=float)
+        g = goal_vector(obs.goal)
         v, omega = self._c.step(
             float(p[0]),
             float(p[1]),
             wrap_angle(float(p[2])),
             float(g[0]),
             float(g[1]),
-            _observation(extra),
+            obs.readings,
         )
         self.state[-1] = self._c.mode
         v_max, omega_max = float(self.config.v_max), float(self.config.omega_max)
-        return min(max(v, -v_max), v_max), min(max(omega, -omega_max), omega_max)
+        v, omega = min(max(v, -v_max), v_max), min(max(omega, -omega_max), omega_max)
+        return Command(v, omega, int(self._c.mode))
 
 
 class FirmwareSwitching(FirmwareBehaviour):
@@ -173,11 +158,9 @@ class FirmwareBoundary(FirmwareBehaviour):
     def _setup(self) -> None:
         self._c = firmware.BoundaryC(self.params)
 
-    def __call__(
-        self, t: float, pose: ArrayLike, goal: ArrayLike, *extra: Any
-    ) -> tuple[float, float]:
-        """Return ``(v, omega)``; see :class:`FirmwareBehaviour`."""
-        command = super().__call__(t, pose, goal, *extra)
+    def __call__(self, obs: Observation) -> Command:
+        """The command; see :class:`FirmwareBehaviour`."""
+        command = super().__call__(obs)
         self.state[0] = self._c.state.direction
         self.state[1] = self._c.state.d_tau
         return command
@@ -269,6 +252,14 @@ _MODES = {
 def register_sil() -> None:
     """Register the firmware's C controllers (``firmware.*``); called by the registry."""
     for name, config_cls, cls, summary in _ENTRIES:
+        twin = get_controller(name.removeprefix("firmware."))  # the Python law it mirrors
         register(
-            name, config_cls, -1, summary, factory=_factory(name, cls), modes=_MODES.get(name, ())
+            Law(
+                name,
+                config_cls,
+                summary,
+                factory=_factory(name, cls),
+                state=twin.state,
+                modes=twin.modes,
+            )
         )

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..analysis import heading, inner_loop, metrics, stability
-from ..controllers import Controller, make_controller
+from ..controllers import CompiledController, make_controller
 from ..controllers.wheel_pi import ContinuousPIConfig
 from ..robot import Robot
 from ..scenarios import load_scenario, load_scenarios
@@ -225,7 +225,7 @@ def asymptotic_check(
 
 def _config(sc: Scenario) -> Any:
     """The config of a scenario's built-in controller."""
-    if not isinstance(sc.controller, Controller):
+    if not isinstance(sc.controller, CompiledController):
         raise TypeError(f"{sc.name}: expected a built-in controller")
     return sc.controller.config
 

@@ -7,23 +7,43 @@ hold) -> wheel loop and motors (dynamic model) -> wheels -> encoders -> pose -> 
 
 Randomness is counter-based (SplitMix64 of the run's key and a per-step counter), so a run
 is reproducible bit for bit whether it runs alone, in a batch, or in pieces from Python.
+
+The loop functions (``advance``, ``run_one``, ``run_batch``) are written once and compiled
+once per law (:func:`specialised`): their global ``law_step`` is bound to the law's compiled
+step, and ``law_sense`` / ``law_clearance`` to sensing and the world query or to stubs when a
+scenario has no sensors or no obstacles. Each copy is cached under its own name, so a run
+compiles only the law and the features it uses, and a law from outside the package is
+inlined like a built-in one.
 """
 
 from __future__ import annotations
 
+import hashlib
+import inspect
 import math
+import types
 from typing import Any
 
 import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from .._jit import NO_REFCOUNT
+from .._jit import NO_REFCOUNT, WITH_REFCOUNT
 from ..angles import wrap_angle
-from ..controllers.dispatch import control_step
 from ..controllers.wheel_pi import wheel_pi_step
 from ..kinematics import step_pose
-from ..observation import READING_FIELDS
+from ..observation import (
+    O_GOAL_THETA,
+    O_GOAL_X,
+    O_GOAL_Y,
+    O_HAS_GOAL_THETA,
+    O_T,
+    O_THETA,
+    O_X,
+    O_Y,
+    OBS_HEADER,
+    READING_FIELDS,
+)
 from ..odometry import odometry_increment
 from ..world.queries import world_distance_kernel
 from ..world.world import WorldArrays
@@ -290,7 +310,7 @@ def record_row(
     rec[row, 12] = st[S_PWR]
     rec[row, 13] = st[S_MODE]
     for i in range(rec.shape[1] - N_REC):
-        rec[row, N_REC + i] = obs[1 + READING_FIELDS * i]
+        rec[row, N_REC + i] = obs[OBS_HEADER + 1 + READING_FIELDS * i]
 
 
 @njit(cache=True, error_model="numpy")
@@ -309,11 +329,92 @@ def init_state(
     st[S_TGOAL] = math.nan
 
 
+@njit(cache=True, error_model="numpy", **WITH_REFCOUNT)
+def null_step(
+    params: NDArray[np.float64], state: NDArray[np.float64], obs: NDArray[np.float64], dt: float
+) -> tuple[float, float, int]:  # pragma: no cover - compiled
+    """The step of the loop copy that runs no law (a Python controller holds the command)."""
+    return math.nan, math.nan, 0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def no_sense(
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    x: float,
+    y: float,
+    theta: float,
+    key: np.uint64,
+    counter: int,
+    block: NDArray[np.float64],
+) -> None:  # pragma: no cover - compiled
+    """Sensing of a scenario without sensors: nothing."""
+    return
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def no_clearance(w: WorldArrays, x: float, y: float) -> float:  # pragma: no cover - compiled
+    """Distance to the obstacles of an empty world."""
+    return math.inf
+
+
+@njit(cache=True, error_model="numpy", **NO_REFCOUNT)
+def world_clearance(w: WorldArrays, x: float, y: float) -> float:  # pragma: no cover - compiled
+    """Distance from ``(x, y)`` to the nearest obstacle or wall [m]."""
+    return world_distance_kernel(w, x, y)[0]
+
+
+# the loop copies' bindings (see ``specialised``): a law's step, sensing, the world query
+law_step = null_step
+law_sense = sense_all
+law_clearance = world_clearance
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def fill_header(
+    obs: NDArray[np.float64], t: float, x: float, y: float, th: float, goal: NDArray[np.float64]
+) -> None:  # pragma: no cover - compiled
+    """Write the time, the pose fed to the law and the goal into the observation header."""
+    obs[O_T] = t
+    obs[O_X] = x
+    obs[O_Y] = y
+    obs[O_THETA] = th
+    obs[O_GOAL_X] = goal[0]
+    obs[O_GOAL_Y] = goal[1]
+    obs[O_GOAL_THETA] = goal[2]
+    obs[O_HAS_GOAL_THETA] = goal[3]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def note_mode(
+    st: NDArray[np.float64], events: NDArray[np.float64], t: float, mode: float
+) -> None:  # pragma: no cover - compiled
+    """Record a change of the law's mode as an event ``(t, from, to)``."""
+    if mode != st[S_MODE]:
+        ne = int(st[S_NSWITCH])
+        if ne < events.shape[0]:
+            events[ne, 0] = t
+            events[ne, 1] = st[S_MODE]
+            events[ne, 2] = mode
+        st[S_NSWITCH] = ne + 1
+        st[S_MODE] = mode
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def feedback_pose(
+    st: NDArray[np.float64], p: NDArray[np.float64]
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """The pose the controller is fed: the true one or odometry's."""
+    if p[P_FEEDBACK] == 0.0:
+        return st[S_X], st[S_Y], st[S_TH]
+    return st[S_XO], st[S_YO], st[S_THO]
+
+
 @njit(**_LOOP_OPTIONS)
 def advance(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
-    kind: int,
+    run_law: int,
     cparams: NDArray[np.float64],
     cstate: NDArray[np.float64],
     goal: NDArray[np.float64],
@@ -331,38 +432,28 @@ def advance(
 ) -> tuple[int, int]:  # pragma: no cover - compiled
     """Run plant steps ``k0 .. k1 - 1``; return ``(next step, next record row)``.
 
-    With ``kind >= 0`` the built-in controller ``kind`` runs at every sample boundary. With
-    ``kind < 0`` the caller has set the command (a Python controller) and ``k1 - k0`` must
-    not cross a sample boundary. Rows are recorded every ``record_every`` steps (``rec`` may
-    have zero rows: then nothing is recorded). Stops early when the run ends.
+    With ``run_law`` the bound law runs at every sample boundary. Without, the caller has set
+    the command (a Python controller) and ``k1 - k0`` must not cross a sample boundary. Rows
+    are recorded every ``record_every`` steps (``rec`` may have zero rows: then nothing is
+    recorded). Stops early when the run ends.
     """
     n_rows = rec.shape[0]
     k = k0
     dt = p[P_DT]
-    has_world = w.segments.shape[0] + w.circles.shape[0] > 0 or math.isfinite(w.bounds[0])
+    block = obs[OBS_HEADER:]
     next_record = k0 + (-k0) % record_every  # the first multiple of record_every >= k0
     while k < k1:
-        if kind >= 0 and (control_every == 1 or k % control_every == 0):
+        if run_law != 0 and (control_every == 1 or k % control_every == 0):
             if sensors.shape[0] > 0:
-                sense_all(w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, obs)
+                law_sense(
+                    w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, block
+                )
             sample_odometry(st, p)
-            if p[P_FEEDBACK] == 0.0:
-                x, y, th = st[S_X], st[S_Y], st[S_TH]
-            else:
-                x, y, th = st[S_XO], st[S_YO], st[S_THO]
-            v, om = control_step(
-                kind, cparams, cstate, x, y, th, goal, k * dt, dt * control_every, obs
-            )
+            x, y, th = feedback_pose(st, p)
+            fill_header(obs, k * dt, x, y, th, goal)
+            v, om, mode = law_step(cparams, cstate, obs, dt * control_every)
             set_command(st, p, v, om)
-            mode = cstate[cstate.shape[0] - 1]
-            if mode != st[S_MODE]:
-                ne = int(st[S_NSWITCH])
-                if ne < events.shape[0]:
-                    events[ne, 0] = k * dt
-                    events[ne, 1] = st[S_MODE]
-                    events[ne, 2] = mode
-                st[S_NSWITCH] = ne + 1
-                st[S_MODE] = mode
+            note_mode(st, events, k * dt, float(mode))
         if k == next_record:
             next_record += record_every
             if row < n_rows:
@@ -370,13 +461,12 @@ def advance(
                 row += 1
         plant_step(st, p, k, key)
         k += 1
-        if has_world:
-            clearance = world_distance_kernel(w, st[S_X], st[S_Y])[0] - p[P_RADIUS]
-            if clearance < st[S_MINCLR]:
-                st[S_MINCLR] = clearance
-            if clearance <= 0.0:
-                st[S_STATUS] = STATUS_COLLIDED
-                break
+        clearance = law_clearance(w, st[S_X], st[S_Y]) - p[P_RADIUS]
+        if clearance < st[S_MINCLR]:
+            st[S_MINCLR] = clearance
+        if clearance <= 0.0:
+            st[S_STATUS] = STATUS_COLLIDED
+            break
         reached = check_goal(st, p, goal)
         if st[S_STATUS] != STATUS_RUNNING:
             break
@@ -408,7 +498,7 @@ def finish(
 def run_one(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
-    kind: int,
+    run_law: int,
     cparams: NDArray[np.float64],
     cstate: NDArray[np.float64],
     goal: NDArray[np.float64],
@@ -423,13 +513,14 @@ def run_one(
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
 ) -> int:  # pragma: no cover - compiled
-    """Run one robot with a built-in controller from rest to the end; return rows recorded."""
+    """Run one robot with the bound law from rest to the end; return rows recorded."""
     init_state(st, start)
-    obs[0] = 0.0
+    obs[OBS_HEADER] = 0.0
+    cstate[:] = 0.0
     k, row = advance(
         st,
         p,
-        kind,
+        run_law,
         cparams,
         cstate,
         goal,
@@ -452,7 +543,6 @@ def run_one(
 def run_batch(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
-    kinds: NDArray[np.int64],
     cparams: NDArray[np.float64],
     cstate: NDArray[np.float64],
     goals: NDArray[np.float64],
@@ -473,7 +563,7 @@ def run_batch(
         rows[i] = run_one(
             st[i],
             p[i],
-            kinds[i],
+            1,
             cparams[i],
             cstate[i],
             goals[i],
@@ -488,3 +578,56 @@ def run_batch(
             sensors,
             obs[i],
         )
+
+
+_LOOP_NAMES: dict[str, dict[str, Any]] = {
+    "advance": _LOOP_OPTIONS,
+    "run_one": _LOOP_OPTIONS,
+    "run_batch": {"parallel": True, **_LOOP_OPTIONS},
+}
+_COPIES: dict[tuple[Any, ...], tuple[Any, Any, Any]] = {}
+
+
+def _source_tag(func: Any) -> str:
+    """A short hash of the source file a function is defined in (a user law's edits show)."""
+    try:
+        text = inspect.getsource(inspect.getmodule(func) or func)
+    except (OSError, TypeError):
+        text = repr(func)
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def specialised(step: Any, sensing: bool, world: bool) -> tuple[Any, Any, Any]:
+    """``(advance, run_one, run_batch)`` compiled for ``step``, with or without sensing/world.
+
+    Each copy is the same Python code with its own globals (``law_step``, ``law_sense``,
+    ``law_clearance`` and the copies of the loop functions it calls), compiled with the loop's
+    options and cached under a name that holds the law's qualified name and a hash of the
+    source file that defines it, so two laws never share a cache entry and an edited law is
+    compiled again.
+    """
+    key = (step, sensing, world)
+    hit = _COPIES.get(key)
+    if hit is not None:
+        return hit
+    py = step.py_func
+    tag = (
+        f"{py.__module__}.{py.__qualname__}".replace(".", "_").replace("<", "").replace(">", "")
+        + f"_{_source_tag(py)}_{'s' if sensing else 'n'}{'w' if world else 'n'}"
+    )
+    g = dict(globals())
+    g["law_step"] = step
+    g["law_sense"] = sense_all if sensing else no_sense
+    g["law_clearance"] = world_clearance if world else no_clearance
+    made = []
+    for name, options in _LOOP_NAMES.items():
+        original = globals()[name]
+        fn = types.FunctionType(original.py_func.__code__, g, name)
+        fn.__qualname__ = f"{name}__{tag}"
+        fn.__doc__ = original.py_func.__doc__
+        dispatcher = njit(**options)(fn)
+        g[name] = dispatcher
+        made.append(dispatcher)
+    out = (made[0], made[1], made[2])
+    _COPIES[key] = out
+    return out

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..controllers.base import Controller
+from ..controllers.base import CompiledController
 from ..params import ParameterError
 from ..robot import Robot
 from ..world import World, WorldError, check_free
@@ -66,7 +66,7 @@ class Scenario:
         Built from ``obstacles`` and ``bounds`` (pass one to skip the build).
     """
 
-    controller: Controller | PythonController
+    controller: CompiledController | PythonController
     start: tuple[float, ...] = (0.0, 0.0, 0.0)
     goal: tuple[float, ...] = (1.0, 1.0)
     robot: Robot = field(default_factory=Robot)
@@ -82,7 +82,7 @@ class Scenario:
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", _vector("start", self.start, (3,)))
         object.__setattr__(self, "goal", _vector("goal", self.goal, (2, 3)))
-        if not (isinstance(self.controller, Controller) or callable(self.controller)):
+        if not (isinstance(self.controller, CompiledController) or callable(self.controller)):
             raise ParameterError("controller must be a built-in Controller or a callable")
         for attr, kind in (("robot", Robot), ("sim", SimConfig), ("faults", Faults)):
             if not isinstance(getattr(self, attr), kind):

@@ -11,12 +11,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..controllers.base import CONTROLLER_STATE_SIZE, Controller
-from ..controllers.dispatch import goal_vector
+from ..controllers.base import CompiledController
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..kinematics import INTEGRATORS
+from ..law import Command, Observation, as_controller, goal_vector, state_size
 from ..motors import MotorParams, motor_discrete
-from ..observation import OBS_SIZE
+from ..observation import OBS_HEADER, OBS_SIZE
 from ..params import ParameterError
 from ..robot import PLANT_MODELS
 from . import kernel as K
@@ -98,6 +98,9 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     return p
 
 
+#: Below this many robots of one law a batch runs them one after another.
+SMALL_BATCH = 8
+
 #: Most recorded rows one run may keep in memory (about 1.6 GB with 20 columns).
 MAX_ROWS = 10_000_000
 
@@ -115,6 +118,16 @@ def _n_rows(scenario: Scenario) -> int:
 def _world_and_sensors(scenario: Scenario) -> tuple[Any, NDArray[np.float64]]:
     assert scenario.world is not None  # built in Scenario.__post_init__
     return scenario.world.arrays, pack_sensors(scenario.sensors)
+
+
+def _has_world(w: Any) -> bool:
+    """Whether a world has anything to collide with (obstacles or walls)."""
+    return bool(w.segments.shape[0] + w.circles.shape[0] > 0 or math.isfinite(w.bounds[0]))
+
+
+def _loop_for(law: Any, w: Any, sensors: NDArray[np.float64]) -> tuple[Any, Any, Any]:
+    """The compiled loop copy for ``law`` and the features the scenario has."""
+    return K.specialised(law.step, sensors.shape[0] > 0, _has_world(w))
 
 
 def _trajectory(
@@ -185,12 +198,13 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     start = np.array(scenario.start)
     key = run_key(s.seed)
     ctrl = scenario.controller
-    if isinstance(ctrl, Controller):
+    if isinstance(ctrl, CompiledController):
         ctrl.reset()
-        rows = K.run_one(
+        _, run_one, _ = _loop_for(ctrl.law, w, sensors)
+        rows = run_one(
             st,
             p,
-            ctrl.spec.kind,
+            1,
             ctrl.params,
             ctrl.state,
             goal,
@@ -243,42 +257,42 @@ def _run_python(
 ) -> int:
     """The loop for a Python controller: one compiled call per control sample.
 
-    A controller that accepts a fourth argument gets the observation array too:
-    ``f(t, pose, goal, obs)``.
+    The controller is called in the one convention, ``controller(Observation) -> Command``
+    (a plain function ``f(t, pose, goal)`` through :class:`~diffdrive.law.FunctionController`).
     """
-    if hasattr(ctrl, "reset"):
-        ctrl.reset()
+    controller = as_controller(ctrl)
+    controller.reset()
     empty = np.zeros(1)
     g_user = np.array(scenario.goal)
     feedback_odom = scenario.sim.feedback == "odometry"
     dt = scenario.sim.dt
+    dt_ctrl = dt * ce
     K.init_state(st, start)
     k, row = 0, 0
     lo = K.S_XO if feedback_odom else K.S_X
-    advance, sample, set_command = K.advance, K.sample_odometry, K.set_command
-    with_obs = _takes_obs(ctrl)
+    advance, sample, set_command, note_mode = (
+        K.advance,
+        K.sample_odometry,
+        K.set_command,
+        K.note_mode,
+    )
     sensing = sensors.shape[0] > 0
+    block = obs[OBS_HEADER:]
     while k < n_steps:
         if sensing:
             sense_all(
-                w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, obs
+                w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, block
             )
         sample(st, p)
-        if with_obs:
-            out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user, obs.copy())
-        else:
-            out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user)
-        try:
-            v, omega = float(out[0]), float(out[1])
-        except (TypeError, IndexError, ValueError):
-            raise ParameterError(
-                f"the Python controller must return (v, omega) as two numbers, got {out!r}"
-            ) from None
+        t = k * dt
+        out = controller(Observation(t, dt_ctrl, st[lo : lo + 3].copy(), g_user, block.copy()))
+        v, omega, mode = _command(out)
         set_command(st, p, v, omega)
+        note_mode(st, events, t, float(mode))
         k, row = advance(
             st,
             p,
-            -1,
+            0,
             empty,
             empty,
             goal,
@@ -299,17 +313,20 @@ def _run_python(
     return int(K.finish(st, n_steps, k, rec, row, obs))
 
 
-def _takes_obs(ctrl: Any) -> bool:
-    import inspect
-
+def _command(out: Any) -> tuple[float, float, int]:
+    """A controller's output as ``(v, omega, mode)``, or a clear error."""
+    if isinstance(out, Command):
+        return out.v, out.omega, out.mode
     try:
-        sig = inspect.signature(ctrl)
-    except (TypeError, ValueError):
-        return False
-    params = [
-        q for q in sig.parameters.values() if q.kind in (q.POSITIONAL_ONLY, q.POSITIONAL_OR_KEYWORD)
-    ]
-    return len(params) >= 4 or any(q.kind == q.VAR_POSITIONAL for q in sig.parameters.values())
+        v, omega = float(out[0]), float(out[1])
+        mode = int(out[2]) if len(out) > 2 else 0
+    except (TypeError, IndexError, ValueError):
+        text = repr(out)
+        raise ParameterError(
+            "the Python controller must return a Command (v, omega[, mode]), got "
+            + (text if len(text) < 60 else text[:60] + "...")
+        ) from None
+    return v, omega, mode
 
 
 def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> list[Trajectory]:
@@ -326,7 +343,7 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     for i, sc in enumerate(items):
         if not isinstance(sc, Scenario):
             raise ParameterError(f"scenario {i} is a {type(sc).__name__}, not a Scenario")
-        if not isinstance(sc.controller, Controller):
+        if not isinstance(sc.controller, CompiledController):
             raise ParameterError(
                 f"scenario {i} ({sc.name}) has a Python controller; batches run built-in "
                 "controllers only (use simulate() for it)"
@@ -343,14 +360,6 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
                 "record_dt from scenario 0; a batch shares them"
             )
     n = len(items)
-    width = max(len(sc.controller.params) for sc in items)  # type: ignore[union-attr]
-    cparams = np.zeros((n, width))
-    kinds = np.empty(n, dtype=np.int64)
-    for i, sc in enumerate(items):
-        c = sc.controller
-        assert isinstance(c, Controller)
-        cparams[i, : len(c.params)] = c.params
-        kinds[i] = c.spec.kind
     p = np.stack([pack_params(sc) for sc in items])
     goals = np.stack([goal_vector(sc.goal) for sc in items])
     starts = np.array([sc.start for sc in items])
@@ -373,27 +382,71 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     obs = np.zeros((n, OBS_SIZE))
     events = np.zeros((n, K.MAX_EVENTS if record else 64, 3))
     st = np.zeros((n, K.STATE_SIZE))
-    cstate = np.zeros((n, CONTROLLER_STATE_SIZE))
     rows = np.zeros(n, dtype=np.int64)
-    K.run_batch(
-        st,
-        p,
-        kinds,
-        cparams,
-        cstate,
-        goals,
-        starts,
-        first.n_steps,
-        first.control_every,
-        first.record_every,
-        keys,
-        rec,
-        events,
-        rows,
-        w,
-        sensors,
-        obs,
-    )
+    # one compiled call per law: robots of the same law run in one parallel loop
+    groups: dict[Any, list[int]] = {}
+    for i, sc in enumerate(items):
+        groups.setdefault(sc.controller.law, []).append(i)  # type: ignore[union-attr]
+    for law, idx in groups.items():
+        _, run_one, run_batch = _loop_for(law, w, sensors)
+        if len(idx) < SMALL_BATCH:
+            # a few robots: one after another (the parallel loop's compile and thread start
+            # cost more than they save); the same code per robot, so the same bits
+            for i in idx:
+                c = items[i].controller
+                cstate1 = np.zeros(state_size(law))
+                rows[i] = run_one(
+                    st[i],
+                    p[i],
+                    1,
+                    c.params,  # type: ignore[union-attr]
+                    cstate1,
+                    goals[i],
+                    starts[i],
+                    first.n_steps,
+                    first.control_every,
+                    first.record_every,
+                    keys[i],
+                    rec[i],
+                    events[i],
+                    w,
+                    sensors,
+                    obs[i],
+                )
+            continue
+        sel = np.array(idx)
+        ctrls = [items[i].controller for i in idx]
+        cwidth = max(len(c.params) for c in ctrls)  # type: ignore[union-attr]
+        cparams = np.zeros((len(idx), cwidth))
+        for j, c in enumerate(ctrls):
+            cparams[j, : len(c.params)] = c.params  # type: ignore[union-attr]
+        cstate = np.zeros((len(idx), state_size(law)))
+        whole = len(idx) == n
+        g_st, g_rec, g_ev, g_rows, g_obs = (
+            (st, rec, events, rows, obs)
+            if whole
+            else (st[sel], rec[sel], events[sel], rows[sel], obs[sel])
+        )
+        run_batch(
+            g_st,
+            p if whole else p[sel],
+            cparams,
+            cstate,
+            goals if whole else goals[sel],
+            starts if whole else starts[sel],
+            first.n_steps,
+            first.control_every,
+            first.record_every,
+            keys if whole else keys[sel],
+            g_rec,
+            g_ev,
+            g_rows,
+            w,
+            sensors,
+            g_obs,
+        )
+        if not whole:
+            st[sel], rec[sel], events[sel], rows[sel], obs[sel] = g_st, g_rec, g_ev, g_rows, g_obs
     out = []
     for i, sc in enumerate(items):
         if record:
