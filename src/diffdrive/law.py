@@ -58,7 +58,7 @@ __all__ = [
 #: overflow double precision.
 MAX_MAGNITUDE = 1e12
 
-_KINDS = ("float", "int", "bool", "points")
+_KINDS = ("float", "int", "bool", "choice", "points")
 
 
 def param(
@@ -73,6 +73,7 @@ def param(
     kind: str = "float",
     inf: bool = False,
     min_points: int = 1,
+    choices: Sequence[str] = (),
 ) -> Any:
     """Declare one parameter of a law (a dataclass field with its metadata).
 
@@ -86,16 +87,21 @@ def param(
         One line: what the parameter does (and what goes wrong when it is wrong).
     gt, ge, lt, le : float, optional
         Allowed range: ``> gt``, ``>= ge``, ``< lt``, ``<= le``.
-    kind : {"float", "int", "bool", "points"}
-        A number, a whole number, a switch (packed as 0/1) or a list of ``[x, y]`` points
-        (packed as their count then the coordinates; at most one per law, declared last).
+    kind : {"float", "int", "bool", "choice", "points"}
+        A number, a whole number, a switch (packed as 0/1), one of ``choices`` (a string,
+        packed as its index) or a list of ``[x, y]`` points (packed as their count then the
+        coordinates; at most one per law, declared last).
     inf : bool
         Whether ``inf`` is allowed (it means "no limit").
     min_points : int
         Fewest points a ``points`` parameter takes.
+    choices : sequence of str
+        The names a ``choice`` parameter takes.
     """
     if kind not in _KINDS:
         raise ValueError(f"kind must be one of {_KINDS}, got {kind!r}")
+    if (kind == "choice") != bool(choices):
+        raise ValueError("a choice parameter needs its choices, and only it")
     meta = {
         "unit": unit,
         "doc": doc,
@@ -106,6 +112,7 @@ def param(
         "kind": kind,
         "inf": inf,
         "min_points": min_points,
+        "choices": tuple(choices),
     }
     if kind == "points" and default is not dataclasses.MISSING:
         pts = tuple(tuple(float(c) for c in p) for p in default)
@@ -123,6 +130,16 @@ def _range_text(m: dict[str, Any]) -> str:
 
 def _check_number(name: str, value: Any, m: dict[str, Any]) -> float:
     kind = m["kind"]
+    if kind == "choice":
+        if not isinstance(value, str) or value not in m["choices"]:
+            from .params import did_you_mean
+
+            hint = did_you_mean(str(value), list(m["choices"])) if isinstance(value, str) else ""
+            raise ParameterError(
+                f"{name} must be one of {', '.join(m['choices'])}, got {_short(value)}{hint}",
+                field=name,
+            )
+        return float(m["choices"].index(value))
     if kind == "bool":
         if not isinstance(value, bool):
             raise ParameterError(f"{name} must be true or false, got {value!r}", field=name)
@@ -218,6 +235,8 @@ def _pack(self: Any) -> NDArray[np.float64]:
                 out.extend((p[0], p[1]))
         elif m["kind"] == "bool":
             out.append(1.0 if value else 0.0)
+        elif m["kind"] == "choice":
+            out.append(float(m["choices"].index(value)))
         else:
             out.append(float(value))
     return np.array(out, dtype=np.float64)
@@ -228,7 +247,10 @@ def _docs(cls: type) -> str:
     for f in declared_fields(cls):
         m = f.metadata["diffdrive"]
         kind = {"float": "float", "int": "int", "bool": "bool", "points": "sequence of [x, y]"}
-        lines.append(f"{f.name} : {kind[m['kind']]}")
+        if m["kind"] == "choice":
+            lines.append(f"{f.name} : {{{', '.join(repr(c) for c in m['choices'])}}}")
+        else:
+            lines.append(f"{f.name} : {kind[m['kind']]}")
         text = m["doc"].rstrip(".")
         if m["unit"]:
             text += f" [{m['unit']}]"

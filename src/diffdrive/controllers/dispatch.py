@@ -20,6 +20,7 @@ from .constant import ConstantConfig
 from .cruise import CruiseConfig, cruise_command
 from .path import PathConfig, PurePursuitConfig, path_command, pure_pursuit_command
 from .posture import POSTURE_MODES, PostureConfig, posture_command
+from .tracking import TRACKING
 
 __all__ = ["BUILTIN_CONTROLLERS", "goal_vector", "register_builtins"]
 
@@ -126,6 +127,7 @@ BUILTIN_CONTROLLERS = (
         state=("waypoint", "mode"),
     ),
     Law("cruise", CruiseConfig, "commanded speed and heading (eq 4.10)", cruise_step),
+    TRACKING,
 )
 
 

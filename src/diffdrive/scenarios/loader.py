@@ -206,7 +206,7 @@ def build_config(cls: type, raw: Any, source: str, path: str, nested: Mapping[st
         return cls(**kwargs)
     except (ParameterError, ValueError, TypeError) as exc:
         msg = str(exc)
-        first = msg.split(" ", 1)[0].split(".")[-1]
+        first = getattr(exc, "field", None) or msg.split(" ", 1)[0].split(".")[-1]
         if first in names:  # the message names a field: point at it
             return_path = f"{path}.{first}" if path else first
             raise _fail(source, return_path, msg) from None
