@@ -172,19 +172,19 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
     internals, so a change there may break this diagnostic but never the timed cases.
     """
     from diffdrive._jit import NO_REFCOUNT
-    from diffdrive.controllers.dispatch import control_step, goal_vector
+    from diffdrive.law import goal_vector
     from diffdrive.observation import OBS_SIZE
     from diffdrive.sim import kernel as K
 
     @njit(**NO_REFCOUNT)  # compiled like the simulator's loop, so the parts add up to it
-    def parts(st, p, kind, cp, cs, goal, n, which, obs):  # pragma: no cover - compiled
+    def parts(st, p, step, cp, cs, goal, n, which, obs):  # pragma: no cover - compiled
         acc = 0.0
         key = np.uint64(12345)
         for k in range(n):
             if which == 0:
                 K.sample_odometry(st, p)
             elif which == 1:
-                v, om = control_step(kind, cp, cs, st[0], st[1], st[2], goal, k * 0.001, 0.001, obs)
+                v, om, _ = step(cp, cs, obs, 0.001)
                 acc += v + om
             elif which == 2:
                 K.set_command(st, p, 0.1, 0.2)
@@ -197,7 +197,7 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
     c = sc.controller
     p = pack_params(sc)
     goal = goal_vector(sc.goal)
-    names = ["sample_odometry", "control_step", "set_command", "plant_step", "check_goal"]
+    names = ["sample_odometry", "law_step", "set_command", "plant_step", "check_goal"]
     out = {}
     for which, name in enumerate(names):
         st = np.zeros(K.STATE_SIZE)
@@ -205,8 +205,10 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
         K.set_command(st, p, 0.1, 0.2)
         cs = np.zeros_like(c.state)
         obs = np.zeros(OBS_SIZE)
-        parts(st, p, c.spec.kind, c.params, cs, goal, 10, which, obs)
-        call = (st, p, c.spec.kind, c.params, cs, goal, n, which, obs)
+        obs[1:4] = st[0:3]
+        obs[4:8] = goal
+        parts(st, p, c.law.step, c.params, cs, goal, 10, which, obs)
+        call = (st, p, c.law.step, c.params, cs, goal, n, which, obs)
         t, _ = best_of(lambda call=call: parts(*call), 3)
         out[name] = 1e9 * t / n
     return out
