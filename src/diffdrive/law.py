@@ -52,6 +52,7 @@ __all__ = [
     "declare",
     "index_of",
     "param",
+    "require_prefix",
 ]
 
 #: Largest magnitude a declared number may take: beyond it products of a few parameters
@@ -89,8 +90,8 @@ def param(
         Allowed range: ``> gt``, ``>= ge``, ``< lt``, ``<= le``.
     kind : {"float", "int", "bool", "choice", "points"}
         A number, a whole number, a switch (packed as 0/1), one of ``choices`` (a string,
-        packed as its index) or a list of ``[x, y]`` points (packed as their count then the
-        coordinates; at most one per law, declared last).
+        packed as its index) or a list of ``[x, y]`` points (packed after the numbers as their
+        count then the coordinates; at most one per law).
     inf : bool
         Whether ``inf`` is allowed (it means "no limit").
     min_points : int
@@ -180,9 +181,16 @@ def _check_points(name: str, value: Any, m: dict[str, Any]) -> tuple[tuple[float
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ParameterError(f"{name} must be a list of [x, y] points", field=name) from None
+    if arr.size == 0 and m["min_points"] > 0:
+        raise ParameterError(
+            f"{name} must hold at least one [x, y] point"
+            if m["min_points"] == 1
+            else f"{name} must hold at least {m['min_points']} [x, y] points",
+            field=name,
+        )
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < m["min_points"]:
         raise ParameterError(
-            f"{name} must be a list of at least {m['min_points']} [x, y] point(s), "
+            f"{name} must be a list of [x, y] points (at least {m['min_points']}), "
             f"got shape {arr.shape}",
             field=name,
         )
@@ -202,6 +210,19 @@ def index_of(cls: type) -> Any:
     if index is None:
         raise TypeError(f"{cls.__name__} is not a declared config class (use @declare)")
     return index
+
+
+def require_prefix(cls: type, prefix: type) -> None:
+    """Fail unless ``cls`` packs the parameters of ``prefix`` first, at the same offsets.
+
+    A law that hands its packed parameters to another law's compiled code (as the path
+    tracker does to the cartesian law) states it with this, next to its declaration.
+    """
+    a, b = index_of(cls), index_of(prefix)
+    if a._fields[: len(b)] != b._fields or tuple(a)[: len(b)] != tuple(b):
+        raise TypeError(
+            f"{cls.__name__} must declare {', '.join(b._fields)} first, as {prefix.__name__} does"
+        )
 
 
 def declared_fields(cls: type) -> list[dataclasses.Field[Any]]:
@@ -226,19 +247,22 @@ def _post_init(self: Any) -> None:
 
 def _pack(self: Any) -> NDArray[np.float64]:
     out: list[float] = []
+    points: tuple[tuple[float, float], ...] | None = None
     for f in declared_fields(type(self)):
         m = f.metadata["diffdrive"]
         value = getattr(self, f.name)
         if m["kind"] == "points":
-            out.append(float(len(value)))
-            for p in value:
-                out.extend((p[0], p[1]))
+            points = value
         elif m["kind"] == "bool":
             out.append(1.0 if value else 0.0)
         elif m["kind"] == "choice":
             out.append(float(m["choices"].index(value)))
         else:
             out.append(float(value))
+    if points is not None:  # after the numbers: its count, then x0, y0, x1, y1, ...
+        out.append(float(len(points)))
+        for p in points:
+            out.extend((p[0], p[1]))
     return np.array(out, dtype=np.float64)
 
 
@@ -274,9 +298,10 @@ def declare(cls: type) -> type:
     """Make ``cls`` a frozen config class whose fields are :func:`param` declarations.
 
     Adds validation (``__post_init__``: every field against its declaration, then the class's
-    own ``check()`` for rules across fields), ``pack()`` (the floats the compiled step reads,
-    in field order), ``index`` (a named tuple of each parameter's offset in the packed array;
-    a ``points`` parameter's offset is that of its count) and the docstring's ``Attributes``.
+    own ``check()`` for rules across fields), ``pack()`` (the floats the compiled step reads:
+    the numbers in field order, then a ``points`` parameter's count and coordinates), ``index``
+    (a named tuple of each parameter's offset in the packed array; a ``points`` parameter's
+    offset is that of its count) and the docstring's ``Attributes``.
     """
     own_post = cls.__dict__.get("__post_init__")
     if own_post is not None:
@@ -286,15 +311,14 @@ def declare(cls: type) -> type:
     dc: Any = dataclasses.dataclass(frozen=True)(cls)
     names: list[str] = []
     offsets: list[int] = []
-    at = 0
     fields = declared_fields(dc)
-    for i, f in enumerate(fields):
+    points = [f for f in fields if f.metadata["diffdrive"]["kind"] == "points"]
+    if len(points) > 1:
+        raise TypeError(f"{cls.__name__}: at most one points parameter")
+    scalars = [f for f in fields if f not in points]
+    for i, f in enumerate(scalars + points):
         names.append(f.name)
-        offsets.append(at)
-        if f.metadata["diffdrive"]["kind"] == "points":
-            if i != len(fields) - 1:
-                raise TypeError(f"{cls.__name__}.{f.name}: a points parameter must be last")
-        at += 1
+        offsets.append(i)
     dc.index = _named(f"{cls.__name__}Index", names, offsets)
     dc.__doc__ = (dc.__doc__ or "").rstrip() + _docs(dc)
     return dc

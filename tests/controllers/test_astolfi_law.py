@@ -19,8 +19,8 @@ DT = 0.01
 @pytest.mark.parametrize(
     ("gains", "condition"),
     [
-        ({"k_rho": 0.0, "k_alpha": 1.0, "k_beta": -0.5}, "k_rho > 0"),
-        ({"k_rho": 0.5, "k_alpha": 1.5, "k_beta": 0.1}, "k_beta < 0"),
+        ({"k_rho": 0.0, "k_alpha": 1.0, "k_beta": -0.5}, "k_rho must be > 0"),
+        ({"k_rho": 0.5, "k_alpha": 1.5, "k_beta": 0.1}, "k_beta must be < 0"),
         ({"k_rho": 0.5, "k_alpha": 0.5, "k_beta": -0.1}, "k_alpha - k_rho > 0"),
     ],
 )

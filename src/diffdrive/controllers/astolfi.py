@@ -36,19 +36,18 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..params import LimitsMixin, ParameterError
+from ..law import declare, index_of, param
+from ..params import ParameterError
 from .cartesian import saturate
 
-__all__ = ["ASTOLFI_KIND", "ASTOLFI_MODES", "AstolfiConfig", "astolfi_command"]
+__all__ = ["ASTOLFI_MODES", "AstolfiConfig", "astolfi_command"]
 
-ASTOLFI_KIND = 3
 
 #: Mode codes written to the last float of the controller state.
 ASTOLFI_MODES = ("forward", "reverse", "final-turn", "stopped")
@@ -57,84 +56,71 @@ ASTOLFI_MODES = ("forward", "reverse", "final-turn", "stopped")
 DIRECTION_HYSTERESIS = math.pi / 6.0
 
 
-@dataclass(frozen=True)
-class AstolfiConfig(LimitsMixin):
-    """Gains and limits of the polar-coordinates posture law.
+@declare
+class AstolfiConfig:
+    """Gains and limits of the polar-coordinates posture law."""
 
-    Attributes
-    ----------
-    k_rho : float
-        Distance gain [1/s], > 0: ``v = k_rho rho``, the rate at which the distance decays.
-    k_alpha : float
-        Pointing gain [1/s]; must exceed ``k_rho``, or the linearised closed loop is unstable
-        and construction fails.
-    k_beta : float
-        Approach-angle gain [1/s], < 0 (a positive value turns the robot away from the goal
-        heading; construction fails). Too negative a value against ``k_alpha`` breaks the
-        strong-stability condition and the robot may reverse its direction on the way.
-    v_max : float
-        Speed limit [m/s], > 0; ``inf`` (the default) means no limit. Saturation is outside
-        the stability analysis: with a tight limit the path is longer but still converges.
-    omega_max : float
-        Turn-rate limit [rad/s], > 0; ``inf`` means no limit.
-    stop_radius : float
-        Distance to the goal [m] inside which the command is zero, >= 0; above zero it leaves
-        whatever heading error remains on arrival.
-    singular_radius : float
-        Distance [m] inside which the polar angles are ignored and the robot turns onto the
-        goal heading, >= 0.
-    """
+    k_rho: float = param(
+        0.5, unit="1/s", gt=0, doc="Distance gain: v = k_rho rho, the rate the distance decays"
+    )
+    k_alpha: float = param(
+        1.5,
+        unit="1/s",
+        doc="Pointing gain; must exceed k_rho, or the linearised closed loop is unstable and "
+        "construction fails",
+    )
+    k_beta: float = param(
+        -0.5,
+        unit="1/s",
+        lt=0,
+        doc="Approach-angle gain (a positive value turns the robot away from the goal heading; "
+        "construction fails). Too negative a value against k_alpha breaks the strong-stability "
+        "condition and the robot may reverse its direction on the way",
+    )
+    v_max: float = param(
+        math.inf,
+        unit="m/s",
+        gt=0,
+        inf=True,
+        doc="Speed limit. Saturation is outside the stability analysis: with a tight limit the "
+        "path is longer but still converges",
+    )
+    omega_max: float = param(math.inf, unit="rad/s", gt=0, inf=True, doc="Turn-rate limit")
+    stop_radius: float = param(
+        0.0,
+        unit="m",
+        ge=0,
+        doc="Distance to the goal inside which the command is zero; above zero it leaves "
+        "whatever heading error remains on arrival",
+    )
+    singular_radius: float = param(
+        1e-4,
+        unit="m",
+        ge=0,
+        doc="Distance inside which the polar angles are ignored and the robot turns onto the "
+        "goal heading",
+    )
 
-    k_rho: float = 0.5
-    k_alpha: float = 1.5
-    k_beta: float = -0.5
-    v_max: float = math.inf
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-    singular_radius: float = 1e-4
-
-    def __post_init__(self) -> None:
-        gains: dict[str, float] = {}
-        for name in ("k_rho", "k_alpha", "k_beta"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise ParameterError(f"{name} must be a number, got {value!r}")
-            if not math.isfinite(value):
-                raise ParameterError(f"{name} must be finite, got {value!r}")
-            gains[name] = float(value)
-        k_rho, k_alpha, k_beta = gains["k_rho"], gains["k_alpha"], gains["k_beta"]
-        if not k_rho > 0:
-            raise ParameterError(f"astolfi needs k_rho > 0 for stability, got k_rho={k_rho}")
-        if not k_beta < 0:
-            raise ParameterError(f"astolfi needs k_beta < 0 for stability, got k_beta={k_beta}")
+    def check(self) -> None:
+        """Refuse gains outside the stability conditions; warn off the strong ones."""
+        k_rho, k_alpha, k_beta = self.k_rho, self.k_alpha, self.k_beta
         if not k_alpha - k_rho > 0:
             raise ParameterError(
                 f"astolfi needs k_alpha - k_rho > 0 for stability, got k_alpha={k_alpha}, "
-                f"k_rho={k_rho}"
+                f"k_rho={k_rho}",
+                field="k_alpha",
             )
-        self.check_limits()
         if not k_alpha + 5.0 / 3.0 * k_beta - 2.0 / math.pi * k_rho > 0:
             warnings.warn(
                 f"astolfi gains k_rho={k_rho}, k_alpha={k_alpha}, k_beta={k_beta} miss the "
                 "strong-stability condition k_alpha + 5/3 k_beta - 2/pi k_rho > 0: the robot "
                 "may change its driving direction on the way",
                 RuntimeWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
 
-    def pack(self) -> NDArray[np.float64]:
-        """Parameters in the order :func:`astolfi_command` reads them."""
-        return np.array(
-            [
-                self.k_rho,
-                self.k_alpha,
-                self.k_beta,
-                self.v_max,
-                self.omega_max,
-                self.stop_radius,
-                self.singular_radius,
-            ]
-        )
+
+P = index_of(AstolfiConfig)
 
 
 @njit(cache=True)
@@ -150,20 +136,20 @@ def astolfi_command(
 
     ``state[0]`` is 0 before the first decision, +1 forwards, -1 backwards.
     """
-    k_rho, k_alpha, k_beta = params[0], params[1], params[2]
+    k_rho, k_alpha, k_beta = params[P.k_rho], params[P.k_alpha], params[P.k_beta]
     mode_slot = state.shape[0] - 1
     ex, ey = goal[0] - x, goal[1] - y
     rho = math.sqrt(ex * ex + ey * ey)
     has_theta = goal[3] != 0.0
-    if rho < params[5]:
+    if rho < params[P.stop_radius]:
         state[mode_slot] = 3.0
         return 0.0, 0.0
     pointing = math.atan2(ey, ex)
-    if rho <= params[6]:
+    if rho <= params[P.singular_radius]:
         state[mode_slot] = 2.0
         v = k_rho * rho * math.cos(pointing - theta)
         omega = (k_alpha - k_rho) * wrap_angle(goal[2] - theta) if has_theta else 0.0
-        return saturate(v, params[3]), saturate(omega, params[4])
+        return saturate(v, params[P.v_max]), saturate(omega, params[P.omega_max])
     alpha = wrap_angle(pointing - theta)
     beta = wrap_angle(goal[2] - pointing) if has_theta else 0.0
     direction = state[0]
@@ -182,4 +168,4 @@ def astolfi_command(
             beta = wrap_angle(beta + math.pi)
     v = direction * k_rho * rho
     omega = k_alpha * alpha + k_beta * beta
-    return saturate(v, params[3]), saturate(omega, params[4])
+    return saturate(v, params[P.v_max]), saturate(omega, params[P.omega_max])

@@ -23,8 +23,6 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -32,103 +30,73 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..params import LimitsMixin, ParameterError, check_positive
-from .cartesian import cartesian_command, saturate
+from ..law import declare, index_of, param, require_prefix
+from ..params import ParameterError
+from .cartesian import CartesianConfig, cartesian_command, saturate
 
 __all__ = [
-    "PATH_KIND",
-    "PURE_PURSUIT_KIND",
     "PathConfig",
     "PurePursuitConfig",
     "path_command",
     "pure_pursuit_command",
 ]
 
-PATH_KIND = 4
-PURE_PURSUIT_KIND = 5
 
 Waypoints = tuple[tuple[float, float], ...]
 
 
-def _check_waypoints(value: Any) -> Waypoints:
-    """Return ``value`` as a tuple of ``(x, y)`` float pairs, or raise a ParameterError."""
-    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
-        raise ParameterError(f"waypoints must be a list of [x, y] pairs, got {value!r}")
-    points: list[tuple[float, float]] = []
-    for i, point in enumerate(value):
-        if isinstance(point, str | bytes) or not isinstance(point, Sequence | np.ndarray):
-            raise ParameterError(f"waypoints[{i}] must be [x, y], got {point!r}")
-        if len(point) != 2:
-            raise ParameterError(f"waypoints[{i}] must be [x, y] (two numbers), got {point!r}")
-        pair = []
-        for c in point:
-            if isinstance(c, bool) or not isinstance(c, int | float | np.floating | np.integer):
-                raise ParameterError(f"waypoints[{i}] must hold numbers [m], got {point!r}")
-            if not math.isfinite(float(c)):
-                raise ParameterError(f"waypoints[{i}] must be finite [m], got {point!r}")
-            pair.append(float(c))
-        points.append((pair[0], pair[1]))
-    if not points:
-        raise ParameterError("waypoints must hold at least one [x, y] pair")
-    return tuple(points)
+@declare
+class PathConfig:
+    """Waypoints, look-ahead, gains and limits of waypoint tracking by cartesian goals."""
 
+    waypoints: Waypoints = param(
+        kind="points",
+        unit="m",
+        doc="The path, visited in order; at least one point. The last one is the end",
+    )
+    k_s: float = param(0.2, unit="1/s", gt=0, doc="Distance gain, as for cartesian (thesis: 0.2)")
+    k_theta: float = param(
+        1.0,
+        unit="1/s",
+        gt=0,
+        doc="Heading gain, as for cartesian (thesis: 1). At or below k_s the approach to each "
+        "waypoint spirals (a warning names eq 4.33)",
+    )
+    v_max: float = param(math.inf, unit="m/s", gt=0, inf=True, doc="Speed limit")
+    omega_max: float = param(math.inf, unit="rad/s", gt=0, inf=True, doc="Turn-rate limit")
+    stop_radius: float = param(
+        0.0, unit="m", ge=0, doc="Distance to the last waypoint inside which the command is zero"
+    )
+    singular_radius: float = param(
+        1e-3,
+        unit="m",
+        ge=0,
+        doc="Distance to the last waypoint inside which its pointing angle is ignored",
+    )
+    lookahead: float = param(
+        0.1,
+        unit="m",
+        gt=0,
+        doc="Distance at which the next waypoint becomes the goal (thesis: 0.10). Small values "
+        "make the robot slow down to a crawl at each corner (v = k_s d); large ones cut corners "
+        "by up to this much. Must exceed stop_radius, or the robot stops at the first waypoint "
+        "for good",
+    )
 
-def _flatten(points: Waypoints) -> list[float]:
-    return [float(len(points))] + [c for p in points for c in p]
-
-
-@dataclass(frozen=True)
-class PathConfig(LimitsMixin):
-    """Waypoints, look-ahead, gains and limits of waypoint tracking by cartesian goals.
-
-    Attributes
-    ----------
-    waypoints : sequence of [x, y]
-        The path [m], visited in order; at least one point. The last one is the end.
-    lookahead : float
-        Distance [m], > 0, at which the next waypoint becomes the goal (thesis: 0.10). Small
-        values make the robot slow down to a crawl at each corner (``v = k_s d``); large ones
-        cut corners by up to this much. Must exceed ``stop_radius``, or the robot stops at the
-        first waypoint for good.
-    k_s : float
-        Distance gain [1/s], > 0, as for ``cartesian`` (thesis: 0.2).
-    k_theta : float
-        Heading gain [1/s], > 0, as for ``cartesian`` (thesis: 1). At or below ``k_s`` the
-        approach to each waypoint spirals (a warning names eq 4.33).
-    v_max : float
-        Speed limit [m/s], > 0; ``inf`` (the default) means no limit.
-    omega_max : float
-        Turn-rate limit [rad/s], > 0; ``inf`` means no limit.
-    stop_radius : float
-        Distance to the last waypoint [m] inside which the command is zero, >= 0.
-    singular_radius : float
-        Distance [m] to the last waypoint inside which its pointing angle is ignored, >= 0.
-    """
-
-    waypoints: Waypoints
-    lookahead: float = 0.1
-    k_s: float = 0.2
-    k_theta: float = 1.0
-    v_max: float = math.inf
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-    singular_radius: float = 1e-3
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "waypoints", _check_waypoints(self.waypoints))
-        check_positive(self, "lookahead", "k_s", "k_theta")
-        self.check_limits()
+    def check(self) -> None:
+        """The look-ahead must exceed the stop radius; warn outside eq 4.33."""
         if self.stop_radius >= self.lookahead:
             raise ParameterError(
                 f"stop_radius={self.stop_radius} must be smaller than lookahead="
-                f"{self.lookahead}, or the robot stops short of the first waypoint"
+                f"{self.lookahead}, or the robot stops short of the first waypoint",
+                field="stop_radius",
             )
         if self.k_theta <= self.k_s:
             warnings.warn(
                 f"path gains k_theta={self.k_theta} <= k_s={self.k_s}: outside the "
                 "stability region k_theta > k_s > 0 of eq 4.33",
                 RuntimeWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
 
     @classmethod
@@ -136,63 +104,63 @@ class PathConfig(LimitsMixin):
         """Parameters for the conformance check: the thesis's square (Fig 4.29), in metres."""
         return {"waypoints": [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]}
 
-    def pack(self) -> NDArray[np.float64]:
-        """Parameters in the order :func:`path_command` reads them (cartesian's six first)."""
-        head = [
-            self.k_s,
-            self.k_theta,
-            self.v_max,
-            self.omega_max,
-            self.stop_radius,
-            self.singular_radius,
-            self.lookahead,
-        ]
-        return np.array(head + _flatten(self.waypoints))
+
+#: The path tracker hands its parameters to the cartesian law: they come first.
+require_prefix(PathConfig, CartesianConfig)
+PP = index_of(PathConfig)
 
 
-@dataclass(frozen=True)
-class PurePursuitConfig(LimitsMixin):
-    """Waypoints, look-ahead, speed and limits of pure pursuit along the waypoint polyline.
+@declare
+class PurePursuitConfig:
+    """Waypoints, look-ahead, speed and limits of pure pursuit along the waypoint polyline."""
 
-    Attributes
-    ----------
-    waypoints : sequence of [x, y]
-        The polyline [m], followed from the first point to the last; at least one point.
-    lookahead : float
-        Look-ahead distance [m], > 0. Short: the robot hugs the path but weaves and turns
-        sharply; long: smooth, but corners are cut by up to this much.
-    speed : float
-        Cruising speed along the path [m/s], > 0. At a fixed look-ahead, a higher speed gives
-        less damping of the lateral error.
-    k_s : float
-        Gain [1/s], > 0, of the final approach ``v = min(speed, k_s l)``.
-    k_theta : float
-        Gain [1/s], > 0, of the turn on the spot when the target is behind the robot.
-    v_max : float
-        Speed limit [m/s], > 0; ``inf`` (the default) means no limit.
-    omega_max : float
-        Turn-rate limit [rad/s], > 0; ``inf`` means no limit. A limit below
-        ``2 speed / lookahead`` can make the robot overshoot tight corners.
-    stop_radius : float
-        Distance to the last waypoint [m] inside which the command is zero, >= 0.
-    """
+    waypoints: Waypoints = param(
+        kind="points",
+        unit="m",
+        doc="The polyline, followed from the first point to the last; at least one point",
+    )
+    speed: float = param(
+        0.1,
+        unit="m/s",
+        gt=0,
+        doc="Cruising speed along the path. At a fixed look-ahead, a higher speed gives less "
+        "damping of the lateral error",
+    )
+    lookahead: float = param(
+        0.1,
+        unit="m",
+        gt=0,
+        doc="Look-ahead distance. Short: the robot hugs the path but weaves and turns sharply; "
+        "long: smooth, but corners are cut by up to this much",
+    )
+    k_s: float = param(
+        0.4, unit="1/s", gt=0, doc="Gain of the final approach v = min(speed, k_s l)"
+    )
+    k_theta: float = param(
+        1.0, unit="1/s", gt=0, doc="Gain of the turn on the spot when the target is behind"
+    )
+    v_max: float = param(math.inf, unit="m/s", gt=0, inf=True, doc="Speed limit")
+    omega_max: float = param(
+        math.inf,
+        unit="rad/s",
+        gt=0,
+        inf=True,
+        doc="Turn-rate limit. A limit below 2 speed / lookahead can make the robot overshoot "
+        "tight corners",
+    )
+    stop_radius: float = param(
+        0.0,
+        unit="m",
+        ge=0,
+        doc="Distance to the last waypoint inside which the command is zero",
+    )
 
-    waypoints: Waypoints
-    lookahead: float = 0.1
-    speed: float = 0.1
-    k_s: float = 0.4
-    k_theta: float = 1.0
-    v_max: float = math.inf
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "waypoints", _check_waypoints(self.waypoints))
-        check_positive(self, "lookahead", "speed", "k_s", "k_theta")
-        self.check_limits()
+    def check(self) -> None:
+        """The look-ahead must exceed the stop radius."""
         if self.stop_radius >= self.lookahead:
             raise ParameterError(
-                f"stop_radius={self.stop_radius} must be smaller than lookahead={self.lookahead}"
+                f"stop_radius={self.stop_radius} must be smaller than lookahead={self.lookahead}",
+                field="stop_radius",
             )
 
     @classmethod
@@ -200,18 +168,8 @@ class PurePursuitConfig(LimitsMixin):
         """Parameters for the conformance check: the thesis's square (Fig 4.29), in metres."""
         return {"waypoints": [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]}
 
-    def pack(self) -> NDArray[np.float64]:
-        """Parameters in the order :func:`pure_pursuit_command` reads them."""
-        head = [
-            self.speed,
-            self.lookahead,
-            self.k_s,
-            self.k_theta,
-            self.v_max,
-            self.omega_max,
-            self.stop_radius,
-        ]
-        return np.array(head + _flatten(self.waypoints))
+
+QQ = index_of(PurePursuitConfig)
 
 
 @njit(cache=True)
@@ -235,11 +193,11 @@ def path_command(
     params: NDArray[np.float64], state: NDArray[np.float64], x: float, y: float, theta: float
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """Return ``(v, omega)`` towards the current waypoint; ``state[0]`` is its index."""
-    first = 8
-    n = int(params[7])
+    first = PP.waypoints + 1
+    n = int(params[PP.waypoints])
     index = int(state[0])
     if index < n - 1:
-        index = _advance(params, first, index, x, y, params[6])
+        index = _advance(params, first, index, x, y, params[PP.lookahead])
         if index > n - 1:
             index = n - 1
     state[0] = float(index)
@@ -254,9 +212,14 @@ def pure_pursuit_command(
     params: NDArray[np.float64], state: NDArray[np.float64], x: float, y: float, theta: float
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """Return ``(v, omega)`` of pure pursuit; ``state[0]`` counts the waypoints passed."""
-    speed, lookahead, k_s, k_theta = params[0], params[1], params[2], params[3]
-    first = 8
-    n = int(params[7])
+    speed, lookahead, k_s, k_theta = (
+        params[QQ.speed],
+        params[QQ.lookahead],
+        params[QQ.k_s],
+        params[QQ.k_theta],
+    )
+    first = QQ.waypoints + 1
+    n = int(params[QQ.waypoints])
     index = _advance(params, first, int(state[0]), x, y, lookahead)
     state[0] = float(index)
     state[state.shape[0] - 1] = float(index)
@@ -284,14 +247,14 @@ def pure_pursuit_command(
                     tx, ty = ax + t * sx, ay + t * sy
     ex, ey = tx - x, ty - y
     ell = math.sqrt(ex * ex + ey * ey)
-    if final and ell <= params[6]:
+    if final and ell <= params[QQ.stop_radius]:
         return 0.0, 0.0
     if ell < 1e-12:
         return 0.0, 0.0
     v_cmd = min(speed, k_s * ell) if final else speed
     alpha = wrap_angle(math.atan2(ey, ex) - theta)
     if abs(alpha) > 0.5 * math.pi:
-        return 0.0, saturate(k_theta * alpha, params[5])
-    v = saturate(v_cmd, params[4])
+        return 0.0, saturate(k_theta * alpha, params[QQ.omega_max])
+    v = saturate(v_cmd, params[QQ.v_max])
     omega = 2.0 * v * math.sin(alpha) / ell
-    return v, saturate(omega, params[5])
+    return v, saturate(omega, params[QQ.omega_max])

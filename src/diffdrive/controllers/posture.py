@@ -40,19 +40,17 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..params import LimitsMixin, ParameterError, check_positive
+from ..law import declare, index_of, param
 from .cartesian import saturate
 
-__all__ = ["POSTURE_KIND", "POSTURE_MODES", "PostureConfig", "posture_command"]
+__all__ = ["POSTURE_MODES", "PostureConfig", "posture_command"]
 
-POSTURE_KIND = 2
 
 #: Mode codes written to the last float of the controller state.
 POSTURE_MODES = ("forward", "reverse", "final-turn", "stopped")
@@ -62,71 +60,63 @@ POSTURE_MODES = ("forward", "reverse", "final-turn", "stopped")
 REVERSE_HYSTERESIS = math.pi / 6.0
 
 
-@dataclass(frozen=True)
-class PostureConfig(LimitsMixin):
-    """Gains and limits of the running-reference posture law.
+@declare
+class PostureConfig:
+    """Gains and limits of the running-reference posture law."""
 
-    Attributes
-    ----------
-    k_s : float
-        Distance gain [1/s], > 0: ``v = k_s d cos(e_theta)``; the distance decays at this rate
-        near the goal.
-    k_theta : float
-        Heading gain [1/s], > 0. At or below ``k_s`` the angle dynamics of eq 4.52 are unstable
-        (a warning names eq 4.53): the pointing and approach errors grow instead of dying
-        out. Just above ``k_s`` they are barely damped (damping ratio
-        ``(k_theta - k_s) / (2 sqrt(k_s k_theta))``: 0.58 at ``k_theta = 3 k_s``).
-    allow_reverse : bool
-        Drive backwards when the robot is in front of the goal. Without it (the thesis's law)
-        a robot on the ray ahead of the goal and facing away from it is driven away for ever
-        (see the module notes), and one that starts near that ray makes a long detour first.
-    v_max : float
-        Speed limit [m/s], > 0; ``inf`` (the default) means no limit.
-    omega_max : float
-        Turn-rate limit [rad/s], > 0; ``inf`` means no limit.
-    stop_radius : float
-        Distance to the goal [m] inside which the command is zero, >= 0. Any value above zero
-        leaves the final heading where it is on arrival.
-    singular_radius : float
-        Distance [m] inside which the pointing angle is ignored and the robot turns onto the
-        goal heading (eqs 4.45-4.46), >= 0. Too large and the final turn starts far from the
-        goal; zero and the pointing angle of a robot sitting on the goal is arbitrary.
-    """
+    k_s: float = param(
+        0.4,
+        unit="1/s",
+        gt=0,
+        doc="Distance gain: v = k_s d cos(e_theta); the distance decays at this rate near the goal",
+    )
+    k_theta: float = param(
+        1.0,
+        unit="1/s",
+        gt=0,
+        doc="Heading gain. At or below k_s the angle dynamics of eq 4.52 are unstable (a "
+        "warning names eq 4.53): the pointing and approach errors grow instead of dying out. "
+        "Just above k_s they are barely damped (damping ratio (k_theta - k_s) / (2 sqrt(k_s "
+        "k_theta)): 0.58 at k_theta = 3 k_s)",
+    )
+    v_max: float = param(math.inf, unit="m/s", gt=0, inf=True, doc="Speed limit")
+    omega_max: float = param(math.inf, unit="rad/s", gt=0, inf=True, doc="Turn-rate limit")
+    stop_radius: float = param(
+        0.0,
+        unit="m",
+        ge=0,
+        doc="Distance to the goal inside which the command is zero. Any value above zero "
+        "leaves the final heading where it is on arrival",
+    )
+    singular_radius: float = param(
+        1e-3,
+        unit="m",
+        ge=0,
+        doc="Distance inside which the pointing angle is ignored and the robot turns onto the "
+        "goal heading (eqs 4.45-4.46). Too large and the final turn starts far from the goal; "
+        "zero and the pointing angle of a robot sitting on the goal is arbitrary",
+    )
+    allow_reverse: bool = param(
+        True,
+        kind="bool",
+        doc="Drive backwards when the robot is in front of the goal. Without it (the thesis's "
+        "law) a robot on the ray ahead of the goal and facing away from it is driven away for "
+        "ever (see the module notes), and one that starts near that ray makes a long detour "
+        "first",
+    )
 
-    k_s: float = 0.4
-    k_theta: float = 1.0
-    allow_reverse: bool = True
-    v_max: float = math.inf
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-    singular_radius: float = 1e-3
-
-    def __post_init__(self) -> None:
-        check_positive(self, "k_s", "k_theta")
-        if not isinstance(self.allow_reverse, bool):
-            raise ParameterError(f"allow_reverse must be true or false, got {self.allow_reverse!r}")
-        self.check_limits()
+    def check(self) -> None:
+        """Warn outside the stability region of eq 4.53."""
         if self.k_theta <= self.k_s:
             warnings.warn(
                 f"posture gains k_theta={self.k_theta} <= k_s={self.k_s}: outside the "
                 "stability region k_theta > k_s > 0 of eq 4.53",
                 RuntimeWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
 
-    def pack(self) -> NDArray[np.float64]:
-        """Parameters in the order :func:`posture_command` reads them."""
-        return np.array(
-            [
-                self.k_s,
-                self.k_theta,
-                self.v_max,
-                self.omega_max,
-                self.stop_radius,
-                self.singular_radius,
-                1.0 if self.allow_reverse else 0.0,
-            ]
-        )
+
+P = index_of(PostureConfig)
 
 
 @njit(cache=True)
@@ -142,24 +132,24 @@ def posture_command(
 
     ``state[0]`` is 0 before the first decision, +1 forwards, -1 backwards.
     """
-    k_s, k_theta = params[0], params[1]
+    k_s, k_theta = params[P.k_s], params[P.k_theta]
     mode_slot = state.shape[0] - 1
     ex, ey = goal[0] - x, goal[1] - y
     d = math.sqrt(ex * ex + ey * ey)
     has_theta = goal[3] != 0.0
-    if d < params[4]:
+    if d < params[P.stop_radius]:
         state[mode_slot] = 3.0
         return 0.0, 0.0
     beta = math.atan2(ey, ex)
-    if d <= params[5]:
+    if d <= params[P.singular_radius]:
         state[mode_slot] = 2.0
         v = k_s * d * math.cos(beta - theta)
         omega = k_theta * wrap_angle(goal[2] - theta) if has_theta else 0.0
-        return saturate(v, params[2]), saturate(omega, params[3])
+        return saturate(v, params[P.v_max]), saturate(omega, params[P.omega_max])
     theta_ref = goal[2] if has_theta else beta
     alpha_d = wrap_angle(beta - theta_ref)
     direction = state[0]
-    if params[6] == 0.0:
+    if params[P.allow_reverse] == 0.0:
         direction = 1.0
     elif direction == 0.0:
         direction = 1.0 if abs(alpha_d) <= 0.5 * math.pi else -1.0
@@ -173,4 +163,4 @@ def posture_command(
     e_theta = wrap_angle(2.0 * beta - theta_ref - theta)
     v = direction * k_s * d * math.cos(e_theta)
     omega = k_theta * e_theta
-    return saturate(v, params[2]), saturate(omega, params[3])
+    return saturate(v, params[P.v_max]), saturate(omega, params[P.omega_max])
