@@ -177,26 +177,36 @@ def _check_number(name: str, value: Any, m: dict[str, Any]) -> float:
 
 
 def _check_points(name: str, value: Any, m: dict[str, Any]) -> tuple[tuple[float, float], ...]:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a list of [x, y] points", field=name) from None
-    if arr.size == 0 and m["min_points"] > 0:
+    if isinstance(value, str | bytes) or not hasattr(value, "__len__"):
+        raise ParameterError(f"{name} must be a list of [x, y] points [m]", field=name)
+    points = []
+    for i, point in enumerate(value):
+        if isinstance(point, str | bytes) or not hasattr(point, "__len__") or len(point) != 2:
+            raise ParameterError(
+                f"{name}[{i}] must be [x, y] (two numbers), got {_short(point)}", field=name
+            )
+        pair = []
+        for c in point:
+            if isinstance(c, bool) or not isinstance(c, int | float | np.integer | np.floating):
+                raise ParameterError(
+                    f"{name}[{i}] must hold numbers, got {_short(point)}", field=name
+                )
+            if not math.isfinite(float(c)) or abs(float(c)) > MAX_MAGNITUDE:
+                raise ParameterError(
+                    f"{name}[{i}] must be finite and within +-{MAX_MAGNITUDE:g}, got "
+                    f"{_short(point)}",
+                    field=name,
+                )
+            pair.append(float(c))
+        points.append((pair[0], pair[1]))
+    if len(points) < m["min_points"]:
         raise ParameterError(
             f"{name} must hold at least one [x, y] point"
             if m["min_points"] == 1
             else f"{name} must hold at least {m['min_points']} [x, y] points",
             field=name,
         )
-    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < m["min_points"]:
-        raise ParameterError(
-            f"{name} must be a list of [x, y] points (at least {m['min_points']}), "
-            f"got shape {arr.shape}",
-            field=name,
-        )
-    if not np.all(np.isfinite(arr)) or np.any(np.abs(arr) > MAX_MAGNITUDE):
-        raise ParameterError(f"{name} must be finite points within +-1e12 m", field=name)
-    return tuple((float(a), float(b)) for a, b in arr)
+    return tuple(points)
 
 
 def _short(value: Any, limit: int = 40) -> str:
