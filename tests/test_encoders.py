@@ -40,3 +40,19 @@ def test_forward_only_single_equals_quadrature():
 def test_bad_input(tpr, mode, match):
     with pytest.raises(ValueError, match=match):
         tick_delta(0.0, 1.0, tpr, mode)
+
+
+def test_the_simulators_encoder_step_matches_the_floor_rule():
+    # carry_ticks is what the compiled loop calls: over a random walk its emitted ticks equal
+    # floor(final position) - floor(start) exactly, and the fraction stays in [0, 1)
+    from diffdrive.encoders import carry_ticks
+
+    rng = np.random.default_rng(11)
+    frac, total, pos = 0.25, 0, 0.25
+    for d in rng.normal(0.02, 0.7, size=20_000):
+        frac, n = carry_ticks(frac, float(d))
+        total += n
+        pos += float(d)
+        assert 0.0 <= frac < 1.0
+    assert total == math.floor(pos) - math.floor(0.25)
+    assert frac == pytest.approx(pos - math.floor(pos), abs=1e-9)

@@ -21,11 +21,33 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["ENCODER_MODES", "EncoderMode", "angle_to_ticks", "tick_delta", "ticks_between"]
+__all__ = [
+    "ENCODER_MODES",
+    "EncoderMode",
+    "angle_to_ticks",
+    "carry_ticks",
+    "tick_delta",
+    "ticks_between",
+]
 
 EncoderMode = Literal["single", "quadrature"]
 #: Mode names and the integer codes the compiled kernels use.
 ENCODER_MODES: dict[str, int] = {"single": 0, "quadrature": 1}
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def carry_ticks(frac: float, dticks: float) -> tuple[float, int]:  # pragma: no cover - compiled
+    """Advance an encoder by ``dticks`` [ticks, real]: ``(new fraction, whole ticks emitted)``.
+
+    The position is kept as its fraction of a tick in ``[0, 1)``; whole ticks leave as edges
+    (negative when turning backwards), so fractions carry over and none is lost or invented.
+    This is the simulator's encoder (``sim/kernel.py``).
+    """
+    pos = frac + dticks
+    if 0.0 <= pos < 1.0:
+        return pos, 0
+    whole = math.floor(pos)
+    return pos - whole, int(whole)
 
 
 @njit(cache=True)

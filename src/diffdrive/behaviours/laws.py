@@ -42,6 +42,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from ..angles import wrap_angle
 from ..controllers.cartesian import cartesian_command
 from ..params import LimitsMixin, check_nonnegative, check_positive
 from .common import (
@@ -258,8 +259,7 @@ def blending_command(
     k_o, k_theta_o, gamma = g[GOAL_BLOCK], g[GOAL_BLOCK + 1], g[GOAL_BLOCK + 2]
     ex, ey = goal[0] - x, goal[1] - y
     d_goal = math.hypot(ex, ey)
-    e_goal = 0.0 if d_goal <= g[5] else math.atan2(ey, ex) - theta
-    e_goal = math.atan2(math.sin(e_goal), math.cos(e_goal))
+    e_goal = 0.0 if d_goal <= g[5] else wrap_angle(math.atan2(ey, ex) - theta)
     d_o, xo, yo = nearest_obstacle(obs, x, y, theta)
     if d_o < math.inf:
         sigma = 1.0 - math.exp(-gamma * d_o)

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..files import atomic_target
 from ..params import ParameterError
 
 __all__ = ["ANIMATION_SUFFIXES", "AnimationError", "animate", "frame_indices", "mode_labels"]
@@ -307,14 +308,9 @@ def animate(
     else:
         scenario = _first_run(str(scenario_or_name), list(overrides or []))
     traj = simulate(scenario, record=True)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # write beside the target and rename: an interrupted run leaves no half-written file
-    tmp = path.with_name(f".{path.stem}.partial{path.suffix}")
-    try:
+    # written beside the target and renamed: an interrupted run leaves no half-written file
+    with atomic_target(path) as tmp:
         _render(scenario, traj, tmp, writer, max_frames, size, dpi)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
     return path
 
 

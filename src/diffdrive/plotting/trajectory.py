@@ -23,17 +23,13 @@ def save_figure(fig: Any, path: Any, **kwargs: Any) -> Path:
 
     The file is written under a temporary name and renamed, so it is never half-written.
     """
+    from ..files import atomic_target
+
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
     kwargs.setdefault("dpi", 120)
     kwargs.setdefault("format", target.suffix.lstrip(".") or "png")
-    tmp = target.with_name(f".{target.name}.tmp")
-    try:
+    with atomic_target(target) as tmp:
         fig.savefig(tmp, **kwargs)
-        tmp.replace(target)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
     return target
 
 

@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 from .._jit import NO_REFCOUNT, WITH_REFCOUNT
 from ..angles import wrap_angle
 from ..controllers.wheel_pi import wheel_pi_step
+from ..encoders import carry_ticks
 from ..kinematics import step_pose
 from ..observation import (
     O_GOAL_THETA,
@@ -203,14 +204,10 @@ def _encoder(
     key: np.uint64,
     counter: int,
 ) -> None:  # pragma: no cover - compiled
-    # the position is kept as its fraction of a tick in [0, 1): whole ticks leave as edges
-    frac = st[idx_pos] + dangle * p[P_TICKS_PER_RAD]
-    if 0.0 <= frac < 1.0:
-        st[idx_pos] = frac
+    frac, n = carry_ticks(st[idx_pos], dangle * p[P_TICKS_PER_RAD])
+    st[idx_pos] = frac
+    if n == 0:
         return
-    whole = math.floor(frac)
-    st[idx_pos] = frac - whole
-    n = int(whole)
     if p[P_MISS] > 0.0:
         kept = 0
         for j in range(abs(n)):

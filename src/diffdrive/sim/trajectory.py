@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -14,24 +13,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
+from ..files import atomic_target, atomic_write_text
 from .kernel import REC_COLUMNS
 
 __all__ = ["Trajectory", "atomic_write_text"]
-
-
-def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
-    """Write ``text`` to ``path`` via a temporary file and a rename: never half-written."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
 
 
 def _frozen(a: NDArray[Any]) -> NDArray[Any]:
@@ -195,16 +180,14 @@ class Trajectory:
     def to_npz(self, path: str | os.PathLike[str]) -> Path:
         """Write the arrays and the summary to a compressed ``.npz``; returns the path."""
         target = Path(path)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        tmp = target.with_name(f".{target.name}.tmp.npz")
-        np.savez_compressed(
-            tmp,
-            columns=np.array(self.columns),
-            data=self.to_array(),
-            events=np.array(self.events, dtype=float).reshape(-1, 3),
-            summary=np.array(json.dumps(self.summary())),
-        )
-        os.replace(tmp, target)
+        with atomic_target(target) as tmp:
+            np.savez_compressed(
+                tmp,
+                columns=np.array(self.columns),
+                data=self.to_array(),
+                events=np.array(self.events, dtype=float).reshape(-1, 3),
+                summary=np.array(json.dumps(self.summary())),
+            )
         return target
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
