@@ -19,6 +19,7 @@
 #include "ddc_path.h"
 #include "ddc_posture.h"
 #include "ddc_switching.h"
+#include "ddc_tracking.h"
 #include "ddc_types.h"
 #include "ddc_wheel_pi.h"
 
