@@ -179,7 +179,8 @@ class GoToPoseEnv(DiffDriveEnv):
     Each episode starts at the origin with a random heading; the goal is at a random
     distance in ``goal_distance`` [m] and bearing, with a random heading (``goal_heading``).
     Other options: ``goal_tolerance`` [m] (0.05), ``heading_tolerance`` [rad] (0.3),
-    ``duration`` [s] (30), ``dt`` [s] plant step (0.05; exact arc integration),
+    ``duration`` [s] (30), ``dt`` [s] plant step (0.1; exact arc integration, collisions
+    checked after each step),
     ``control_period`` [s] (0.1). With ``scenario=...`` the episode is that scenario's
     (without obstacles).
     """

@@ -28,11 +28,13 @@ random goal has a heading (uniform).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
+from .._jit import NO_REFCOUNT
 from ..angles import wrap_angle
 from ..observation import FLAG_NONE, READING_FIELDS
 from ..sim.kernel import (
@@ -71,8 +73,10 @@ __all__ = [
     "N_BASE_OBS",
     "W_SIZE",
     "episode_key",
-    "reset_batch",
-    "step_batch",
+    "reset_parallel",
+    "reset_serial",
+    "step_parallel",
+    "step_serial",
 ]
 
 # --- episode table ------------------------------------------------------------------------
@@ -90,6 +94,10 @@ W_SIZE = 5
 L_VMAX, L_OMMAX, L_WMAX = 0, 1, 2
 
 ACTION_TWIST, ACTION_WHEELS = 0, 1
+
+#: Options of the loop entry points: no reference counting (they allocate nothing), as
+#: the simulator's loop (:mod:`diffdrive._jit`).
+_LOOP: dict[str, Any] = {"cache": True, "error_model": "numpy", **NO_REFCOUNT}
 
 #: Observation columns before the readings: distance, bearing (cos, sin), heading error
 #: (cos, sin), held v and omega.
@@ -302,8 +310,40 @@ def _reset_one(
     _observe(s, p, goals[i], sensors, caps, b, high, obs[i])
 
 
-@njit(parallel=True, cache=True)
-def reset_batch(
+@njit(**_LOOP)
+def reset_serial(
+    mask: NDArray[np.bool_],
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    ks: NDArray[np.int64],
+    bases: NDArray[np.uint64],
+    episodes: NDArray[np.int64],
+    keys: NDArray[np.uint64],
+    phi: NDArray[np.float64],
+    pool: NDArray[np.float64],
+    widx: NDArray[np.int64],
+    wb: WorldArrays,
+    sensors: NDArray[np.float64],
+    caps: NDArray[np.float64],
+    wts: NDArray[np.float64],
+    buf: NDArray[np.float64],
+    high: NDArray[np.float32],
+    obs: NDArray[np.float32],
+) -> None:  # pragma: no cover - compiled
+    """Start episode ``episodes[i]`` of every robot ``i`` with ``mask[i]``."""
+    for i in range(st.shape[0]):
+        if mask[i]:
+            _reset_one(
+                i, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb,
+                sensors, caps, wts, buf, high, obs,
+            )  # fmt: skip
+
+
+@njit(parallel=True, **_LOOP)
+def reset_parallel(
     mask: NDArray[np.bool_],
     st: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -334,8 +374,115 @@ def reset_batch(
             )  # fmt: skip
 
 
-@njit(parallel=True, cache=True)
-def step_batch(
+@njit(cache=True)
+def _step_one(
+    i: int,
+
+    actions: NDArray[np.float64],
+    action_kind: int,
+    lim: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    autoreset: NDArray[np.bool_],
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    ks: NDArray[np.int64],
+    bases: NDArray[np.uint64],
+    episodes: NDArray[np.int64],
+    keys: NDArray[np.uint64],
+    phi: NDArray[np.float64],
+    pool: NDArray[np.float64],
+    widx: NDArray[np.int64],
+    wb: WorldArrays,
+    sensors: NDArray[np.float64],
+    caps: NDArray[np.float64],
+    wts: NDArray[np.float64],
+    buf: NDArray[np.float64],
+    high: NDArray[np.float32],
+    obs: NDArray[np.float32],
+    reward: NDArray[np.float64],
+    terms: NDArray[np.float64],
+    terminated: NDArray[np.bool_],
+    truncated: NDArray[np.bool_],
+    success: NDArray[np.bool_],
+    collided: NDArray[np.bool_],
+) -> None:  # pragma: no cover - compiled
+    has_world = wb.segments.shape[0] + pool.shape[1] > 0 or math.isfinite(wb.bounds[0])
+    radius, half_sep = p[P_RADIUS], 0.5 * p[P_SEP]
+    for t in range(W_SIZE):
+        terms[i, t] = 0.0
+    if autoreset[i]:
+        episodes[i] += 1
+        _reset_one(
+            i, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb,
+            sensors, caps, wts, buf, high, obs,
+        )  # fmt: skip
+        reward[i] = 0.0
+        terminated[i] = False
+        truncated[i] = False
+        success[i] = False
+        collided[i] = False
+        return
+    s = st[i]
+    a0 = min(1.0, max(-1.0, actions[i, 0]))
+    a1 = min(1.0, max(-1.0, actions[i, 1]))
+    if action_kind == ACTION_TWIST:
+        v, om = a0 * lim[L_VMAX], a1 * lim[L_OMMAX]
+        wl = abs(v - half_sep * om) * p[P_INV_R]
+        wr = abs(v + half_sep * om) * p[P_INV_R]
+        over = max(wl, wr) / lim[L_WMAX]
+        if over > 1.0:
+            v, om = v / over, om / over
+    else:
+        wl, wr = a0 * lim[L_WMAX], a1 * lim[L_WMAX]
+        v = 0.5 * p[P_R] * (wl + wr)
+        om = p[P_R] * (wr - wl) / p[P_SEP]
+    set_command(s, p, v, om)
+    key = keys[i]
+    goal = goals[i]
+    circles = pool[widx[i]]
+    w = _world(wb, circles)
+    k = ks[i]
+    hit = False
+    reached = False
+    for _ in range(control_every):
+        plant_step(s, p, k, key)
+        k += 1
+        if has_world:
+            if world_distance_kernel(w, s[S_X], s[S_Y])[0] - radius <= 0.0:
+                hit = True
+                break
+        reached = check_goal(s, p, goal)
+        if reached or k >= n_steps:
+            break
+    ks[i] = k
+    b = buf[i]
+    if sensors.shape[0] > 0:
+        sense_all(w, sensors, s[S_X], s[S_Y], s[S_TH], key, SENSE_COUNTER + k * 128, b)
+    sample_odometry(s, p)
+    new_phi = _potential(s[S_X], s[S_Y], s[S_TH], goal, wts)
+    terms[i, W_PROGRESS] = wts[W_PROGRESS] * (phi[i] - new_phi)
+    terms[i, W_TIME] = -wts[W_TIME]
+    if reached:
+        terms[i, W_GOAL] = wts[W_GOAL]
+    if hit:
+        terms[i, W_COLLISION] = -wts[W_COLLISION]
+    reward[i] = terms[i, W_PROGRESS] + terms[i, W_TIME] + terms[i, W_GOAL]
+    reward[i] += terms[i, W_COLLISION]
+    phi[i] = new_phi
+    broken = s[S_STATUS] != STATUS_RUNNING  # a non-finite command: stop the episode
+    terminated[i] = reached or hit or broken
+    truncated[i] = not terminated[i] and k >= n_steps
+    success[i] = reached
+    collided[i] = hit
+    _observe(s, p, goal, sensors, caps, b, high, obs[i])
+
+
+@njit(**_LOOP)
+def step_serial(
     actions: NDArray[np.float64],
     action_kind: int,
     lim: NDArray[np.float64],
@@ -375,73 +522,54 @@ def step_batch(
     scaled down as a whole (the turn radius is kept). ``terms (N, W_SIZE)`` receives each
     reward term; ``reward`` their sum.
     """
-    has_world = wb.segments.shape[0] + pool.shape[1] > 0 or math.isfinite(wb.bounds[0])
-    radius, half_sep = p[P_RADIUS], 0.5 * p[P_SEP]
+    for i in range(st.shape[0]):
+        _step_one(
+            i, actions, action_kind, lim, n_steps, control_every, autoreset, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb, sensors, caps, wts, buf, high, obs, reward, terms, terminated, truncated, success, collided,
+        )  # fmt: skip
+
+
+@njit(parallel=True, **_LOOP)
+def step_parallel(
+    actions: NDArray[np.float64],
+    action_kind: int,
+    lim: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    autoreset: NDArray[np.bool_],
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    ks: NDArray[np.int64],
+    bases: NDArray[np.uint64],
+    episodes: NDArray[np.int64],
+    keys: NDArray[np.uint64],
+    phi: NDArray[np.float64],
+    pool: NDArray[np.float64],
+    widx: NDArray[np.int64],
+    wb: WorldArrays,
+    sensors: NDArray[np.float64],
+    caps: NDArray[np.float64],
+    wts: NDArray[np.float64],
+    buf: NDArray[np.float64],
+    high: NDArray[np.float32],
+    obs: NDArray[np.float32],
+    reward: NDArray[np.float64],
+    terms: NDArray[np.float64],
+    terminated: NDArray[np.bool_],
+    truncated: NDArray[np.bool_],
+    success: NDArray[np.bool_],
+    collided: NDArray[np.bool_],
+) -> None:  # pragma: no cover - compiled
+    """One control period of every robot; robots flagged in ``autoreset`` start anew instead.
+
+    ``actions (N, 2)`` are in ``[-1, 1]`` (clipped): ``(v / v_max, omega / omega_max)`` or
+    ``(left, right) / wheel_max``. A twist that asks a wheel for more than ``wheel_max`` is
+    scaled down as a whole (the turn radius is kept). ``terms (N, W_SIZE)`` receives each
+    reward term; ``reward`` their sum.
+    """
     for i in prange(st.shape[0]):
-        for t in range(W_SIZE):
-            terms[i, t] = 0.0
-        if autoreset[i]:
-            episodes[i] += 1
-            _reset_one(
-                i, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb,
-                sensors, caps, wts, buf, high, obs,
-            )  # fmt: skip
-            reward[i] = 0.0
-            terminated[i] = False
-            truncated[i] = False
-            success[i] = False
-            collided[i] = False
-            continue
-        s = st[i]
-        a0 = min(1.0, max(-1.0, actions[i, 0]))
-        a1 = min(1.0, max(-1.0, actions[i, 1]))
-        if action_kind == ACTION_TWIST:
-            v, om = a0 * lim[L_VMAX], a1 * lim[L_OMMAX]
-            wl = abs(v - half_sep * om) * p[P_INV_R]
-            wr = abs(v + half_sep * om) * p[P_INV_R]
-            over = max(wl, wr) / lim[L_WMAX]
-            if over > 1.0:
-                v, om = v / over, om / over
-        else:
-            wl, wr = a0 * lim[L_WMAX], a1 * lim[L_WMAX]
-            v = 0.5 * p[P_R] * (wl + wr)
-            om = p[P_R] * (wr - wl) / p[P_SEP]
-        set_command(s, p, v, om)
-        key = keys[i]
-        goal = goals[i]
-        circles = pool[widx[i]]
-        w = _world(wb, circles)
-        k = ks[i]
-        hit = False
-        reached = False
-        for _ in range(control_every):
-            plant_step(s, p, k, key)
-            k += 1
-            if has_world:
-                if world_distance_kernel(w, s[S_X], s[S_Y])[0] - radius <= 0.0:
-                    hit = True
-                    break
-            reached = check_goal(s, p, goal)
-            if reached or k >= n_steps:
-                break
-        ks[i] = k
-        b = buf[i]
-        if sensors.shape[0] > 0:
-            sense_all(w, sensors, s[S_X], s[S_Y], s[S_TH], key, SENSE_COUNTER + k * 128, b)
-        sample_odometry(s, p)
-        new_phi = _potential(s[S_X], s[S_Y], s[S_TH], goal, wts)
-        terms[i, W_PROGRESS] = wts[W_PROGRESS] * (phi[i] - new_phi)
-        terms[i, W_TIME] = -wts[W_TIME]
-        if reached:
-            terms[i, W_GOAL] = wts[W_GOAL]
-        if hit:
-            terms[i, W_COLLISION] = -wts[W_COLLISION]
-        reward[i] = terms[i, W_PROGRESS] + terms[i, W_TIME] + terms[i, W_GOAL]
-        reward[i] += terms[i, W_COLLISION]
-        phi[i] = new_phi
-        broken = s[S_STATUS] != STATUS_RUNNING  # a non-finite command: stop the episode
-        terminated[i] = reached or hit or broken
-        truncated[i] = not terminated[i] and k >= n_steps
-        success[i] = reached
-        collided[i] = hit
-        _observe(s, p, goal, sensors, caps, b, high, obs[i])
+        _step_one(
+            i, actions, action_kind, lim, n_steps, control_every, autoreset, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb, sensors, caps, wts, buf, high, obs, reward, terms, terminated, truncated, success, collided,
+        )  # fmt: skip

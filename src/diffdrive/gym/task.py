@@ -135,7 +135,7 @@ DEFAULTS: dict[str, dict[str, Any]] = {
         "goal_tolerance": 0.05,
         "heading_tolerance": 0.3,
         "duration": 30.0,
-        "dt": 0.05,
+        "dt": 0.1,
         "control_period": 0.1,
     },
     "navigate": {
@@ -148,7 +148,7 @@ DEFAULTS: dict[str, dict[str, Any]] = {
         "range_max": 1.0,
         "goal_tolerance": 0.05,
         "duration": 60.0,
-        "dt": 0.05,
+        "dt": 0.1,
         "control_period": 0.1,
     },
 }
@@ -398,6 +398,10 @@ def build_task(
     )
 
 
+#: Robots from which a :class:`Batch` steps on several threads by default.
+PARALLEL_FROM = 4096
+
+
 class Batch:
     """The state of ``n`` robots of one task, stepped by one compiled call.
 
@@ -407,11 +411,18 @@ class Batch:
         What they run.
     n : int
         Number of robots, >= 1.
+    parallel : bool or None
+        Step the robots on all of numba's threads (``prange``) or on the calling thread.
+        ``None`` picks threads from ``PARALLEL_FROM`` robots on: below that a parallel
+        launch costs more than it saves (and much more on a busy machine).
     """
 
-    def __init__(self, task: Task, n: int) -> None:
+    def __init__(self, task: Task, n: int, parallel: bool | None = None) -> None:
         self.task = task
         self.n = n
+        self.parallel = n >= PARALLEL_FROM if parallel is None else bool(parallel)
+        self._reset = G.reset_parallel if self.parallel else G.reset_serial
+        self._step = G.step_parallel if self.parallel else G.step_serial
         self.st = np.zeros((n, K.STATE_SIZE))
         self.goals = np.zeros((n, 4))
         self.starts = np.zeros((n, 3))
@@ -446,12 +457,12 @@ class Batch:
 
     def reset(self, mask: NDArray[np.bool_]) -> None:
         """Start the current episode (``episodes``) of the robots in ``mask``."""
-        G.reset_batch(mask, *self._common())
+        self._reset(mask, *self._common())
 
     def step(self, actions: NDArray[np.float64], autoreset: NDArray[np.bool_]) -> None:
         """One control period of every robot; those in ``autoreset`` start their next episode."""
         t = self.task
-        G.step_batch(
+        self._step(
             actions, self.action_kind, t.lim, t.n_steps, t.control_every, autoreset,
             *self._common(), self.reward, self.terms, self.terminated, self.truncated,
             self.success, self.collided,
