@@ -89,7 +89,12 @@ def _irsim_world(n: int, readings: int) -> str:
 
     robot: dict[str, Any] = {
         "number": n,
-        "distribution": {"name": "random", "range_low": [-0.9, -0.9, -3.14], "range_high": [0.9, 0.9, 3.14]},
+        "distribution": {
+            "name": "random",
+            "range_low": [0.1, 0.1, -3.14],
+            "range_high": [1.9, 1.9, 3.14],
+            "min_distance": 0.0,
+        },
         "kinematics": {"name": "diff"},
         "shape": {"name": "circle", "radius": 0.06},
         "vel_max": [0.113, 2.28],
@@ -105,12 +110,20 @@ def _irsim_world(n: int, readings: int) -> str:
                 "number": readings,
             }
         ]
-    world = {"world": {"height": 2.0, "width": 2.0, "step_time": 0.1, "collision_mode": "unobstructed"}, "robot": [robot]}
+    world = {
+        "world": {"height": 2.0, "width": 2.0, "step_time": 0.1, "collision_mode": "unobstructed"},
+        "robot": [robot],
+    }
     if readings:
         world["obstacle"] = [
             {
                 "number": 8,
-                "distribution": {"name": "random", "range_low": [0.1, 0.1, 0], "range_high": [1.9, 1.9, 0]},
+                "distribution": {
+                    "name": "random",
+                    "range_low": [0.1, 0.1, 0],
+                    "range_high": [1.9, 1.9, 0],
+                    "min_distance": 0.0,
+                },
                 "shape": {"name": "circle", "radius": 0.1},
             }
         ]
@@ -126,10 +139,10 @@ def bench_irsim(n: int, readings: int, rounds: int, seconds: float) -> float | s
     except ImportError:
         return "not installed"
     try:
-        env = irsim.make(_irsim_world(n, readings), display=False, disable_all_plot=True)
+        env = irsim.make(_irsim_world(n, readings), display=False, headless=True, log_level="ERROR")
         a = _actions(n)
         acts = [np.array([[0.113 * (0.5 + 0.5 * x)], [2.28 * y]]) for x, y in a]
-        return _rate(lambda: env.step(acts), n, rounds, seconds)
+        return _rate(lambda: env.step(acts, action_id=0), n, rounds, seconds)
     except Exception as exc:  # a third-party simulator: report what it said, keep the others
         return f"failed: {type(exc).__name__}: {str(exc)[:80]}"
 
@@ -148,6 +161,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seconds", type=float, default=0.5)
     ap.add_argument("--max-sync", type=int, default=16384, help="largest N for SyncVectorEnv")
     ap.add_argument("--no-irsim", action="store_true")
+    ap.add_argument("--max-irsim", type=int, default=1024, help="largest N for IR-SIM")
     ap.add_argument("--write", action="store_true")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
@@ -161,7 +175,7 @@ def main(argv: list[str] | None = None) -> int:
             if n <= args.max_sync:
                 sync = bench_sync(env_id, n, args.rounds if n < 16384 else 1, args.seconds)
             irs: float | str | None = None
-            if not args.no_irsim:
+            if not args.no_irsim and n <= args.max_irsim:
                 irs = bench_irsim(n, readings, args.rounds if n < 1024 else 1, args.seconds)
             target = TARGETS.get((env_id, n))
             verdict = "-"
@@ -170,7 +184,17 @@ def main(argv: list[str] | None = None) -> int:
                 verdicts.append(vec >= target)
             ratio = f"{vec / sync:,.0f}x" if sync else "-"
             ratio_i = f"{vec / irs:,.0f}x" if isinstance(irs, float) else "-"
-            row = (env_id.split("/")[1], readings, n, _fmt(vec), _fmt(sync), ratio, _fmt(irs), ratio_i, verdict)
+            row = (
+                env_id.split("/")[1],
+                readings,
+                n,
+                _fmt(vec),
+                _fmt(sync),
+                ratio,
+                _fmt(irs),
+                ratio_i,
+                verdict,
+            )
             rows.append(row)
             print(" | ".join(str(c) for c in row), flush=True)
     load1 = os.getloadavg()
@@ -185,14 +209,26 @@ def main(argv: list[str] | None = None) -> int:
         "| IR-SIM | vector / IR-SIM | target |\n|---|---:|---:|---:|---:|---:|---:|---:|---|"
     )
     table = "\n".join([head] + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows])
-    text = f"""## Gymnasium environments (`bench/bench_gym.py`)
-
-Machine: {platform.processor() or platform.machine()}, `nproc` = {os.cpu_count()} (numba threads: {numba.get_num_threads()}); Python {platform.python_version()}, numba {numba.__version__}, numpy {np.__version__}, gymnasium {gym.__version__}, IR-SIM {irsim_version}. Date: {_dt.datetime.now(_dt.UTC):%Y-%m-%d %H:%M} UTC. Load average at the start: {" ".join(f"{v:.2f}" for v in load0)}, at the end: {" ".join(f"{v:.2f}" for v in load1)}.
-
-Env-steps/s = robots x steps / wall time, best of {args.rounds} rounds of about {args.seconds} s after one warm-up step (one round at 16,384 robots for the Python-loop baselines). One env-step is one control period (0.1 s: two 0.05 s plant steps, collision and goal checked after each) with random actions, autoreset on. GoToPose: free space, no readings. Navigate: 16 single-ray range readings, 8 random discs and 4 walls per robot's own arena. SyncVectorEnv steps the same single environment (`gym.make`) once per robot in Python. IR-SIM: as many diff-drive robots in one IR-SIM world stepped by `env.step()` (16-beam lidar and 8 discs in the Navigate rows; its own kinematics and collision checks, so the same work only roughly).
-
-{table}
-"""
+    machine = (
+        f"Machine: {platform.processor() or platform.machine()}, `nproc` = {os.cpu_count()} "
+        f"(numba threads: {numba.get_num_threads()}); Python {platform.python_version()}, "
+        f"numba {numba.__version__}, numpy {np.__version__}, gymnasium {gym.__version__}, "
+        f"IR-SIM {irsim_version}. Date: {_dt.datetime.now(_dt.UTC):%Y-%m-%d %H:%M} UTC. "
+        f"Load average at the start: {' '.join(f'{v:.2f}' for v in load0)}, at the end: "
+        f"{' '.join(f'{v:.2f}' for v in load1)}."
+    )
+    method = (
+        f"Env-steps/s = robots x steps / wall time, best of {args.rounds} rounds of about "
+        f"{args.seconds} s after one warm-up step (one round at 16,384 robots for the "
+        "Python-loop baselines). One env-step is one control period (0.1 s, one plant step, "
+        "collision and goal checked after it) with random actions, autoreset on. GoToPose: "
+        "free space, no readings. Navigate: 16 single-ray range readings, 8 random discs and "
+        "4 walls in each robot's own arena. SyncVectorEnv steps the same single environment "
+        "(`gym.make`) once per robot in Python. IR-SIM: as many diff-drive robots in one "
+        "IR-SIM world stepped by `env.step()` (a 16-beam lidar and 8 discs in the Navigate "
+        "rows; its own kinematics and collision checks, so the same work only roughly)."
+    )
+    text = f"## Gymnasium environments (`bench/bench_gym.py`)\n\n{machine}\n\n{method}\n\n{table}\n"
     print(text)
     if args.write:
         write_section(SECTION, text)

@@ -139,7 +139,7 @@ def test_actions_are_bounded_by_the_robot():
     assert om_max == pytest.approx(_OM_MAX, rel=1e-12)
     assert w_max == pytest.approx(_W_MAX, rel=1e-12)
     assert _V_MAX == pytest.approx(0.1129, abs=1e-4)  # the thesis robot's top speed
-    obs0, _ = env.reset(seed=0)
+    _obs0, _ = env.reset(seed=0)
     x0, y0, th0 = env.pose
     obs, *_ = env.step(np.array([1.0, 0.0], dtype=np.float32))
     # straight at v_max for one 0.1 s period
@@ -182,12 +182,17 @@ def test_reward_terms_and_goal():
         obs, r, term, trunc, info = env.step(a)
         t = info["reward_terms"]
         assert r == pytest.approx(sum(t.values()), abs=1e-12)
-        assert t["progress"] == pytest.approx(10.0 * (before - _potential(env.pose, goal)), abs=1e-9)
+        assert t["progress"] == pytest.approx(
+            10.0 * (before - _potential(env.pose, goal)), abs=1e-9
+        )
         assert t["time"] == -0.01
         total += r
         if term or trunc:
             break
-    assert term and not trunc and info["is_success"] and not info["collided"]
+    assert term
+    assert not trunc
+    assert info["is_success"]
+    assert not info["collided"]
     assert t["goal"] == 10.0
     assert math.hypot(*(env.pose[:2] - goal[:2])) <= 0.05
 
@@ -196,10 +201,12 @@ def test_collision_terminates():
     env = gym.make("diffdrive/Navigate-v0").unwrapped
     env.reset(seed=2)
     for _ in range(1000):
-        obs, r, term, trunc, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
+        _obs, _r, term, trunc, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
         if term or trunc:
             break
-    assert term and info["collided"] and not info["is_success"]
+    assert term
+    assert info["collided"]
+    assert not info["is_success"]
     assert info["reward_terms"]["collision"] == -10.0
     world = env._batch.world(0)
     radius = Robot().footprint_radius
@@ -251,7 +258,8 @@ def test_render_draws_a_frame():
     env = gym.make("diffdrive/Navigate-v0", render_mode="rgb_array")
     env.reset(seed=0)
     frame = env.render()
-    assert frame.shape == (480, 480, 3) and frame.dtype == np.uint8
+    assert frame.shape == (480, 480, 3)
+    assert frame.dtype == np.uint8
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 10
 
 

@@ -27,9 +27,7 @@ from __future__ import annotations
 try:
     import gymnasium
 except ImportError as exc:  # pragma: no cover - depends on the installation
-    raise ImportError(
-        "diffdrive.gym needs Gymnasium: pip install 'diffdrive[gym]'"
-    ) from exc
+    raise ImportError("diffdrive.gym needs Gymnasium: pip install 'diffdrive[gym]'") from exc
 
 from .env import DiffDriveEnv, GoToPoseEnv, NavigateEnv
 from .task import RewardWeights

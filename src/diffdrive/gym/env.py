@@ -55,7 +55,7 @@ from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 from numpy.typing import NDArray
 
-from .task import REWARD_TERMS, Batch, RewardWeights, Task, build_task, check_actions
+from .task import Batch, RewardWeights, Task, build_task, check_actions
 
 __all__ = ["DiffDriveEnv", "GoToPoseEnv", "NavigateEnv", "draw_base_key"]
 
@@ -86,7 +86,7 @@ class DiffDriveEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         Settings of the random episodes (see :class:`GoToPoseEnv`, :class:`NavigateEnv`).
     """
 
-    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012
 
     def __init__(
         self,
@@ -133,9 +133,7 @@ class DiffDriveEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         b.reset(self._all)
         return b.obs[0].copy(), {}
 
-    def step(
-        self, action: Any
-    ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Hold ``action`` for one control period."""
         if not self._started or self._done:
             raise ResetNeeded("the episode has ended (or not begun); call reset() first")
@@ -160,7 +158,7 @@ class DiffDriveEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         """The episode's goal ``[x, y, theta, has_theta]``."""
         return self._batch.goals[0].copy()
 
-    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+    def render(self) -> NDArray[np.uint8] | None:
         """The current frame as an ``(H, W, 3)`` uint8 array (``render_mode="rgb_array"``)."""
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array'")
@@ -168,9 +166,6 @@ class DiffDriveEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         from ..plotting.env_frame import draw_env_frame
 
         return draw_env_frame(self._batch, 0)
-
-
-_REWARD_TERMS = REWARD_TERMS
 
 
 class GoToPoseEnv(DiffDriveEnv):

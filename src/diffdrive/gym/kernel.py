@@ -337,9 +337,27 @@ def reset_serial(
     for i in range(st.shape[0]):
         if mask[i]:
             _reset_one(
-                i, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb,
-                sensors, caps, wts, buf, high, obs,
-            )  # fmt: skip
+                i,
+                st,
+                p,
+                ep,
+                goals,
+                starts,
+                ks,
+                bases,
+                episodes,
+                keys,
+                phi,
+                pool,
+                widx,
+                wb,
+                sensors,
+                caps,
+                wts,
+                buf,
+                high,
+                obs,
+            )
 
 
 @njit(parallel=True, **_LOOP)
@@ -369,15 +387,32 @@ def reset_parallel(
     for i in prange(st.shape[0]):
         if mask[i]:
             _reset_one(
-                i, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb,
-                sensors, caps, wts, buf, high, obs,
-            )  # fmt: skip
+                i,
+                st,
+                p,
+                ep,
+                goals,
+                starts,
+                ks,
+                bases,
+                episodes,
+                keys,
+                phi,
+                pool,
+                widx,
+                wb,
+                sensors,
+                caps,
+                wts,
+                buf,
+                high,
+                obs,
+            )
 
 
 @njit(cache=True)
 def _step_one(
     i: int,
-
     actions: NDArray[np.float64],
     action_kind: int,
     lim: NDArray[np.float64],
@@ -417,9 +452,27 @@ def _step_one(
     if autoreset[i]:
         episodes[i] += 1
         _reset_one(
-            i, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb,
-            sensors, caps, wts, buf, high, obs,
-        )  # fmt: skip
+            i,
+            st,
+            p,
+            ep,
+            goals,
+            starts,
+            ks,
+            bases,
+            episodes,
+            keys,
+            phi,
+            pool,
+            widx,
+            wb,
+            sensors,
+            caps,
+            wts,
+            buf,
+            high,
+            obs,
+        )
         reward[i] = 0.0
         terminated[i] = False
         truncated[i] = False
@@ -524,8 +577,39 @@ def step_serial(
     """
     for i in range(st.shape[0]):
         _step_one(
-            i, actions, action_kind, lim, n_steps, control_every, autoreset, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb, sensors, caps, wts, buf, high, obs, reward, terms, terminated, truncated, success, collided,
-        )  # fmt: skip
+            i,
+            actions,
+            action_kind,
+            lim,
+            n_steps,
+            control_every,
+            autoreset,
+            st,
+            p,
+            ep,
+            goals,
+            starts,
+            ks,
+            bases,
+            episodes,
+            keys,
+            phi,
+            pool,
+            widx,
+            wb,
+            sensors,
+            caps,
+            wts,
+            buf,
+            high,
+            obs,
+            reward,
+            terms,
+            terminated,
+            truncated,
+            success,
+            collided,
+        )
 
 
 @njit(parallel=True, **_LOOP)
@@ -571,5 +655,36 @@ def step_parallel(
     """
     for i in prange(st.shape[0]):
         _step_one(
-            i, actions, action_kind, lim, n_steps, control_every, autoreset, st, p, ep, goals, starts, ks, bases, episodes, keys, phi, pool, widx, wb, sensors, caps, wts, buf, high, obs, reward, terms, terminated, truncated, success, collided,
-        )  # fmt: skip
+            i,
+            actions,
+            action_kind,
+            lim,
+            n_steps,
+            control_every,
+            autoreset,
+            st,
+            p,
+            ep,
+            goals,
+            starts,
+            ks,
+            bases,
+            episodes,
+            keys,
+            phi,
+            pool,
+            widx,
+            wb,
+            sensors,
+            caps,
+            wts,
+            buf,
+            high,
+            obs,
+            reward,
+            terms,
+            terminated,
+            truncated,
+            success,
+            collided,
+        )

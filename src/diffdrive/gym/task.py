@@ -22,7 +22,7 @@ from ..controllers.dispatch import goal_vector
 from ..observation import OBS_SIZE
 from ..params import ParameterError, did_you_mean
 from ..robot import Robot
-from ..sensors import Nearest, Ring, Ultrasonic
+from ..sensors import Ring, Ultrasonic
 from ..sim import kernel as K
 from ..sim.config import SimConfig
 from ..sim.scenario import Scenario
@@ -309,16 +309,24 @@ def build_task(
             ep[G.E_KIND] = G.KIND_FREE
             ep[G.E_DMIN], ep[G.E_DMAX] = _pair("goal_distance", opts["goal_distance"])
             if not isinstance(opts["goal_heading"], bool):
-                raise ParameterError(f"goal_heading must be true or false, got {opts['goal_heading']!r}")
+                raise ParameterError(
+                    f"goal_heading must be true or false, got {opts['goal_heading']!r}"
+                )
             ep[G.E_HEADING] = 1.0 if opts["goal_heading"] else 0.0
         else:
             ep[G.E_KIND] = G.KIND_CLUTTER
             try:
                 arena = np.asarray(opts["arena"], dtype=float).reshape(4)
             except (TypeError, ValueError):
-                raise ParameterError(f"arena must be [xmin, ymin, xmax, ymax], got {opts['arena']!r}") from None
+                raise ParameterError(
+                    f"arena must be [xmin, ymin, xmax, ymax], got {opts['arena']!r}"
+                ) from None
             margin = sc.robot.footprint_radius + _positive("clearance", opts["clearance"], True)
-            if not (np.all(np.isfinite(arena)) and arena[2] - arena[0] > 2 * margin and arena[3] - arena[1] > 2 * margin):
+            if not (
+                np.all(np.isfinite(arena))
+                and arena[2] - arena[0] > 2 * margin
+                and arena[3] - arena[1] > 2 * margin
+            ):
                 raise ParameterError(
                     f"arena must be [xmin, ymin, xmax, ymax] with room for the robot "
                     f"(each side > {2 * margin:.3g} m), got {opts['arena']!r}"
@@ -327,7 +335,9 @@ def build_task(
             ep[G.E_NCIRC] = _count("n_obstacles", opts["n_obstacles"], 0)
             ep[G.E_RMIN], ep[G.E_RMAX] = _pair("obstacle_radius", opts["obstacle_radius"])
             if ep[G.E_RMIN] <= 0.0:
-                raise ParameterError(f"obstacle_radius must be > 0, got {opts['obstacle_radius']!r}")
+                raise ParameterError(
+                    f"obstacle_radius must be > 0, got {opts['obstacle_radius']!r}"
+                )
             ep[G.E_DMIN] = _positive("min_goal_distance", opts["min_goal_distance"], True)
             ep[G.E_CLEAR] = opts["clearance"]
         random_world = kind == "navigate"
@@ -336,7 +346,9 @@ def build_task(
     p = pack_params(sc)
     r = sc.robot
     w_max = r.motor.dc_gain * r.motor.supply_voltage
-    lim = np.array([r.wheel_radius * w_max, 2.0 * r.wheel_radius * w_max / r.wheel_separation, w_max])
+    lim = np.array(
+        [r.wheel_radius * w_max, 2.0 * r.wheel_radius * w_max / r.wheel_separation, w_max]
+    )
     sensors_arr = pack_sensors(sc.sensors)
     if random_world:
         arena = ep[G.E_ARENA : G.E_ARENA + 4]
@@ -450,10 +462,26 @@ class Batch:
     def _common(self) -> tuple[Any, ...]:
         t = self.task
         return (
-            self.st, t.p, t.ep, self.goals, self.starts, self.ks, self.bases, self.episodes,
-            self.keys, self.phi, self.pool, self.widx, t.wb, t.sensors, t.caps, t.wts, self.buf,
-            t.high, self.obs,
-        )  # fmt: skip
+            self.st,
+            t.p,
+            t.ep,
+            self.goals,
+            self.starts,
+            self.ks,
+            self.bases,
+            self.episodes,
+            self.keys,
+            self.phi,
+            self.pool,
+            self.widx,
+            t.wb,
+            t.sensors,
+            t.caps,
+            t.wts,
+            self.buf,
+            t.high,
+            self.obs,
+        )
 
     def reset(self, mask: NDArray[np.bool_]) -> None:
         """Start the current episode (``episodes``) of the robots in ``mask``."""
@@ -463,14 +491,27 @@ class Batch:
         """One control period of every robot; those in ``autoreset`` start their next episode."""
         t = self.task
         self._step(
-            actions, self.action_kind, t.lim, t.n_steps, t.control_every, autoreset,
-            *self._common(), self.reward, self.terms, self.terminated, self.truncated,
-            self.success, self.collided,
-        )  # fmt: skip
+            actions,
+            self.action_kind,
+            t.lim,
+            t.n_steps,
+            t.control_every,
+            autoreset,
+            *self._common(),
+            self.reward,
+            self.terms,
+            self.terminated,
+            self.truncated,
+            self.success,
+            self.collided,
+        )
 
     def term_columns(self) -> dict[str, NDArray[np.float64]]:
         """Each named reward term of the last step, ``(n,)`` arrays."""
-        return {name: self.terms[:, c].copy() for name, c in zip(REWARD_TERMS, _TERM_COLUMNS, strict=True)}
+        return {
+            name: self.terms[:, c].copy()
+            for name, c in zip(REWARD_TERMS, _TERM_COLUMNS, strict=True)
+        }
 
     def world(self, i: int) -> World | None:
         """Robot ``i``'s world as a :class:`World` (for drawing), or None in free space."""

@@ -37,7 +37,7 @@ class DiffDriveVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         As :class:`~diffdrive.gym.env.DiffDriveEnv`; ``render`` draws robot 0.
     """
 
-    metadata: dict[str, Any] = {
+    metadata: dict[str, Any] = {  # noqa: RUF012
         "render_modes": ["rgb_array"],
         "render_fps": 10,
         "autoreset_mode": AutoresetMode.NEXT_STEP,
@@ -96,10 +96,12 @@ class DiffDriveVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
             seeds: list[int | None] = [int(seed) + i for i in range(n)]
         elif seed is None:
             seeds = [None] * n
-        else:
+        elif isinstance(seed, list | tuple):
             seeds = list(seed)
-            if len(seeds) != n:
-                raise ValueError(f"seed must be an int or a list of {n} seeds, got {len(seeds)}")
+        else:
+            raise ValueError(f"seed must be an int, a list of {n} seeds or None, got {seed!r}")
+        if len(seeds) != n:
+            raise ValueError(f"seed must be an int or a list of {n} seeds, got {len(seeds)}")
         b = self._batch
         for i in np.flatnonzero(mask):
             s = seeds[i]
@@ -116,7 +118,13 @@ class DiffDriveVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
 
     def step(
         self, actions: Any
-    ) -> tuple[NDArray[np.float32], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_], dict[str, Any]]:
+    ) -> tuple[
+        NDArray[np.float32],
+        NDArray[np.float64],
+        NDArray[np.bool_],
+        NDArray[np.bool_],
+        dict[str, Any],
+    ]:
         """Step every robot one control period (next-step autoreset)."""
         if not self._started:
             raise gym.error.ResetNeeded("call reset() before step()")
