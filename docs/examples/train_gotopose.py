@@ -8,8 +8,11 @@ still to turn after arriving, and a constant. Actions are Gaussian about ``W @ f
 returns-to-go, a per-step baseline (the batch mean), normalised advantages, and Adam.
 
 Each iteration runs ``--envs`` robots of the compiled vector environment for one episode
-length and reports the fraction of the episodes that ended at the goal, which rises from
-about zero (the untrained policy is noise) as the policy learns to drive to the pose.
+length (300 steps of 0.1 s) and reports the fraction of the episodes that ended in it at
+the goal, which rises from zero (the untrained policy is noise) as the policy learns to
+drive to the pose. (Episodes run on across iterations, autoreset; the first iteration's
+episodes all time out, the second counts only those that end early.) The exit status is 0
+when the last iteration's success rate is above the first's.
 
 Usage: ``python docs/examples/train_gotopose.py [--iterations N] [--envs N] [--seed S]``
 (``--quick`` for a short run). Needs ``pip install 'diffdrive[gym]'``.
@@ -122,8 +125,8 @@ def main(argv: list[str] | None = None) -> int:
         print("train_gotopose: need --iterations >= 2 and --envs >= 1", file=sys.stderr)
         return 2
     rates = train(args.iterations, args.envs, args.seed)
-    first, last = np.mean(rates[:2]), np.mean(rates[-2:])
-    print(f"success rate: first iterations {first:.1%}, last iterations {last:.1%}")
+    first, last = rates[0], rates[-1]
+    print(f"success rate: first iteration {first:.1%}, last iteration {last:.1%}")
     return 0 if last > first else 1
 
 
