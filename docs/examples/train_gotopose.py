@@ -48,6 +48,7 @@ class Adam:
         self.lr = lr
 
     def step(self, grad: np.ndarray) -> np.ndarray:
+        """The change to add to the parameters for gradient ``grad``."""
         self.t += 1
         self.m = 0.9 * self.m + 0.1 * grad
         self.v = 0.999 * self.v + 0.001 * grad**2
@@ -57,6 +58,7 @@ class Adam:
 
 
 def train(iterations: int, n_envs: int, seed: int, sigma: float = 0.4) -> list[float]:
+    """Run the policy gradient; return each iteration's success rate."""
     envs = gym.make_vec("diffdrive/GoToPose-v0", num_envs=n_envs)
     horizon = envs.unwrapped.task.n_steps // envs.unwrapped.task.control_every
     rng = np.random.default_rng(seed)
@@ -113,6 +115,7 @@ def train(iterations: int, n_envs: int, seed: int, sigma: float = 0.4) -> list[f
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Command line: train, print the progress, exit 0 if the success rate rose."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--iterations", type=int, default=40)
     ap.add_argument("--envs", type=int, default=256)

@@ -10,7 +10,8 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "docs" / "examples" / "train_got
 
 def test_training_example_success_rate_rises(capsys):
     spec = importlib.util.spec_from_file_location("train_gotopose", EXAMPLE)
-    assert spec is not None and spec.loader is not None
+    assert spec is not None
+    assert spec.loader is not None
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     rates = mod.train(iterations=10, n_envs=128, seed=0)

@@ -44,6 +44,7 @@ from ..sim.kernel import (
     P_RADIUS,
     P_SEP,
     S_OM,
+    S_PATH,
     S_STATUS,
     S_TH,
     S_THO,
@@ -281,6 +282,7 @@ def _reset_one(
     episodes: NDArray[np.int64],
     keys: NDArray[np.uint64],
     phi: NDArray[np.float64],
+    clr: NDArray[np.float64],
     pool: NDArray[np.float64],
     widx: NDArray[np.int64],
     wb: WorldArrays,
@@ -307,6 +309,7 @@ def _reset_one(
         sense_all(_world(wb, circles), sensors, s[S_X], s[S_Y], s[S_TH], key, SENSE_COUNTER, b)
     sample_odometry(s, p)
     phi[i] = _potential(s[S_X], s[S_Y], s[S_TH], goals[i], wts)
+    clr[i, 0] = -math.inf  # no clearance known yet: the first step computes it
     _observe(s, p, goals[i], sensors, caps, b, high, obs[i])
 
 
@@ -323,6 +326,7 @@ def reset_serial(
     episodes: NDArray[np.int64],
     keys: NDArray[np.uint64],
     phi: NDArray[np.float64],
+    clr: NDArray[np.float64],
     pool: NDArray[np.float64],
     widx: NDArray[np.int64],
     wb: WorldArrays,
@@ -348,6 +352,7 @@ def reset_serial(
                 episodes,
                 keys,
                 phi,
+                clr,
                 pool,
                 widx,
                 wb,
@@ -373,6 +378,7 @@ def reset_parallel(
     episodes: NDArray[np.int64],
     keys: NDArray[np.uint64],
     phi: NDArray[np.float64],
+    clr: NDArray[np.float64],
     pool: NDArray[np.float64],
     widx: NDArray[np.int64],
     wb: WorldArrays,
@@ -398,6 +404,7 @@ def reset_parallel(
                 episodes,
                 keys,
                 phi,
+                clr,
                 pool,
                 widx,
                 wb,
@@ -429,6 +436,7 @@ def _step_one(
     episodes: NDArray[np.int64],
     keys: NDArray[np.uint64],
     phi: NDArray[np.float64],
+    clr: NDArray[np.float64],
     pool: NDArray[np.float64],
     widx: NDArray[np.int64],
     wb: WorldArrays,
@@ -463,6 +471,7 @@ def _step_one(
             episodes,
             keys,
             phi,
+            clr,
             pool,
             widx,
             wb,
@@ -504,8 +513,13 @@ def _step_one(
     for _ in range(control_every):
         plant_step(s, p, k, key)
         k += 1
-        if has_world:
-            if world_distance_kernel(w, s[S_X], s[S_Y])[0] - radius <= 0.0:
+        # the distance to the obstacles changes no faster than the robot moves, so while the
+        # last distance minus the path since exceeds the radius there is no contact to find
+        if has_world and clr[i, 0] - (s[S_PATH] - clr[i, 1]) - radius <= 1e-9:
+            d = world_distance_kernel(w, s[S_X], s[S_Y])[0]
+            clr[i, 0] = d
+            clr[i, 1] = s[S_PATH]
+            if d - radius <= 0.0:
                 hit = True
                 break
         reached = check_goal(s, p, goal)
@@ -552,6 +566,7 @@ def step_serial(
     episodes: NDArray[np.int64],
     keys: NDArray[np.uint64],
     phi: NDArray[np.float64],
+    clr: NDArray[np.float64],
     pool: NDArray[np.float64],
     widx: NDArray[np.int64],
     wb: WorldArrays,
@@ -594,6 +609,7 @@ def step_serial(
             episodes,
             keys,
             phi,
+            clr,
             pool,
             widx,
             wb,
@@ -630,6 +646,7 @@ def step_parallel(
     episodes: NDArray[np.int64],
     keys: NDArray[np.uint64],
     phi: NDArray[np.float64],
+    clr: NDArray[np.float64],
     pool: NDArray[np.float64],
     widx: NDArray[np.int64],
     wb: WorldArrays,
@@ -672,6 +689,7 @@ def step_parallel(
             episodes,
             keys,
             phi,
+            clr,
             pool,
             widx,
             wb,

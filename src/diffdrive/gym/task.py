@@ -410,7 +410,7 @@ def build_task(
     )
 
 
-#: Robots from which a :class:`Batch` steps on several threads by default.
+#: Work (robots x (1 + readings)) from which a :class:`Batch` steps on several threads.
 PARALLEL_FROM = 4096
 
 
@@ -425,14 +425,16 @@ class Batch:
         Number of robots, >= 1.
     parallel : bool or None
         Step the robots on all of numba's threads (``prange``) or on the calling thread.
-        ``None`` picks threads from ``PARALLEL_FROM`` robots on: below that a parallel
-        launch costs more than it saves (and much more on a busy machine).
+        ``None`` picks threads from ``PARALLEL_FROM`` robot-sensor units of work on (robots
+        times one plus the readings): below that a parallel launch costs more than it saves
+        (and much more on a busy machine).
     """
 
     def __init__(self, task: Task, n: int, parallel: bool | None = None) -> None:
         self.task = task
         self.n = n
-        self.parallel = n >= PARALLEL_FROM if parallel is None else bool(parallel)
+        work = n * (1 + task.sensors.shape[0])
+        self.parallel = work >= PARALLEL_FROM if parallel is None else bool(parallel)
         self._reset = G.reset_parallel if self.parallel else G.reset_serial
         self._step = G.step_parallel if self.parallel else G.step_serial
         self.st = np.zeros((n, K.STATE_SIZE))
@@ -443,6 +445,7 @@ class Batch:
         self.episodes = np.zeros(n, dtype=np.int64)
         self.keys = np.zeros(n, dtype=np.uint64)
         self.phi = np.zeros(n)
+        self.clr = np.zeros((n, 2))  # last distance to the obstacles [m], path then [m]
         if task.random_world:
             self.pool = np.zeros((n, task.n_circles, 3))
             self.widx = np.arange(n, dtype=np.int64)
@@ -472,6 +475,7 @@ class Batch:
             self.episodes,
             self.keys,
             self.phi,
+            self.clr,
             self.pool,
             self.widx,
             t.wb,
