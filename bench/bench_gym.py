@@ -45,27 +45,33 @@ ENVS = (("diffdrive/GoToPose-v0", 0), ("diffdrive/Navigate-v0", 16))
 TARGETS = {("diffdrive/GoToPose-v0", 1024): 2_000_000, ("diffdrive/Navigate-v0", 1024): 500_000}
 
 
-def _rate(step: Callable[[], Any], n: int, rounds: int, seconds: float) -> float:
-    """Best env-steps/s of ``step`` (one call steps ``n`` robots) over ``rounds`` rounds."""
+def _rate(step: Callable[[], Any], n: int, rounds: int, seconds: float) -> tuple[float, float]:
+    """Best env-steps/s of ``step`` (one call steps ``n`` robots) over ``rounds`` rounds.
+
+    Returns ``(per wall second, per CPU second)``, the CPU time being the process's, all
+    threads together (less sensitive to other work on a shared machine).
+    """
     step()
     t0 = time.perf_counter()
     step()
     once = max(time.perf_counter() - t0, 1e-7)
     calls = max(1, int(seconds / once))
-    best = 0.0
+    best = best_cpu = 0.0
     for _ in range(rounds):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(calls):
             step()
-        best = max(best, calls * n / (time.perf_counter() - t0))
-    return best
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        best = max(best, calls * n / wall)
+        best_cpu = max(best_cpu, calls * n / max(cpu, 1e-9))
+    return best, best_cpu
 
 
 def _actions(n: int, seed: int = 0) -> np.ndarray:
     return np.random.default_rng(seed).uniform(-1.0, 1.0, (n, 2)).astype(np.float32)
 
 
-def bench_vector(env_id: str, n: int, rounds: int, seconds: float) -> float:
+def bench_vector(env_id: str, n: int, rounds: int, seconds: float) -> tuple[float, float]:
     envs = gym.make_vec(env_id, num_envs=n)
     envs.reset(seed=0)
     a = _actions(n)
@@ -78,7 +84,7 @@ def bench_sync(env_id: str, n: int, rounds: int, seconds: float) -> float:
     envs = gym.make_vec(env_id, num_envs=n, vectorization_mode="sync")
     envs.reset(seed=0)
     a = _actions(n)
-    rate = _rate(lambda: envs.step(a), n, rounds, seconds)
+    rate = _rate(lambda: envs.step(a), n, rounds, seconds)[0]
     envs.close()
     return rate
 
@@ -142,7 +148,7 @@ def bench_irsim(n: int, readings: int, rounds: int, seconds: float) -> float | s
         env = irsim.make(_irsim_world(n, readings), display=False, headless=True, log_level="ERROR")
         a = _actions(n)
         acts = [np.array([[0.113 * (0.5 + 0.5 * x)], [2.28 * y]]) for x, y in a]
-        return _rate(lambda: env.step(acts, action_id=0), n, rounds, seconds)
+        return _rate(lambda: env.step(acts, action_id=0), n, rounds, seconds)[0]
     except Exception as exc:  # a third-party simulator: report what it said, keep the others
         return f"failed: {type(exc).__name__}: {str(exc)[:80]}"
 
@@ -162,6 +168,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-sync", type=int, default=16384, help="largest N for SyncVectorEnv")
     ap.add_argument("--no-irsim", action="store_true")
     ap.add_argument("--max-irsim", type=int, default=1024, help="largest N for IR-SIM")
+    ap.add_argument(
+        "--max-irsim-lidar", type=int, default=64, help="largest N for IR-SIM with its lidar"
+    )
     ap.add_argument("--write", action="store_true")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
@@ -170,12 +179,13 @@ def main(argv: list[str] | None = None) -> int:
     verdicts = []
     for env_id, readings in ENVS:
         for n in ROBOTS:
-            vec = bench_vector(env_id, n, args.rounds, args.seconds)
+            vec, vec_cpu = bench_vector(env_id, n, args.rounds, args.seconds)
             sync: float | None = None
             if n <= args.max_sync:
                 sync = bench_sync(env_id, n, args.rounds if n < 16384 else 1, args.seconds)
             irs: float | str | None = None
-            if not args.no_irsim and n <= args.max_irsim:
+            cap = args.max_irsim_lidar if readings else args.max_irsim
+            if not args.no_irsim and n <= cap:
                 irs = bench_irsim(n, readings, args.rounds if n < 1024 else 1, args.seconds)
             target = TARGETS.get((env_id, n))
             verdict = "-"
@@ -189,6 +199,7 @@ def main(argv: list[str] | None = None) -> int:
                 readings,
                 n,
                 _fmt(vec),
+                _fmt(vec_cpu),
                 _fmt(sync),
                 ratio,
                 _fmt(irs),
@@ -205,8 +216,9 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError:
         irsim_version = "not installed"
     head = (
-        "| env | readings | robots | vector env [env-steps/s] | SyncVectorEnv | vector / sync "
-        "| IR-SIM | vector / IR-SIM | target |\n|---|---:|---:|---:|---:|---:|---:|---:|---|"
+        "| env | readings | robots | vector env [env-steps/s] | per CPU-second | SyncVectorEnv "
+        "| vector / sync | IR-SIM | vector / IR-SIM | target (wall) |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     )
     table = "\n".join([head] + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows])
     machine = (
@@ -220,13 +232,18 @@ def main(argv: list[str] | None = None) -> int:
     method = (
         f"Env-steps/s = robots x steps / wall time, best of {args.rounds} rounds of about "
         f"{args.seconds} s after one warm-up step (one round at 16,384 robots for the "
-        "Python-loop baselines). One env-step is one control period (0.1 s, one plant step, "
+        "Python-loop baselines); per CPU-second divides by the process's CPU time, all "
+        "threads together, which other work on the machine inflates less. Up to 4,096 "
+        "robot-readings of work a step runs on the calling thread, beyond on numba's "
+        "threads. One env-step is one control period (0.1 s, one plant step, "
         "collision and goal checked after it) with random actions, autoreset on. GoToPose: "
         "free space, no readings. Navigate: 16 single-ray range readings, 8 random discs and "
         "4 walls in each robot's own arena. SyncVectorEnv steps the same single environment "
         "(`gym.make`) once per robot in Python. IR-SIM: as many diff-drive robots in one "
         "IR-SIM world stepped by `env.step()` (a 16-beam lidar and 8 discs in the Navigate "
-        "rows; its own kinematics and collision checks, so the same work only roughly)."
+        "rows; its own kinematics and collision checks, so the same work only roughly), up "
+        f"to {args.max_irsim:,} robots ({args.max_irsim_lidar:,} with the lidar: one step of "
+        "1,024 lidar robots takes minutes)."
     )
     text = f"## Gymnasium environments (`bench/bench_gym.py`)\n\n{machine}\n\n{method}\n\n{table}\n"
     print(text)
