@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import math
 import os
 import platform
 import sys
@@ -153,6 +154,34 @@ def bench_irsim(n: int, readings: int, rounds: int, seconds: float) -> float | s
         return f"failed: {type(exc).__name__}: {str(exc)[:80]}"
 
 
+def breakdown(n: int = 1024, steps: int = 20, rounds: int = 5) -> dict[str, float]:
+    """CPU ns per robot-step of the compiled step alone (serial), with 0, 1 and 16 readings."""
+    from diffdrive.gym.task import Batch, build_task
+
+    cases = {
+        "GoToPose, no readings": build_task("gotopose"),
+        "Navigate, 1 reading": build_task("navigate", n_readings=1),
+        "Navigate, 16 readings": build_task("navigate"),
+    }
+    out = {}
+    for name, task in cases.items():
+        b = Batch(task, n, parallel=False)
+        b.bases[:] = np.arange(n, dtype=np.uint64)
+        b.reset(np.ones(n, dtype=np.bool_))
+        a = _actions(n).astype(np.float64)
+        auto = np.zeros(n, dtype=np.bool_)
+        b.step(a, auto)
+        best = math.inf
+        for _ in range(rounds):
+            t0 = time.thread_time()
+            for _ in range(steps):
+                b.step(a, auto)
+                auto = b.terminated | b.truncated
+            best = min(best, (time.thread_time() - t0) / steps / n * 1e9)
+        out[name] = best
+    return out
+
+
 def _fmt(v: float | str | None) -> str:
     if v is None:
         return "-"
@@ -208,6 +237,7 @@ def main(argv: list[str] | None = None) -> int:
             )
             rows.append(row)
             print(" | ".join(str(c) for c in row), flush=True)
+    parts = breakdown()
     load1 = os.getloadavg()
     try:
         import irsim
@@ -245,7 +275,18 @@ def main(argv: list[str] | None = None) -> int:
         f"to {args.max_irsim:,} robots ({args.max_irsim_lidar:,} with the lidar: one step of "
         "1,024 lidar robots takes minutes)."
     )
-    text = f"## Gymnasium environments (`bench/bench_gym.py`)\n\n{machine}\n\n{method}\n\n{table}\n"
+    per_reading = (parts["Navigate, 16 readings"] - parts["Navigate, 1 reading"]) / 15
+    where = (
+        "Where the time goes (the compiled step alone on one thread, 1,024 robots, CPU ns per "
+        "robot-step, best of 5): "
+        + ", ".join(f"{k} {v:,.0f}" for k, v in parts.items())
+        + f"; so one range reading (`sense_all`: one ray cast with its noise) costs about "
+        f"{per_reading:,.0f} ns, and 16 of them are most of a Navigate step."
+    )
+    text = (
+        f"## Gymnasium environments (`bench/bench_gym.py`)\n\n{machine}\n\n{method}\n\n"
+        f"{table}\n\n{where}\n"
+    )
     print(text)
     if args.write:
         write_section(SECTION, text)

@@ -105,3 +105,12 @@ def test_reset_mask_and_seed_lists():
         dgym.GoToPoseVectorEnv(0)
     with pytest.raises(ValueError, match="shape"):
         envs.step(np.zeros((3, 2)))
+
+
+def test_vector_render_draws_robot_zero():
+    envs = gym.make_vec("diffdrive/Navigate-v0", num_envs=3, render_mode="rgb_array")
+    envs.reset(seed=0)
+    frame = envs.render()
+    single = gym.make("diffdrive/Navigate-v0", render_mode="rgb_array")
+    single.reset(seed=0)  # robot 0 of a vector env reset with seed 0
+    assert np.array_equal(frame, single.render())
