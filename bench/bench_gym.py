@@ -206,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     load0 = os.getloadavg()
     rows = []
     verdicts = []
+    cpu_rates: dict[tuple[str, int], float] = {}
     for env_id, readings in ENVS:
         for n in ROBOTS:
             vec, vec_cpu = bench_vector(env_id, n, args.rounds, args.seconds)
@@ -236,6 +237,7 @@ def main(argv: list[str] | None = None) -> int:
                 verdict,
             )
             rows.append(row)
+            cpu_rates[(env_id, n)] = vec_cpu
             print(" | ".join(str(c) for c in row), flush=True)
     parts = breakdown()
     load1 = os.getloadavg()
@@ -283,9 +285,18 @@ def main(argv: list[str] | None = None) -> int:
         + f"; so one range reading (`sense_all`: one ray cast with its noise) costs about "
         f"{per_reading:,.0f} ns, and 16 of them are most of a Navigate step."
     )
+    g = cpu_rates.get(("diffdrive/GoToPose-v0", 1024), math.nan)
+    nv = cpu_rates.get(("diffdrive/Navigate-v0", 1024), math.nan)
+    verdict_note = (
+        "The verdicts compare wall-clock rates, which the other work on this shared machine "
+        "(load average above, 2 cores) cuts to a fraction of a core. Per CPU-second at 1,024 "
+        f"robots GoToPose runs {g:,.0f} env-steps on one thread (an idle core alone would "
+        f"pass the 2,000,000 target), Navigate {nv:,.0f}: even two idle cores would give at "
+        f"most {2 * nv:,.0f}, short of 500,000, because of the readings (below)."
+    )
     text = (
         f"## Gymnasium environments (`bench/bench_gym.py`)\n\n{machine}\n\n{method}\n\n"
-        f"{table}\n\n{where}\n"
+        f"{table}\n\n{verdict_note}\n\n{where}\n"
     )
     print(text)
     if args.write:
