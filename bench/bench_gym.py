@@ -286,13 +286,14 @@ def main(argv: list[str] | None = None) -> int:
         f"{per_reading:,.0f} ns, and 16 of them are most of a Navigate step."
     )
     g = cpu_rates.get(("diffdrive/GoToPose-v0", 1024), math.nan)
-    nv = cpu_rates.get(("diffdrive/Navigate-v0", 1024), math.nan)
+    nav_ns = parts["Navigate, 16 readings"]
     verdict_note = (
         "The verdicts compare wall-clock rates, which the other work on this shared machine "
         "(load average above, 2 cores) cuts to a fraction of a core. Per CPU-second at 1,024 "
         f"robots GoToPose runs {g:,.0f} env-steps on one thread (an idle core alone would "
-        f"pass the 2,000,000 target), Navigate {nv:,.0f}: even two idle cores would give at "
-        f"most {2 * nv:,.0f}, short of 500,000, because of the readings (below)."
+        f"pass the 2,000,000 target). Navigate's compiled step takes {nav_ns:,.0f} CPU ns "
+        f"per robot-step (below), so two idle cores would give about {2e9 / nav_ns:,.0f} "
+        "env-steps/s, short of 500,000: the 16 readings are the cost."
     )
     text = (
         f"## Gymnasium environments (`bench/bench_gym.py`)\n\n{machine}\n\n{method}\n\n"
