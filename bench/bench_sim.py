@@ -173,7 +173,7 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
     """
     from diffdrive._jit import NO_REFCOUNT
     from diffdrive.controllers.dispatch import control_step, goal_vector
-    from diffdrive.observation import OBS_SIZE
+    from diffdrive.observation import obs_size
     from diffdrive.sim import kernel as K
 
     @njit(**NO_REFCOUNT)  # compiled like the simulator's loop, so the parts add up to it
@@ -204,7 +204,7 @@ def step_parts(sc: Scenario, n: int) -> dict[str, float]:
         K.init_state(st, np.array(sc.start))
         K.set_command(st, p, 0.1, 0.2)
         cs = np.zeros_like(c.state)
-        obs = np.zeros(OBS_SIZE)
+        obs = np.zeros(obs_size(0))
         parts(st, p, c.spec.kind, c.params, cs, goal, 10, which, obs)
         call = (st, p, c.spec.kind, c.params, cs, goal, n, which, obs)
         t, _ = best_of(lambda call=call: parts(*call), 3)

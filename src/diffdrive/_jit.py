@@ -8,9 +8,12 @@ allocate nothing and return scalars, so they compile without numba's reference c
 helpers pass around cost more than the arithmetic of a step. numba hands that choice down to
 every function they call unless the callee sets it itself, so the entry points below them
 that may allocate arrays (the controller dispatch, the wheel loop) set it back on with
-``WITH_REFCOUNT``. A cold compile (empty cache) fails loudly if something allocates without
-it. ``_nrt`` is a private numba option, so ``pyproject.toml`` caps numba's version at the
-last release it was checked against.
+``WITH_REFCOUNT``, and those that never do (the world queries, sensing) set ``NO_ALLOC``
+themselves: numba compiles a function once per signature, with the options of whichever
+caller came first, and caches it so; a callee that leaves them unset gets a caller's by
+chance. A cold compile (empty cache) fails loudly if something allocates without reference
+counting. ``_nrt`` is a private numba option, so ``pyproject.toml`` caps numba's version at
+the last release it was checked against.
 
 The cache
 ---------
@@ -52,6 +55,7 @@ from numba.core import config
 from numba.core.caching import CacheImpl, _CacheLocator
 
 __all__ = [
+    "NO_ALLOC",
     "NO_REFCOUNT",
     "WITH_REFCOUNT",
     "PackageCacheLocator",
@@ -62,6 +66,11 @@ __all__ = [
 
 NO_REFCOUNT: dict[str, Any] = {"_nrt": False}
 WITH_REFCOUNT: dict[str, Any] = {"_nrt": True}
+#: Options of compiled functions that allocate nothing and never divide by zero (the world
+#: queries, sensing): no reference counting, and numpy's error model, so a float division
+#: carries no zero check (it would give inf or nan, never raise). Set on the function itself,
+#: so it compiles the same whichever caller (or the cache) compiled it first.
+NO_ALLOC: dict[str, Any] = {"error_model": "numpy", **NO_REFCOUNT}
 
 #: The package's directory: functions defined in files below it use the package's locator.
 PACKAGE_DIR = os.path.realpath(os.path.dirname(os.path.abspath(__file__)))

@@ -1,11 +1,13 @@
 """What a controller sees of the world: the range readings of one control sample.
 
 The simulator fills one float64 array per robot at every control sample and hands it to
-the controller's compiled step. Layout (``OBS_SIZE`` floats):
+the controller's compiled step, sized for the readings the scenario declares (any number:
+``obs_size(n)`` floats, so memory grows with what is declared). Layout, through the named
+offsets below (so that fields can be added in front without touching their users):
 
-``obs[0]``
+``obs[N_READINGS_AT]`` (0)
     ``n``, the number of readings (0 without sensors).
-``obs[1 + READING_FIELDS * i : ...]``, ``i < n``
+``obs[READINGS_AT + READING_FIELDS * i : ...]`` (``1 + 5 i``), ``i < n``
     reading ``i``: ``range`` [m] (``inf`` when nothing is seen), ``angle`` [rad] the beam's
     direction in the robot's frame, ``mount_x``, ``mount_y`` [m] the sensor's position in
     the robot's frame, and ``flag`` (0 valid, 1 too close — the range is then the sensor's
@@ -29,18 +31,35 @@ __all__ = [
     "FLAG_NONE",
     "FLAG_TOO_CLOSE",
     "FLAG_VALID",
-    "MAX_READINGS",
-    "OBS_SIZE",
+    "N_READINGS_AT",
+    "READINGS_AT",
     "READING_FIELDS",
     "make_observation",
     "nearest_reading",
+    "obs_size",
     "reading_point",
 ]
 
-MAX_READINGS = 32
 READING_FIELDS = 5
-OBS_SIZE = 1 + READING_FIELDS * MAX_READINGS
+#: Index of the reading count in an observation array.
+N_READINGS_AT = 0
+#: Index of reading 0's first field; reading ``i`` starts at ``READINGS_AT + READING_FIELDS * i``.
+READINGS_AT = 1
 FLAG_VALID, FLAG_TOO_CLOSE, FLAG_NONE = 0, 1, 2
+
+
+def obs_size(n_readings: int) -> int:
+    """Length of an observation array holding ``n_readings`` readings.
+
+    Examples
+    --------
+    >>> obs_size(0), obs_size(360)
+    (1, 1801)
+    """
+    n = int(n_readings)
+    if n < 0:
+        raise ValueError(f"the reading count must be >= 0, got {n_readings!r}")
+    return READINGS_AT + READING_FIELDS * n
 
 
 def make_observation(
@@ -54,16 +73,15 @@ def make_observation(
     >>> int(obs[0]), float(obs[1]), float(obs[6 + 4])
     (2, 0.5, 2.0)
     """
-    if len(readings) > MAX_READINGS:
-        raise ValueError(f"at most {MAX_READINGS} readings, got {len(readings)}")
-    obs = np.zeros(OBS_SIZE)
-    obs[0] = len(readings)
+    obs = np.zeros(obs_size(len(readings)))
+    obs[N_READINGS_AT] = len(readings)
     for i, r in enumerate(readings):
         full = (*r, 0.0, 0.0, -1)[:5] if len(r) == 2 else r
         rng, ang, mx, my, flag = full
         if flag == -1:
             flag = FLAG_NONE if not math.isfinite(rng) else FLAG_VALID
-        obs[1 + READING_FIELDS * i : 1 + READING_FIELDS * (i + 1)] = (rng, ang, mx, my, flag)
+        base = READINGS_AT + READING_FIELDS * i
+        obs[base : base + READING_FIELDS] = (rng, ang, mx, my, flag)
     return obs
 
 

@@ -9,7 +9,9 @@ from numba import njit
 from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
 from diffdrive.controllers.dispatch import control_step, goal_vector
 from diffdrive.kinematics import step_pose
-from diffdrive.observation import OBS_SIZE
+from diffdrive.observation import obs_size
+
+NO_READINGS = obs_size(0)  # a compile-time constant for the loop
 
 
 # Not cached: numba's cache does not notice changes in the functions a kernel calls from other
@@ -17,7 +19,7 @@ from diffdrive.observation import OBS_SIZE
 @njit
 def _loop(kind, params, state, x, y, theta, goal, dt, n_steps):
     out = np.empty((n_steps + 1, 5))
-    obs = np.zeros(OBS_SIZE)
+    obs = np.zeros(NO_READINGS)
     out[0, 0], out[0, 1], out[0, 2] = x, y, theta
     for k in range(n_steps):
         v, omega = control_step(kind, params, state, x, y, theta, goal, k * dt, dt, obs)

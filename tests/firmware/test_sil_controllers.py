@@ -11,7 +11,7 @@ import pytest
 
 from diffdrive.controllers import make_controller, registered
 from diffdrive.controllers.conformance import check_controller
-from diffdrive.observation import OBS_SIZE
+from diffdrive.observation import obs_size
 from diffdrive.scenarios import ScenarioError, parse_scenario
 from diffdrive.sim import Scenario, simulate
 
@@ -138,7 +138,7 @@ def test_path_advances_and_resets(fw):
 
 def test_extra_argument_is_ignored(fw):
     c = make_controller("firmware.cartesian", k_s=0.3, k_theta=0.8)
-    assert c(0.0, [0, 0, 0], [1, 1], np.zeros(OBS_SIZE)) == c(0.0, [0, 0, 0], [1, 1])
+    assert c(0.0, [0, 0, 0], [1, 1], np.zeros(obs_size(0))) == c(0.0, [0, 0, 0], [1, 1])
 
 
 def test_runs_in_the_simulator_from_a_scenario_mapping(fw):

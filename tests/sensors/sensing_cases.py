@@ -1,10 +1,10 @@
 """Worlds, sensor tables and poses on which the compiled sensing is pinned bit for bit.
 
 ``sensing_expected.npz`` holds the readings of :func:`diffdrive.sim.sensing.sense_all` on
-these cases, and those of the world queries (``distance``, ``nearest_point``,
-``raycast``) on random points, as computed by the implementation that compiled it with reference counting and
-tested for "inside an obstacle" once per ray (before the change that dropped both); the
-test checks the current one reproduces them exactly. Regenerate only on purpose:
+these cases, and the world queries' answers (``distance``, ``nearest_point``, ``raycast``)
+at random points, as computed by the implementation that compiled them with reference
+counting and tested for "inside an obstacle" once per ray (before the change that dropped
+both); the test checks that the current one reproduces them exactly. Regenerate only on purpose:
 
     .venv/bin/python tests/sensors/sensing_cases.py
 """
@@ -102,9 +102,7 @@ def poses() -> np.ndarray:
 def readings(sense_all, world: World, table: np.ndarray, pose: np.ndarray, step: int):
     """The observation array of one call (sized for the table's rows)."""
     obs = np.full(1 + 5 * table.shape[0], -7.0)
-    sense_all(
-        world.arrays, table, pose[0], pose[1], pose[2], KEY, COUNTER + 128 * step, obs
-    )
+    sense_all(world.arrays, table, pose[0], pose[1], pose[2], KEY, COUNTER + 128 * step, obs)
     return obs
 
 

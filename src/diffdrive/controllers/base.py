@@ -72,11 +72,11 @@ class Controller:
 
         ``obs`` is an observation array (:mod:`diffdrive.observation`); none by default.
         """
-        from ..observation import OBS_SIZE
+        from ..observation import obs_size
         from .dispatch import control_step, goal_vector
 
         p = np.asarray(pose, dtype=float)
-        o = np.zeros(OBS_SIZE) if obs is None else np.asarray(obs, dtype=float)
+        o = np.zeros(obs_size(0)) if obs is None else np.asarray(obs, dtype=float)
         return control_step(
             self.spec.kind, self.params, self.state, p[0], p[1], p[2], goal_vector(goal), t, dt, o
         )

@@ -738,6 +738,10 @@ class PathC:
         return self._cmd.v, self._cmd.omega
 
 
+#: Most readings a C behaviour step takes (its count argument is a uint8_t).
+C_MAX_READINGS = 255
+
+
 class _BehaviourC:
     """What the C behaviours share: the readings buffer, reset and step.
 
@@ -751,10 +755,8 @@ class _BehaviourC:
     state: Any
 
     def __init__(self) -> None:
-        from ..observation import MAX_READINGS
-
         self._lib = load()
-        self._readings = (Reading * MAX_READINGS)()
+        self._readings = (Reading * C_MAX_READINGS)()
         self._pose, self._goal, self._cmd = Pose(), Point(), Twist()
 
     @property
@@ -784,21 +786,26 @@ class _BehaviourC:
 
     def _fill(self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any) -> int:
         """Copy pose, goal and the readings of ``obs`` (or none) into the C buffers."""
-        from ..observation import MAX_READINGS, OBS_SIZE, READING_FIELDS
+        from ..observation import N_READINGS_AT, READING_FIELDS, READINGS_AT, obs_size
 
         self._pose.x, self._pose.y, self._pose.theta = x, y, theta
         self._goal.x, self._goal.y = gx, gy
         if obs is None:
             return 0
         o = np.asarray(obs, dtype=float)
-        if o.ndim != 1 or o.shape[0] != OBS_SIZE:
-            raise ValueError(f"obs must be an observation array of {OBS_SIZE} floats")
-        n = int(o[0])
-        if not 0 <= n <= MAX_READINGS:
-            raise ValueError(f"obs holds {n} readings, at most {MAX_READINGS} fit")
+        if o.ndim != 1 or o.shape[0] < obs_size(0):
+            raise ValueError("obs must be an observation array (diffdrive.observation)")
+        n = int(o[N_READINGS_AT])
+        if not 0 <= n <= C_MAX_READINGS:
+            raise ValueError(
+                f"obs holds {n} readings, the C behaviours take at most {C_MAX_READINGS}"
+            )
+        if o.shape[0] < obs_size(n):
+            raise ValueError(f"obs holds {o.shape[0]} floats, too few for its {n} readings")
         for i in range(n):
             r = self._readings[i]
-            rng, ang, mx, my, flag = o[1 + READING_FIELDS * i : 1 + READING_FIELDS * (i + 1)]
+            base = READINGS_AT + READING_FIELDS * i
+            rng, ang, mx, my, flag = o[base : base + READING_FIELDS]
             r.range, r.angle, r.mount_x, r.mount_y, r.flag = rng, ang, mx, my, int(flag)
         return n
 

@@ -42,6 +42,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from .._jit import NO_ALLOC
 from ..params import ParameterError, check_nonnegative, check_positive
 from ..world import World, raycast
 from .base import check_mount, sensor_rays
@@ -93,7 +94,7 @@ _V_NEAR = float(SHARP_TABLE_VOLTAGE_V[_FAR])
 _V_FAR = float(SHARP_TABLE_VOLTAGE_V[-1])
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def _interp(xs: NDArray[np.float64], ys: NDArray[np.float64], x: float) -> float:
     # xs increasing; x inside [xs[0], xs[-1]]
     n = xs.shape[0]
@@ -104,7 +105,7 @@ def _interp(xs: NDArray[np.float64], ys: NDArray[np.float64], x: float) -> float
     return ys[k - 1] + f * (ys[k] - ys[k - 1])
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def sharp_voltage_kernel(d: float) -> float:  # pragma: no cover - compiled
     """Return the noise-free output voltage [V] for an object at ``d`` [m] (``inf``: 0 V)."""
     if not d < math.inf:
@@ -116,7 +117,7 @@ def sharp_voltage_kernel(d: float) -> float:  # pragma: no cover - compiled
     return _interp(SHARP_TABLE_DISTANCE_M, SHARP_TABLE_VOLTAGE_V, d)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def adc_count_kernel(v: float, vref: float, bits: int) -> int:  # pragma: no cover - compiled
     """Return the ADC count of ``v`` [V]: ``floor(v 2^bits / vref)`` clipped to the range."""
     top = (1 << bits) - 1
@@ -126,7 +127,7 @@ def adc_count_kernel(v: float, vref: float, bits: int) -> int:  # pragma: no cov
     return int(min(c, top))
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def sharp_adc_to_distance_kernel(
     count: int, vref: float, bits: int
 ) -> tuple[float, bool, bool]:  # pragma: no cover - compiled

@@ -6,7 +6,16 @@ Each sensor (a ring is flattened into its members) is one row of ``SENSOR_FIELDS
 metres for the ultrasonic), the beam's ``half_angle`` and number of ``rays``, ``dropout``
 probability, the ADC's ``vref`` and ``bits``. The readings are taken from the *true* pose
 (the world is real); the controller turns them into obstacle points with its own estimate.
-Noise comes from the run's counter-based generator.
+Noise comes from the run's counter-based generator: reading ``i`` of the sample whose
+counter is ``c`` draws at ``c + 4 i`` (its noise) and ``c + 4 i + 1`` and ``c + 4 i + 2``
+(dropout) for ``i < 32``, the block of 128 the loop gives each step; readings from 32 on
+draw at ``c * 2^20 + 4 (i - 32) ...`` instead, above every other counter of a run (see
+:data:`WIDE_COUNTER_SHIFT`), so a sample with any number of readings never reuses a number.
+
+Any number of sensors works (up to :data:`MAX_SENSOR_ROWS`); the observation array is
+sized for them (:func:`diffdrive.observation.obs_size`). The functions compile without
+reference counting (``NO_ALLOC``, :mod:`diffdrive._jit`), and a beam's rays share one
+"inside an obstacle?" test of their common origin.
 """
 
 from __future__ import annotations
@@ -19,8 +28,15 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from .._jit import WITH_REFCOUNT
-from ..observation import FLAG_NONE, FLAG_TOO_CLOSE, FLAG_VALID, MAX_READINGS, READING_FIELDS
+from .._jit import NO_ALLOC
+from ..observation import (
+    FLAG_NONE,
+    FLAG_TOO_CLOSE,
+    FLAG_VALID,
+    N_READINGS_AT,
+    READING_FIELDS,
+    READINGS_AT,
+)
 from ..params import ParameterError
 from ..sensors import Nearest, Ring, SharpGP2Y0A02, Ultrasonic
 from ..sensors.sharp import (
@@ -30,14 +46,23 @@ from ..sensors.sharp import (
     sharp_adc_to_distance_kernel,
     sharp_voltage_kernel,
 )
-from ..world.queries import raycast_kernel, world_distance_kernel
+from ..world.queries import inside_kernel, ray_walk_kernel, world_distance_kernel
 from ..world.world import WorldArrays
 from .noise import uniform
 
-__all__ = ["SENSOR_FIELDS", "pack_sensors", "sense_all"]
+__all__ = ["MAX_SENSOR_ROWS", "SENSOR_FIELDS", "pack_sensors", "sense_all"]
 
 SENSOR_FIELDS = 12
 T_NEAREST, T_SHARP, T_ULTRASONIC = 0, 1, 2
+#: Readings that draw their noise in the sample's own block of counters (4 each of 128).
+NARROW_READINGS = 32
+#: Readings from ``NARROW_READINGS`` on draw at ``counter << WIDE_COUNTER_SHIFT`` onwards: with
+#: the loop's counters (< 2^41 for 2^33 steps) that is >= 2^60, apart from every other use,
+#: and leaves 2^20 numbers per sample, 4 per reading.
+WIDE_COUNTER_SHIFT = 20
+#: Most sensor rows (rings count each member) a table may have: 4 numbers each must fit the
+#: sample's wide block.
+MAX_SENSOR_ROWS = NARROW_READINGS + (1 << (WIDE_COUNTER_SHIFT - 2))
 
 
 def _row(kind: int, mount: Sequence[float], **f: float) -> list[float]:
@@ -101,30 +126,41 @@ def pack_sensors(sensors: Sequence[Any]) -> NDArray[np.float64]:
     rows: list[list[float]] = []
     for s in sensors:
         rows += _rows(s)
-    if len(rows) > MAX_READINGS:
-        raise ParameterError(f"at most {MAX_READINGS} sensors (rings count each member)")
+    if len(rows) > MAX_SENSOR_ROWS:
+        raise ParameterError(
+            f"at most {MAX_SENSOR_ROWS:,} sensors (rings count each member), got {len(rows):,}"
+        )
     return np.array(rows, dtype=float).reshape(-1, SENSOR_FIELDS)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def _gauss(u1: float, u2: float) -> float:  # pragma: no cover - compiled
     return math.sqrt(-2.0 * math.log(1.0 - u1)) * math.cos(2.0 * math.pi * u2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def _min_ray(
     w: WorldArrays, ox: float, oy: float, heading: float, half: float, rays: int, far: float
 ) -> float:  # pragma: no cover - compiled
+    if inside_kernel(w, ox, oy):  # once for every ray of the beam: they share the origin
+        return 0.0
     best = math.inf
     for j in range(rays):
         off = 0.0 if rays == 1 else -half + 2.0 * half * j / (rays - 1)
-        d = raycast_kernel(w, ox, oy, heading + off, far)
+        d = ray_walk_kernel(w, ox, oy, heading + off, far)
         if d < best:
             best = d
     return best
 
 
-@njit(cache=True, **WITH_REFCOUNT)
+@njit(cache=True, inline="always", **NO_ALLOC)
+def _noise_counter(counter: int, i: int) -> int:  # pragma: no cover - compiled
+    if i < NARROW_READINGS:
+        return counter + 4 * i
+    return (counter << WIDE_COUNTER_SHIFT) + 4 * (i - NARROW_READINGS)
+
+
+@njit(cache=True, **NO_ALLOC)
 def sense_all(
     w: WorldArrays,
     sensors: NDArray[np.float64],
@@ -135,44 +171,50 @@ def sense_all(
     counter: int,
     obs: NDArray[np.float64],
 ) -> None:  # pragma: no cover - compiled
-    """Fill ``obs`` with one reading per sensor row, from the true pose ``(x, y, theta)``."""
+    """Fill ``obs`` with one reading per sensor row, from the true pose ``(x, y, theta)``.
+
+    ``obs`` must hold ``obs_size(sensors.shape[0])`` floats at least.
+    """
     n = sensors.shape[0]
-    obs[0] = n
+    obs[N_READINGS_AT] = n
     c, s = math.cos(theta), math.sin(theta)
     for i in range(n):
-        row = sensors[i]
-        kind = int(row[0])
-        mx, my, mth = row[1], row[2], row[3]
+        kind = int(sensors[i, 0])
+        mx, my, mth = sensors[i, 1], sensors[i, 2], sensors[i, 3]
         ox = x + c * mx - s * my
         oy = y + s * mx + c * my
         r, angle, flag = math.inf, mth, FLAG_NONE
         if kind == T_NEAREST:
             d, px, py = world_distance_kernel(w, ox, oy)
-            if d <= row[5]:
+            if d <= sensors[i, 5]:
                 r = d
                 angle = math.atan2(py - oy, px - ox) - theta
                 flag = FLAG_VALID
         else:
-            d = _min_ray(w, ox, oy, theta + mth, row[7], int(row[8]), 2.0 * row[5] + 1.0)
-            u1 = uniform(key, counter + 4 * i)
-            u2 = uniform(key, counter + 4 * i + 1)
-            noise = row[6] * _gauss(u1, u2)
+            lo, hi = sensors[i, 4], sensors[i, 5]
+            d = _min_ray(w, ox, oy, theta + mth, sensors[i, 7], int(sensors[i, 8]), 2.0 * hi + 1.0)
+            nc = _noise_counter(counter, i)
+            u1 = uniform(key, nc)
+            u2 = uniform(key, nc + 1)
+            noise = sensors[i, 6] * _gauss(u1, u2)
             if kind == T_SHARP:
+                vref, bits = sensors[i, 10], int(sensors[i, 11])
                 v = sharp_voltage_kernel(d) + noise
-                count = adc_count_kernel(v, row[10], int(row[11]))
-                dist, too_close, out = sharp_adc_to_distance_kernel(count, row[10], int(row[11]))
+                count = adc_count_kernel(v, vref, bits)
+                dist, too_close, out = sharp_adc_to_distance_kernel(count, vref, bits)
                 if too_close:
                     r, flag = dist, FLAG_TOO_CLOSE
                 elif not out:
                     r, flag = dist, FLAG_VALID
             else:
-                dropped = row[9] > 0.0 and uniform(key, counter + 4 * i + 2) < row[9]
-                if not dropped and d <= row[5]:
-                    if d < row[4]:
-                        r, flag = row[4], FLAG_TOO_CLOSE
+                p_drop = sensors[i, 9]
+                dropped = p_drop > 0.0 and uniform(key, nc + 2) < p_drop
+                if not dropped and d <= hi:
+                    if d < lo:
+                        r, flag = lo, FLAG_TOO_CLOSE
                     else:
-                        r, flag = max(row[4], d + noise), FLAG_VALID
-        base = 1 + READING_FIELDS * i
+                        r, flag = max(lo, d + noise), FLAG_VALID
+        base = READINGS_AT + READING_FIELDS * i
         obs[base] = r
         obs[base + 1] = angle
         obs[base + 2] = mx

@@ -16,7 +16,7 @@ from ..controllers.dispatch import goal_vector
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..kinematics import INTEGRATORS
 from ..motors import MotorParams, motor_discrete
-from ..observation import OBS_SIZE
+from ..observation import obs_size
 from ..params import ParameterError
 from ..robot import PLANT_MODELS
 from . import kernel as K
@@ -179,7 +179,7 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     width = K.N_REC + sensors.shape[0]
     rec = np.zeros((_n_rows(scenario) if record else 0, width))
     events = np.zeros((K.MAX_EVENTS, 3))
-    obs = np.zeros(OBS_SIZE)
+    obs = np.zeros(obs_size(sensors.shape[0]))
     st = np.zeros(K.STATE_SIZE)
     goal = goal_vector(scenario.goal)
     start = np.array(scenario.start)
@@ -370,7 +370,7 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     width = K.N_REC + sensors.shape[0]
     rows_per = _n_rows(items[0]) if record else 0
     rec = np.zeros((n, rows_per, width))
-    obs = np.zeros((n, OBS_SIZE))
+    obs = np.zeros((n, obs_size(sensors.shape[0])))
     events = np.zeros((n, K.MAX_EVENTS if record else 64, 3))
     st = np.zeros((n, K.STATE_SIZE))
     cstate = np.zeros((n, CONTROLLER_STATE_SIZE))

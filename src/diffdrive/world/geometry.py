@@ -21,6 +21,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from .._jit import NO_ALLOC
+
 __all__ = [
     "point_in_polygon",
     "point_in_polygon_kernel",
@@ -35,7 +37,7 @@ __all__ = [
 _PARALLEL_TOL = 1e-12
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def point_segment_distance(
     x: float, y: float, x1: float, y1: float, x2: float, y2: float
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled
@@ -55,7 +57,7 @@ def point_segment_distance(
     return math.hypot(x - px, y - py), px, py
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def ray_segment(
     ox: float, oy: float, dx: float, dy: float, x1: float, y1: float, x2: float, y2: float
 ) -> float:  # pragma: no cover - compiled
@@ -89,7 +91,7 @@ def ray_segment(
     return lo
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def ray_circle(
     ox: float, oy: float, dx: float, dy: float, cx: float, cy: float, r: float
 ) -> float:  # pragma: no cover - compiled
@@ -111,7 +113,7 @@ def ray_circle(
     return -b - math.sqrt(disc)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def point_in_polygon_kernel(
     x: float, y: float, vertices: NDArray[np.float64], start: int, stop: int
 ) -> bool:  # pragma: no cover - compiled

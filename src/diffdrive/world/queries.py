@@ -33,6 +33,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import ArrayLike, NDArray
 
+from .._jit import NO_ALLOC
 from .geometry import point_in_polygon_kernel, point_segment_distance, ray_circle, ray_segment
 from .world import World, WorldArrays, WorldError
 
@@ -43,13 +44,14 @@ __all__ = [
     "distance",
     "inside_kernel",
     "nearest_point",
+    "ray_walk_kernel",
     "raycast",
     "raycast_kernel",
     "world_distance_kernel",
 ]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def inside_kernel(w: WorldArrays, x: float, y: float) -> bool:  # pragma: no cover - compiled
     """Return whether ``(x, y)`` [m] is outside the bounds or inside a polygon."""
     b = w.bounds
@@ -65,7 +67,7 @@ def inside_kernel(w: WorldArrays, x: float, y: float) -> bool:  # pragma: no cov
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def _item_distance(
     w: WorldArrays, k: int, x: float, y: float
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled
@@ -83,7 +85,7 @@ def _item_distance(
     return rho - c[2], c[0] + f * dx, c[1] + f * dy
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def world_distance_kernel(
     w: WorldArrays, x: float, y: float
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled
@@ -139,7 +141,7 @@ def world_distance_kernel(
     return best, bx, by
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def _item_ray(
     w: WorldArrays, k: int, ox: float, oy: float, dx: float, dy: float
 ) -> float:  # pragma: no cover - compiled
@@ -151,7 +153,7 @@ def _item_ray(
     return ray_circle(ox, oy, dx, dy, c[0], c[1], c[2])
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def raycast_kernel(
     w: WorldArrays, x: float, y: float, angle: float, max_range: float
 ) -> float:  # pragma: no cover - compiled
@@ -162,6 +164,17 @@ def raycast_kernel(
     """
     if inside_kernel(w, x, y):
         return 0.0
+    return ray_walk_kernel(w, x, y, angle, max_range)
+
+
+@njit(cache=True, inline="always", **NO_ALLOC)
+def ray_walk_kernel(
+    w: WorldArrays, x: float, y: float, angle: float, max_range: float
+) -> float:  # pragma: no cover - compiled
+    """:func:`raycast_kernel` for a start ``(x, y)`` known to be in free space.
+
+    Skips the inside test, so several rays from one origin (a beam's rays) pay for it once.
+    """
     if w.cell_items.shape[0] == 0:
         return math.inf
     dx = math.cos(angle)
@@ -235,7 +248,7 @@ def raycast_kernel(
     return best if best <= max_range else math.inf
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_ALLOC)
 def collides_kernel(
     w: WorldArrays, x: float, y: float, radius: float
 ) -> bool:  # pragma: no cover - compiled
@@ -244,7 +257,7 @@ def collides_kernel(
     return d <= radius
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _distance_many(
     w: WorldArrays, pts: NDArray[np.float64]
 ) -> NDArray[np.float64]:  # pragma: no cover - compiled
@@ -257,7 +270,7 @@ def _distance_many(
     return out
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _raycast_many(
     w: WorldArrays, rays: NDArray[np.float64], max_range: float
 ) -> NDArray[np.float64]:  # pragma: no cover - compiled
