@@ -207,7 +207,7 @@ def sensing_case(c: ctypes.CDLL, world: World, beams: int, poses: np.ndarray, ro
         with np.errstate(invalid="ignore"):
             d = np.where(obs == cobs, 0.0, np.abs(obs - cobs))  # inf == inf is no difference
         diff = max(diff, float(d.max()))
-    passes = max(3, int(2e5 / (beams * pz.shape[0])))
+    passes = max(10, int(2e6 / (beams * pz.shape[0])))
     w = world.arrays
     sense_poses(w, sensors, pz, KEY, COUNTER, obs, 1)
     py_s, c_s = [], []
@@ -234,7 +234,7 @@ def ray_case(c: ctypes.CDLL, world: World, rng: np.random.Generator, rounds: int
     raycast_rays(w, rays, 4.0, out, 1)
     c.c_raycast_many(ctypes.byref(cw), rays.ctypes.data, N_RAYS, 4.0, cout.ctypes.data, 1)
     same = bool(np.array_equal(out, cout))
-    passes = 5
+    passes = 10
     py_s, c_s = [], []
     for _ in range(rounds):
         t = c.c_raycast_many(

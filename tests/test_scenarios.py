@@ -209,6 +209,9 @@ def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
 def test_too_many_steps_or_sensors_are_errors_with_the_key(tmp_path):
     with pytest.raises(ScenarioError, match=r"simulation\.duration: .*plant steps"):
         load_scenario(write(tmp_path, GOOD.replace("  duration: 50.0", "  duration: 1.0e9")))
-    text = GOOD + "sensors: [{type: ring, count: 40}]\n"
-    with pytest.raises(ScenarioError, match=r"sensors: at most 32"):
+    text = GOOD + "sensors: [{type: ring, count: 300000}]\n"
+    with pytest.raises(ScenarioError, match=r"sensors: at most 262,176 sensors .*300,000"):
         load_scenario(write(tmp_path, text))
+    # a 360-beam lidar is fine
+    lidar = "sensors: [{type: ring, count: 360, sensor: {type: ultrasonic, rays: 1}}]\n"
+    assert len(load_scenario(write(tmp_path, GOOD + lidar)).sensors[0].mounts()) == 360

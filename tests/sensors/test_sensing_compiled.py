@@ -161,3 +161,24 @@ def test_readings_beyond_32_draw_their_own_noise():
         ranges += list(obs[1::5][:80])
     assert len(set(ranges)) == 160
     assert abs(np.mean(ranges) - 1.0) < 0.01 * 4 / math.sqrt(160)  # 4 sigma of the mean
+
+
+def test_a_360_beam_lidar_runs_in_the_simulator_single_and_batch():
+    from diffdrive.controllers import make_controller
+    from diffdrive.robot import Robot
+    from diffdrive.scenarios import load_scenario
+    from diffdrive.sim import simulate, simulate_batch
+
+    base = load_scenario("thesis/fig5.4")
+    lidar = (Ring(Ultrasonic(rays=1, cone_half_angle=0.0, noise_std=0.002), count=360),)
+    sc = base.replace(
+        controller=make_controller("vfh"), robot=Robot(), sensors=lidar, world=base.world
+    )
+    traj = simulate(sc)
+    assert traj.status == "goal"
+    assert traj.min_clearance > 0.0
+    assert traj.ranges.shape[1] == 360
+    # the beams see the obstacles on the way
+    assert np.isfinite(traj.ranges).any(axis=0).sum() > 0
+    (again,) = simulate_batch([sc])
+    np.testing.assert_array_equal(again.to_array(), traj.to_array())

@@ -800,8 +800,11 @@ class _BehaviourC:
             raise ValueError(
                 f"obs holds {n} readings, the C behaviours take at most {C_MAX_READINGS}"
             )
-        if o.shape[0] < obs_size(n):
-            raise ValueError(f"obs holds {o.shape[0]} floats, too few for its {n} readings")
+        if o.shape[0] != obs_size(n):
+            raise ValueError(
+                f"obs must be an observation array of {obs_size(n)} floats for its {n} "
+                f"readings, got {o.shape[0]}"
+            )
         for i in range(n):
             r = self._readings[i]
             base = READINGS_AT + READING_FIELDS * i

@@ -122,14 +122,18 @@ def _rows(sensor: Any, mount: Sequence[float] | None = None) -> list[list[float]
 
 
 def pack_sensors(sensors: Sequence[Any]) -> NDArray[np.float64]:
-    """Rows of the compiled sensor table for a list of sensor configs (rings flattened)."""
+    """Rows of the compiled sensor table for a list of sensor configs (rings flattened).
+
+    Any number of sensors up to :data:`MAX_SENSOR_ROWS` (a ring counts each member).
+    """
+    count = sum(s.count if isinstance(s, Ring) else 1 for s in sensors)
+    if count > MAX_SENSOR_ROWS:
+        raise ParameterError(
+            f"at most {MAX_SENSOR_ROWS:,} sensors (rings count each member), got {count:,}"
+        )
     rows: list[list[float]] = []
     for s in sensors:
         rows += _rows(s)
-    if len(rows) > MAX_SENSOR_ROWS:
-        raise ParameterError(
-            f"at most {MAX_SENSOR_ROWS:,} sensors (rings count each member), got {len(rows):,}"
-        )
     return np.array(rows, dtype=float).reshape(-1, SENSOR_FIELDS)
 
 

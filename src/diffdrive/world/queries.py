@@ -153,7 +153,7 @@ def _item_ray(
     return ray_circle(ox, oy, dx, dy, c[0], c[1], c[2])
 
 
-@njit(cache=True, **NO_ALLOC)
+@njit(cache=True, inline="always", **NO_ALLOC)
 def raycast_kernel(
     w: WorldArrays, x: float, y: float, angle: float, max_range: float
 ) -> float:  # pragma: no cover - compiled
