@@ -99,3 +99,24 @@ def test_no_writable_home_falls_back_to_a_temporary_cache(tmp_path: Path) -> Non
     again, log = _run(root, env)
     assert again == result
     assert _loaded(log, "cartesian.cartesian_command")
+
+
+def test_every_cached_function_of_the_package_uses_the_package_locator():
+    import importlib
+    import pkgutil
+
+    from numba.core.registry import CPUDispatcher
+
+    from diffdrive._jit import PackageCacheLocator
+
+    seen = 0
+    for info in pkgutil.walk_packages(diffdrive.__path__, "diffdrive."):
+        module = importlib.import_module(info.name)
+        for value in vars(module).values():
+            if isinstance(value, CPUDispatcher) and value.__module__ == info.name:
+                cache = value._cache
+                if cache.cache_path is None:  # cache=False
+                    continue
+                assert isinstance(cache._impl.locator, PackageCacheLocator), value
+                seen += 1
+    assert seen > 50  # the package has about 70 cached compiled functions
