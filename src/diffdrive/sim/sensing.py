@@ -7,9 +7,9 @@ metres for the ultrasonic), the beam's ``half_angle`` and number of ``rays``, ``
 probability, the ADC's ``vref`` and ``bits``. The readings are taken from the *true* pose
 (the world is real); the controller turns them into obstacle points with its own estimate.
 Noise comes from the run's counter-based generator: reading ``i`` of the sample whose
-counter is ``c`` draws at ``c + 4 i`` (its noise) and ``c + 4 i + 1`` and ``c + 4 i + 2``
+counter is ``c`` draws at ``c + 4 i`` and ``c + 4 i + 1`` (its noise) and ``c + 4 i + 2``
 (dropout) for ``i < 32``, the block of 128 the loop gives each step; readings from 32 on
-draw at ``c * 2^20 + 4 (i - 32) ...`` instead, above every other counter of a run (see
+draw at ``c * 2^20 + 4 (i - 32)`` onwards instead, above every other counter of a run (see
 :data:`WIDE_COUNTER_SHIFT`), so a sample with any number of readings never reuses a number.
 
 Any number of sensors works (up to :data:`MAX_SENSOR_ROWS`); the observation array is
