@@ -82,15 +82,21 @@ def test_an_edit_to_a_callee_in_another_module_runs_at_once(tmp_path: Path) -> N
 
 def test_no_writable_home_falls_back_to_a_temporary_cache(tmp_path: Path) -> None:
     root = _copy_package(tmp_path)
-    # nothing can be created under a regular file, even by root: no home, no in-tree
-    # __pycache__ (numba's own locators all fail; this used to raise "cannot cache function")
+    # nothing can be created under a regular file, even by root: no home, no cache dirs,
+    # no in-tree __pycache__ (numba's own locators all fail; this used to raise "cannot
+    # cache function")
     blocker = tmp_path / "blocker"
     blocker.write_text("")
     for d in [root / "diffdrive", *(p for p in (root / "diffdrive").rglob("*") if p.is_dir())]:
         (d / "__pycache__").write_text("")
     tmp = tmp_path / "tmp"
     tmp.mkdir()
-    env = {"HOME": str(blocker / "home"), "TMPDIR": str(tmp)}
+    env = {
+        "HOME": str(blocker / "home"),
+        "XDG_CACHE_HOME": str(blocker / "xdg"),
+        "NUMBA_CACHE_DIR": str(blocker / "numba"),
+        "TMPDIR": str(tmp),
+    }
     result, _ = _run(root, env)
     assert math.isclose(result, math.pi, rel_tol=1e-15)
     cached = list(tmp.glob("diffdrive-cache-*/**/cartesian.cartesian_command-*.nbi"))
