@@ -1,17 +1,20 @@
 """What a controller sees at a control sample: time, pose, goal and range readings.
 
 The simulator fills one float64 array per robot at every control sample and hands it to
-the law's compiled step (``step(params, state, obs, dt)``, :mod:`diffdrive.law`). Layout:
+the law's compiled step (``step(params, state, obs, dt)``, :mod:`diffdrive.law`), sized for
+the readings the scenario declares (any number: ``obs_size(n)`` floats, so memory grows with
+what is declared). Layout:
 
 ``obs[O_T]``, ``obs[O_X]``, ``obs[O_Y]``, ``obs[O_THETA]``
     the time [s] and the pose the controller is fed (true or odometry) [m, m, rad];
 ``obs[O_GOAL_X]``, ``obs[O_GOAL_Y]``, ``obs[O_GOAL_THETA]``, ``obs[O_HAS_GOAL_THETA]``
     the goal, and 1.0 when it has a heading (0.0 for a point);
-``obs[OBS_HEADER:]``, the **readings block**:
+``obs[OBS_HEADER:]``, the **readings block** (``block_size(n)`` floats), through the named
+offsets below:
 
-``block[0]``
+``block[N_READINGS_AT]`` (0)
     ``n``, the number of readings (0 without sensors).
-``block[1 + READING_FIELDS * i : ...]``, ``i < n``
+``block[READINGS_AT + READING_FIELDS * i : ...]`` (``1 + 5 i``), ``i < n``
     reading ``i``: ``range`` [m] (``inf`` when nothing is seen), ``angle`` [rad] the beam's
     direction in the robot's frame, ``mount_x``, ``mount_y`` [m] the sensor's position in
     the robot's frame, and ``flag`` (0 valid, 1 too close — the range is then the sensor's
@@ -35,9 +38,8 @@ __all__ = [
     "FLAG_NONE",
     "FLAG_TOO_CLOSE",
     "FLAG_VALID",
-    "MAX_READINGS",
+    "N_READINGS_AT",
     "OBS_HEADER",
-    "OBS_SIZE",
     "O_GOAL_THETA",
     "O_GOAL_X",
     "O_GOAL_Y",
@@ -46,10 +48,12 @@ __all__ = [
     "O_THETA",
     "O_X",
     "O_Y",
-    "READINGS_SIZE",
+    "READINGS_AT",
     "READING_FIELDS",
+    "block_size",
     "make_observation",
     "nearest_reading",
+    "obs_size",
     "pack_observation",
     "reading_point",
     "readings_block",
@@ -57,34 +61,60 @@ __all__ = [
 
 O_T, O_X, O_Y, O_THETA = 0, 1, 2, 3
 O_GOAL_X, O_GOAL_Y, O_GOAL_THETA, O_HAS_GOAL_THETA = 4, 5, 6, 7
+#: Floats in front of the readings block.
 OBS_HEADER = 8
-MAX_READINGS = 32
+
 READING_FIELDS = 5
-#: Floats of the readings block (the count, then the readings).
-READINGS_SIZE = 1 + READING_FIELDS * MAX_READINGS
-OBS_SIZE = OBS_HEADER + READINGS_SIZE
+#: Index of the reading count in an observation array.
+N_READINGS_AT = 0
+#: Index of reading 0's first field; reading ``i`` starts at ``READINGS_AT + READING_FIELDS * i``.
+READINGS_AT = 1
 FLAG_VALID, FLAG_TOO_CLOSE, FLAG_NONE = 0, 1, 2
 
 
+def block_size(n_readings: int) -> int:
+    """Length of a readings block holding ``n_readings`` readings.
+
+    Examples
+    --------
+    >>> block_size(0), block_size(360)
+    (1, 1801)
+    """
+    n = int(n_readings)
+    if n < 0:
+        raise ValueError(f"the reading count must be >= 0, got {n_readings!r}")
+    return READINGS_AT + READING_FIELDS * n
+
+
+def obs_size(n_readings: int) -> int:
+    """Length of a whole observation array (header and readings block) for ``n_readings``.
+
+    Examples
+    --------
+    >>> obs_size(0), obs_size(360)
+    (9, 1809)
+    """
+    return OBS_HEADER + block_size(n_readings)
+
+
 def readings_block(obs: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The readings block of a full observation array (a view)."""
+    """The readings block of a whole observation array (a view)."""
     return obs[OBS_HEADER:]
 
 
 def pack_observation(
     t: float, pose: ArrayLike, goal: ArrayLike, readings: ArrayLike | None
 ) -> NDArray[np.float64]:
-    """A full observation array from its parts (``readings``: a readings block or none)."""
-    obs = np.zeros(OBS_SIZE)
+    """A whole observation array from its parts (``readings``: a readings block or none)."""
+    r = np.zeros(block_size(0)) if readings is None else np.asarray(readings, dtype=float).ravel()
+    obs = np.zeros(OBS_HEADER + r.size)
     g = np.asarray(goal, dtype=float).ravel()
     obs[O_T] = t
     obs[O_X : O_THETA + 1] = np.asarray(pose, dtype=float)[:3]
     obs[O_GOAL_X], obs[O_GOAL_Y] = g[0], g[1]
     if g.size == 3:
         obs[O_GOAL_THETA], obs[O_HAS_GOAL_THETA] = g[2], 1.0
-    if readings is not None:
-        r = np.asarray(readings, dtype=float).ravel()
-        obs[OBS_HEADER : OBS_HEADER + r.size] = r[:READINGS_SIZE]
+    obs[OBS_HEADER:] = r
     return obs
 
 
@@ -99,16 +129,15 @@ def make_observation(
     >>> int(obs[0]), float(obs[1]), float(obs[6 + 4])
     (2, 0.5, 2.0)
     """
-    if len(readings) > MAX_READINGS:
-        raise ValueError(f"at most {MAX_READINGS} readings, got {len(readings)}")
-    obs = np.zeros(READINGS_SIZE)
-    obs[0] = len(readings)
+    obs = np.zeros(block_size(len(readings)))
+    obs[N_READINGS_AT] = len(readings)
     for i, r in enumerate(readings):
         full = (*r, 0.0, 0.0, -1)[:5] if len(r) == 2 else r
         rng, ang, mx, my, flag = full
         if flag == -1:
             flag = FLAG_NONE if not math.isfinite(rng) else FLAG_VALID
-        obs[1 + READING_FIELDS * i : 1 + READING_FIELDS * (i + 1)] = (rng, ang, mx, my, flag)
+        base = READINGS_AT + READING_FIELDS * i
+        obs[base : base + READING_FIELDS] = (rng, ang, mx, my, flag)
     return obs
 
 
@@ -116,8 +145,11 @@ def make_observation(
 def reading_point(
     obs: NDArray[np.float64], i: int, x: float, y: float, theta: float
 ) -> tuple[float, float]:  # pragma: no cover - compiled
-    """World point of reading ``i`` seen from pose ``(x, y, theta)`` (``inf`` if none)."""
-    base = 1 + READING_FIELDS * i
+    """World point of reading ``i`` of a readings block seen from ``(x, y, theta)``.
+
+    ``inf`` when the reading saw nothing.
+    """
+    base = READINGS_AT + READING_FIELDS * i
     r = obs[base]
     if not r < math.inf:
         return math.inf, math.inf
@@ -130,10 +162,10 @@ def reading_point(
 
 @njit(cache=True)
 def nearest_reading(obs: NDArray[np.float64]) -> int:  # pragma: no cover - compiled
-    """Index of the shortest finite reading, or -1 when nothing is seen."""
+    """Index of the shortest finite reading of a readings block, or -1 when nothing is seen."""
     best, best_r = -1, math.inf
-    for i in range(int(obs[0])):
-        r = obs[1 + READING_FIELDS * i]
+    for i in range(int(obs[N_READINGS_AT])):
+        r = obs[READINGS_AT + READING_FIELDS * i]
         if r < best_r:
             best, best_r = i, r
     return best

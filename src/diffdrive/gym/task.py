@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..controllers.dispatch import goal_vector
-from ..observation import OBS_SIZE
+from ..observation import block_size
 from ..params import ParameterError, did_you_mean
 from ..robot import Robot
 from ..sensors import Ring, Ultrasonic
@@ -452,7 +452,7 @@ class Batch:
         else:
             self.pool = np.ascontiguousarray(task.base_circles[None])
             self.widx = np.zeros(n, dtype=np.int64)
-        self.buf = np.zeros((n, OBS_SIZE))
+        self.buf = np.zeros((n, block_size(task.sensors.shape[0])))
         self.obs = np.zeros((n, task.obs_dim), dtype=np.float32)
         self.reward = np.zeros(n)
         self.terms = np.zeros((n, G.W_SIZE))
