@@ -10,13 +10,15 @@ from diffdrive.kinematics import step_pose
 from diffdrive.law import goal_vector, state_size
 from diffdrive.observation import obs_size
 
+OBS_LEN = obs_size(0)
+
 
 # Not cached: the law's step is an argument here (a first-class function), which numba
 # cannot cache; this loop only exists for the tests.
 @njit
 def _loop(step, params, state, x, y, theta, goal, dt, n_steps):
     out = np.empty((n_steps + 1, 5))
-    obs = np.zeros(obs_size(0))
+    obs = np.zeros(OBS_LEN)
     obs[4:8] = goal
     out[0, 0], out[0, 1], out[0, 2] = x, y, theta
     for k in range(n_steps):
