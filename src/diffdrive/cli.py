@@ -242,15 +242,13 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
             result = reproduce(out, only=args.only, n_jobs=args.jobs, progress=tick)
     if not args.quiet:
-        from rich.table import Table
+        from rich.console import Console
 
-        table = Table(title=f"reproduction ({result.seconds:.1f} s)")
-        for col in ("figure", "verdict", "title", "s"):
-            table.add_column(col)
-        for fig, r in result.results.items():
-            table.add_row(fig, r["verdict"], r["title"], f"{r['seconds']:.1f}")
-        con = _console()
-        con.print(table)
+        from .report.console import print_results
+
+        # tables wrap (never cut) at the terminal's width, or 100 columns when piped
+        con = Console(highlight=False, width=None if sys.stdout.isatty() else 100)
+        print_results(con, result.results, seconds=result.seconds)
         con.print(f"wrote {out / 'index.html'} and {out / 'results.json'}")
     for fig in result.errors:
         first = result.results[fig]["explanation"].splitlines()[0]

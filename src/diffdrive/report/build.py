@@ -62,6 +62,7 @@ def run_job(fig_id: str, out: str) -> dict[str, Any]:
         result = FigureResult(
             id=fig_id,
             title=job.title,
+            chapter=job.chapter,
             verdict="error",
             explanation=f"{type(exc).__name__}: {exc}\n\n{tb}",
         )
@@ -141,6 +142,7 @@ def reproduce(
                     results[fig] = FigureResult(
                         id=fig,
                         title=registry[fig].title,
+                        chapter=registry[fig].chapter,
                         verdict="error",
                         explanation=f"worker failed: {exc}",
                     ).to_dict()

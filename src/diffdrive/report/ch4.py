@@ -45,7 +45,7 @@ from ..controllers.wheel_pi import ContinuousPIConfig
 from ..robot import Robot
 from ..scenarios import load_scenario, load_scenarios
 from ..sim import Scenario, SimConfig, Trajectory, simulate, simulate_batch
-from .jobs import FigureResult, Verdict, figure, save_figure_files
+from .jobs import Erratum, FigureResult, Row, Verdict, figure, save_figure_files
 
 __all__ = [
     "ASYMPTOTIC_DURATION_S",
@@ -252,6 +252,51 @@ def _fmt_list(values: Sequence[Any]) -> str:
     return ", ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in values)
 
 
+def _case(g: float, z: float) -> str:
+    return f"g = {g:g}, z = {z:g}"
+
+
+def _db(ratio: float) -> float | None:
+    """A gain margin as a ratio in dB; None when there is none (infinite)."""
+    return 20.0 * math.log10(ratio) if math.isfinite(ratio) and ratio > 0 else None
+
+
+def _step_rows(rows: Sequence[dict[str, Any]]) -> list[Row]:
+    """Table 4.1's cells as rows: computed settling time and overshoot against the claims.
+
+    The tolerances are those of :func:`diffdrive.analysis.metrics.verdict`: 10 % of the claim,
+    at least 0.01 s and 0.5 percentage points.
+    """
+    out = []
+    for r in rows:
+        case = _case(r["g"], r["z"])
+        out.append(
+            Row(
+                "settling time (2 % band)",
+                "s",
+                r["settling_time_s"],
+                r["thesis_settling_time_s"],
+                tol_abs=metrics.SETTLING_ABS_TOL_S,
+                tol_rel=metrics.RELATIVE_TOL,
+                case=case,
+                source="Table 4.1",
+            )
+        )
+        out.append(
+            Row(
+                "overshoot",
+                "%",
+                r["overshoot_pct"],
+                r["thesis_overshoot_pct"],
+                tol_abs=metrics.OVERSHOOT_ABS_TOL_PCT,
+                tol_rel=metrics.RELATIVE_TOL,
+                case=case,
+                source="Table 4.1",
+            )
+        )
+    return out
+
+
 # ---- the wheel-speed loop (Figs 4.3-4.6, Table 4.1) -------------------------------------------
 _LOOP_CLAIM = (
     "Three PI designs with a double low-pass filter at 100 rad/s (eq 4.2, Table 4.1) control "
@@ -292,7 +337,18 @@ def fig_4_3(out: Path) -> FigureResult:
             }
         )
     ok = all(r["closed_loop_stable"] and r["phase_margin_deg"] > 0 for r in rows)
-    verdict: Verdict = "agrees" if ok else "differs"
+    table = []
+    for r in rows:
+        case = _case(r["g"], r["z"])
+        table += [
+            Row("closed loop stable", "", r["closed_loop_stable"], True, "equals", case=case,
+                source="section 4.1: the designs are used"),
+            Row("phase margin", "deg", r["phase_margin_deg"], 0.0, "at_least", case=case,
+                source="a stable design"),
+            Row("gain margin", "dB", _db(r["gain_margin"]), case=case,
+                note="none (infinite)" if _db(r["gain_margin"]) is None else ""),
+            Row("gain crossover", "rad/s", r["gain_crossover_rad_s"], case=case),
+        ]  # fmt: skip
     return FigureResult(
         caption="Bode magnitude and phase of G = P K (eq 4.3) for the three Table 4.1 designs "
         "on the eq 4.1 plant.",
@@ -300,7 +356,7 @@ def fig_4_3(out: Path) -> FigureResult:
         parameters={"plant": "eq 4.1", "designs": [[d.g, d.z] for d in _designs()]},
         claim=_LOOP_CLAIM + " The thesis gives the plot without margins.",
         measured={"designs": rows},
-        verdict=verdict,
+        rows=table,
         explanation=(
             "Every design gives a stable closed loop with phase margins of "
             f"{_fmt_list([r['phase_margin_deg'] for r in rows])} degrees at gain crossovers "
@@ -333,14 +389,22 @@ def fig_4_4(out: Path) -> FigureResult:
                 "peak_db": float(20.0 * np.log10(mag.max())),
             }
         )
-    ok = all(abs(r["dc_gain"] - 1.0) < 1e-6 for r in rows)
+    table = []
+    for r in rows:
+        case = _case(r["g"], r["z"])
+        table += [
+            Row("DC gain", "1", r["dc_gain"], 1.0, tol_abs=1e-6, case=case,
+                source="integral action: unit DC gain"),
+            Row("bandwidth (-3 dB)", "rad/s", r["bandwidth_rad_s"], case=case),
+            Row("resonant peak", "dB", r["peak_db"], case=case),
+        ]  # fmt: skip
     return FigureResult(
         caption="Closed-loop magnitude of H = G / (1 + G) (eq 4.4) for the Table 4.1 designs.",
         files=save_figure_files(draw(), out, "fig4.4"),
         parameters={"plant": "eq 4.1", "designs": [[d.g, d.z] for d in _designs()]},
         claim=_LOOP_CLAIM + " The closed loops follow the speed reference at low frequency.",
         measured={"designs": rows},
-        verdict="agrees" if ok else "differs",
+        rows=table,
         explanation=(
             "The integrator gives unit DC gain in every design; bandwidths "
             f"{_fmt_list([r['bandwidth_rad_s'] for r in rows])} rad/s, resonant peaks "
@@ -356,16 +420,13 @@ def fig_4_5(out: Path) -> FigureResult:
     from ..plotting.analysis_figures import fig_4_5 as draw
 
     rows = [dict(r) for r in _table_rows()]
-    cells = [r["settling_verdict"] == "agrees" for r in rows]
-    cells += [r["overshoot_verdict"] == "agrees" for r in rows]
-    verdict: Verdict = "agrees" if all(cells) else "partly" if any(cells) else "differs"
     return FigureResult(
         caption="Unit-step responses of the three Table 4.1 designs on the eq 4.1 plant.",
         files=save_figure_files(draw(), out, "fig4.5"),
         parameters={"plant": "eq 4.1", "settling_band": metrics.SETTLING_BAND},
         claim="The step responses have the settling times and overshoots of Table 4.1.",
         measured={"designs": rows},
-        verdict=verdict,
+        rows=_step_rows(rows),
         explanation=_table_explanation(rows),
     )
 
@@ -409,16 +470,22 @@ def fig_4_6(out: Path) -> FigureResult:
                 "expected_final_command": float(1.0 / control.dcgain(plant)),
             }
         )
-    ok = all(
-        math.isclose(r["final_command"], r["expected_final_command"], rel_tol=0.01) for r in rows
-    )
+    table = []
+    for r in rows:
+        case = _case(r["g"], r["z"])
+        table += [
+            Row("final command", "1", r["final_command"], r["expected_final_command"],
+                tol_rel=0.01, case=case, source="1 / DC gain of eq 4.1"),
+            Row("peak command", "1", r["peak_command"], case=case),
+            Row("time of the peak", "s", r["peak_time_s"], case=case),
+        ]  # fmt: skip
     return FigureResult(
         caption="Controller output for a unit speed-reference step, Table 4.1 designs.",
         files=save_figure_files(draw(), out, "fig4.6"),
         parameters={"plant": "eq 4.1"},
         claim=_LOOP_CLAIM + " The figure shows the command each design needs for a unit step.",
         measured={"designs": rows},
-        verdict="agrees" if ok else "differs",
+        rows=table,
         explanation=(
             "Each command starts at zero (the double filter), peaks at "
             f"{_fmt_list([r['peak_command'] for r in rows])} per unit step and settles at the "
@@ -435,10 +502,24 @@ def table_4_1(out: Path) -> FigureResult:
     rows = [dict(r) for r in _table_rows()]
     sim_rows = _simulated_wheel_steps()
     files = save_figure_files(_table_figure(rows, sim_rows), out, "table4.1")
-    cells = [r["settling_verdict"] == "agrees" for r in rows]
-    cells += [r["overshoot_verdict"] == "agrees" for r in rows]
-    verdict: Verdict = "agrees" if all(cells) else "partly" if any(cells) else "differs"
     sim_ok = all(r["within_10_pct"] for r in sim_rows)
+    table = _step_rows(rows)
+    for s in sim_rows:
+        case = f"simulator, {_case(s['g'], s['z'])}"
+        table += [
+            Row("settling time (2 % band)", "s", s["simulated_settling_time_s"],
+                s["predicted_settling_time_s"], tol_rel=0.1, case=case,
+                source="analysis of the simulator's plant"),
+            Row("overshoot", "%", s["simulated_overshoot_pct"], s["predicted_overshoot_pct"],
+                tol_abs=metrics.OVERSHOOT_ABS_TOL_PCT, tol_rel=0.1, case=case,
+                source="analysis of the simulator's plant"),
+        ]  # fmt: skip
+    fast_thesis, fast_ours = _fast_poles()
+    table.append(
+        Row("fast plant pole", "rad/s", fast_ours, fast_thesis, tol_rel=0.1,
+            case="plant: eq 3.15 with Table 3.1", source="eq 4.1",
+            note="-R_a / L_a of Table 3.1")
+    )  # fmt: skip
     return FigureResult(
         caption="Settling time (2 % band) and overshoot of each design, computed from the "
         "transfer functions of eqs 4.1-4.4, next to the thesis's claims; last columns: the "
@@ -448,7 +529,8 @@ def table_4_1(out: Path) -> FigureResult:
         claim="Design 1 settles in 1 s without overshoot, design 2 in 5/3 s with 10 %, "
         "design 3 in 1 s with 5 %.",
         measured={"rows": rows, "simulator": sim_rows},
-        verdict=verdict,
+        rows=table,
+        errata=_table_errata(rows, fast_thesis, fast_ours),
         explanation=_table_explanation(rows)
         + (
             " In the simulator (motor of Table 3.1, volts straight to the motor, PWM quantised "
@@ -458,6 +540,57 @@ def table_4_1(out: Path) -> FigureResult:
             else " The simulator's wheel step does not match the analysis of its own plant."
         ),
     )
+
+
+def _fast_poles() -> tuple[float, float]:
+    """The fast pole [rad/s] of eq 4.1 and of eq 3.15 with Table 3.1's motor."""
+    thesis = float(np.real(inner_loop.thesis_plant().poles()).min())
+    ours = float(np.real(inner_loop.our_plant(Robot().motor, k_pwm=1.0).poles()).min())
+    return thesis, ours
+
+
+def _table_errata(
+    rows: Sequence[dict[str, Any]], fast_thesis: float, fast_ours: float
+) -> list[Erratum]:
+    out = []
+    over = [r for r in rows if r["overshoot_verdict"] != "agrees"]
+    if over:
+        out.append(
+            Erratum(
+                "thesis",
+                "Table 4.1's overshoots: on the eq 4.1 plant "
+                + ", ".join(
+                    f"{_case(r['g'], r['z'])} overshoots {r['overshoot_pct']:.1f} % (claimed "
+                    f"{r['thesis_overshoot_pct']:g} %)"
+                    for r in over
+                )
+                + ".",
+            )
+        )
+    slow = [r for r in rows if r["settling_verdict"] != "agrees"]
+    if slow:
+        out.append(
+            Erratum(
+                "thesis",
+                "Table 4.1's settling times: "
+                + ", ".join(
+                    f"{_case(r['g'], r['z'])} settles in {r['settling_time_s']:.2f} s (claimed "
+                    f"{r['thesis_settling_time_s']:.2f} s)"
+                    for r in slow
+                )
+                + ".",
+            )
+        )
+    if not math.isclose(fast_thesis, fast_ours, rel_tol=0.1):
+        out.append(
+            Erratum(
+                "thesis",
+                f"Eq 4.1's fast pole {fast_thesis:.0f} rad/s is not Table 3.1's motor "
+                f"(-R_a/L_a = {fast_ours:.0f} rad/s): the quoted plant and the motor table "
+                "cannot both hold.",
+            )
+        )
+    return out
 
 
 #: Speed step [rad/s] small enough that no design's command reaches the 6 V supply.
@@ -572,12 +705,29 @@ def _heading_rows() -> tuple[tuple[dict[str, float], ...], tuple[dict[str, float
     )
 
 
+#: The heading-loop quantities: label and unit.
+_HEADING_QUANTITIES: dict[str, tuple[str, str]] = {
+    "gain_crossover_rad_s": ("gain crossover", "rad/s"),
+    "phase_margin_deg": ("phase margin", "deg"),
+    "gain_margin_db": ("gain margin", "dB"),
+    "bandwidth_rad_s": ("bandwidth (-3 dB)", "rad/s"),
+    "settling_time_s": ("settling time (2 % band)", "s"),
+    "overshoot_pct": ("overshoot", "%"),
+}
+
+
 def _heading_result(
-    fig_id: str, caption: str, draw: Callable[[], Any], out: Path, keys: list[str]
+    fig_id: str,
+    caption: str,
+    draw: Callable[[], Any],
+    out: Path,
+    keys: list[str],
+    *,
+    equation_rows: bool = False,
 ) -> FigureResult:
     full, printed = _heading_rows()
     rows = []
-    agree = []
+    table = []
     for f, p in zip(full, printed, strict=True):
         row: dict[str, Any] = {"g": f["g"]}
         for k in keys:
@@ -586,10 +736,33 @@ def _heading_result(
             row[k] = f[k]
             row[f"{k}_eq_4_9"] = p[k]
             row[f"{k}_verdict"] = v
-            agree.append(v == "agrees")
+            label, unit = _HEADING_QUANTITIES[k]
+            table.append(
+                Row(label, unit, f[k], p[k], tol_abs=tol, tol_rel=metrics.RELATIVE_TOL,
+                    case=f"g = {f['g']:g}", source="eq 4.9 as printed")
+            )  # fmt: skip
         rows.append(row)
-    verdict: Verdict = "agrees" if all(agree) else "partly" if any(agree) else "differs"
     check = heading.check_eq_4_9()
+    errata: list[Erratum] = []
+    if equation_rows:
+        recon = check["reconstruction"]
+        order = check["loop_with_filter"]["order"]
+        table += [
+            Row("numerator of H/s", "1/s^3", recon["numerator"], check["printed"]["numerator"],
+                tol_abs=0.5, case="eq 4.9", source="eq 4.9 as printed",
+                note="design 1 without the filter: 7.5 x 3300"),
+            Row("order of H/s", "count", order, 3, "equals", case="eq 4.9",
+                source="eq 4.9 as printed", note="the loop of eqs 4.2-4.4, filter included"),
+        ]  # fmt: skip
+        if abs(recon["numerator"] - check["printed"]["numerator"]) > 0.5:
+            errata.append(
+                Erratum(
+                    "thesis",
+                    f"Eq 4.9's numerator is printed {check['printed']['numerator']:.0f}; the "
+                    f"loop it stands for gives 7.5 x 3300 = {recon['numerator']:.0f} (two "
+                    f"digits swapped), and that loop is of order {order}, not 3.",
+                )
+            )
     detail = "; ".join(
         f"g = {r['g']:g}: "
         + ", ".join(f"{k} {r[k]:.3g} (eq 4.9: {r[k + '_eq_4_9']:.3g})" for k in keys)
@@ -601,7 +774,8 @@ def _heading_result(
         parameters={"gains": list(heading.HEADING_GAINS), "inner_loop": "design 1 on eq 4.1"},
         claim=_HEADING_CLAIM,
         measured={"gains": rows, "eq_4_9_check": check},
-        verdict=verdict,
+        rows=table,
+        errata=errata,
         explanation=(
             f"Our loop (the full sixth-order H/s) against the printed eq 4.9: {detail}. "
             + str(check["conclusion"])
@@ -620,6 +794,7 @@ def fig_4_9(out: Path) -> FigureResult:
         draw,
         out,
         ["gain_crossover_rad_s", "phase_margin_deg", "gain_margin_db"],
+        equation_rows=True,
     )
 
 
@@ -750,6 +925,112 @@ def _sweep_verdict(rows: Sequence[dict[str, Any]], system: str) -> tuple[Verdict
     return "differs", summary + " The simulated convergence does not follow the region."
 
 
+def _sweep_table(rows: Sequence[dict[str, Any]], system: str, focus: str) -> list[Row]:
+    """One case per gain: reached, angle errors, the focus figure's own numbers, eq 4.53."""
+    claim = "section 4.3.3" if system == "cartesian" else "section 4.4.3"
+    table: list[Row] = []
+    for r in rows:
+        case = f"k_s = {r['k_s']:g}, k_theta = {r['k_theta']:g}"
+        inside = r["linear_stable"]
+        table += [
+            Row("inside k_theta > k_s > 0", "", inside, case=case, source="eq 4.33 / 4.53"),
+            Row("reaches the goal", "", r["reached_goal"], inside, "equals", case=case,
+                source=f"{claim}: converges only inside"),
+            Row("angle errors die out (asymptotic check)", "", r["errors_converge"], inside,
+                "equals", case=case, source=f"{claim}: converges only inside"),
+            Row("time to goal", "s", r["time_to_goal_s"], case=case),
+        ]  # fmt: skip
+        if system == "cartesian":
+            table.append(
+                Row("heading error 1 cm from the goal", "rad", r["heading_error_at_1cm_rad"],
+                    case=case, note="predicted fixed error "
+                    f"{r['predicted_fixed_heading_error_rad']:.3g} rad")
+            )  # fmt: skip
+        else:
+            table.append(
+                Row("approach error 2 cm from the goal", "rad", r["approach_error_at_2cm_rad"],
+                    case=case)
+            )  # fmt: skip
+            roots = stability.posture_eigenvalues(r["k_s"], r["k_theta"])
+            largest = float(np.max(roots.real))
+            if inside:
+                table += [
+                    Row("roots of the eq 4.52 matrix real", "",
+                        bool(np.all(np.abs(roots.imag) < 1e-12)), True, "equals", case=case,
+                        source="eq 4.53: negative real roots"),
+                    Row("largest real part of those roots", "1/s", largest, 0.0, "at_most",
+                        case=case, source="eq 4.53: negative real roots"),
+                ]  # fmt: skip
+            else:
+                table.append(Row("largest real part of the eq 4.52 roots", "1/s", largest,
+                                 case=case))  # fmt: skip
+        if focus in ("x", "y"):
+            table += [
+                Row(f"{focus} settling time (2 % of the move)", "s",
+                    r[f"{focus}_settling_time_s"], case=case),
+                Row(f"{focus} overshoot", "%", r[f"{focus}_overshoot_pct"], case=case),
+            ]  # fmt: skip
+        elif focus == "theta":
+            table += [
+                Row("heading swing", "rad", r["heading_turned_rad"], case=case),
+                Row("final heading", "rad", r["final_pose"][2], case=case),
+            ]  # fmt: skip
+    return table
+
+
+def _sweep_errata(rows: Sequence[dict[str, Any]], system: str) -> list[Erratum]:
+    out: list[Erratum] = []
+    outside_reached = [r for r in rows if not r["linear_stable"] and r["reached_goal"]]
+    if outside_reached:
+        lost = "heading error" if system == "cartesian" else "approach and pointing angles"
+        gains = _fmt_list([r["k_s"] for r in outside_reached])
+        extra = (
+            " (it settles at "
+            + _fmt_list([r["predicted_fixed_heading_error_rad"] for r in outside_reached])
+            + " rad and the robot spirals in)"
+            if system == "cartesian"
+            else " (they keep swinging while the distance shrinks)"
+        )
+        out.append(
+            Erratum(
+                "thesis",
+                f"{system.capitalize()} stabilisation outside k_theta > k_s: k_s = {gains} "
+                f"still reach the goal position; what they lose is the {lost}{extra}.",
+            )
+        )
+    if system == "cartesian":
+        out += [
+            Erratum(
+                "departure",
+                "Listing A.4 never wraps the heading error to (-pi, pi]; our law always does "
+                "(where the listing's error leaves that range its robot stalls on a line).",
+            ),
+            Erratum(
+                "departure",
+                f"k_theta = {rows[0]['k_theta']:g} as listing A.4; the text of section 4.3.3 "
+                "says 0.4.",
+            ),
+        ]
+    else:
+        complex_at = [
+            r["k_s"]
+            for r in rows
+            if r["linear_stable"]
+            and np.any(np.abs(stability.posture_eigenvalues(r["k_s"], r["k_theta"]).imag) > 1e-12)
+        ]
+        if complex_at:
+            out.append(
+                Erratum(
+                    "thesis",
+                    f"Eq 4.53 promises negative real roots for k_theta > k_s > 0, but at k_s = "
+                    f"{_fmt_list(complex_at)} with k_theta = {rows[0]['k_theta']:g} they are "
+                    "complex (negative real parts, so still stable): real only when "
+                    "(k_theta - k_s)^2 >= 4 k_s k_theta.",
+                )
+            )
+    return out
+
+
 _CART = "thesis/fig4.16"
 _POST = "thesis/fig4.24"
 _CART_CLAIM = (
@@ -774,7 +1055,7 @@ def _sweep_job(
 ) -> FigureResult:
     scenarios, trajs, caught = _sweep(name)
     rows = _sweep_rows(system, name)
-    verdict, explanation = _sweep_verdict(rows, system)
+    _, explanation = _sweep_verdict(rows, system)
     if focus in ("x", "y"):
         explanation += (
             f" {focus}(t): settling times (2 % of the move) "
@@ -803,7 +1084,9 @@ def _sweep_job(
         },
         claim=claim,
         measured={"runs": rows},
-        verdict=verdict,
+        rows=_sweep_table(rows, system, focus),
+        # the four figures of a sweep are the same runs: their errata are listed once
+        errata=_sweep_errata(rows, system) if focus == "xy" else [],
         explanation=explanation,
     )
 
@@ -866,7 +1149,16 @@ def fig_4_29(out: Path) -> FigureResult:
     closest[-1] = float(np.hypot(*(half - np.asarray(waypoints[-1])).T).min())
     corners_ok = all(c <= lookahead for c in closest)
     reached = traj.reached_goal
-    verdict: Verdict = "agrees" if corners_ok and reached else "partly" if reached else "differs"
+    table = [Row("finishes the lap", "", reached, True, "equals", source="section 4.5")]
+    table += [
+        Row(f"closest approach to corner {i} ({p[0]:g}, {p[1]:g})", "m", c, lookahead,
+            "at_most", source="the look-ahead")
+        for i, (p, c) in enumerate(zip(waypoints, closest, strict=True), start=1)
+    ]  # fmt: skip
+    table += [
+        Row("time to finish", "s", traj.time_to_goal),
+        Row("path length", "m", traj.path_length, note="the square's perimeter is 4 m"),
+    ]
     return FigureResult(
         caption="The 1 m x 1 m square followed as a sequence of cartesian goals with a 0.10 m "
         "look-ahead (k_s = 0.2, k_theta = 1); circles show the look-ahead round each corner.",
@@ -888,7 +1180,7 @@ def fig_4_29(out: Path) -> FigureResult:
             "path_length_m": traj.path_length,
             "corners_within_lookahead": corners_ok,
         },
-        verdict=verdict,
+        rows=table,
         explanation=(
             f"Closest approach to the corners {_fmt_list(closest)} m (look-ahead "
             f"{lookahead:g} m); lap finished at {_fmt_time(traj.time_to_goal)} over "
@@ -946,18 +1238,32 @@ def _hardware_job(
         "largest_deviation_from_ideal_m": deviation,
         "path_length_m": traj.path_length,
     }
-    ok = traj.reached_goal and deviation <= PATH_DEVIATION_OK_M
     extra = ""
     if len(sc.goal) > 2:
         err = float(abs(math.remainder(traj.final_pose[2] - sc.goal[2], 2.0 * math.pi)))
         measured["final_heading_error_rad"] = err
-        ok = ok and err <= FINAL_HEADING_OK_RAD
         extra = (
             f" Final heading {traj.final_pose[2]:.3f} rad against the goal's {sc.goal[2]:g} "
             f"(error {err:.3f} rad; the stop radius freezes the heading before the final turn "
             "can happen)."
         )
-    verdict: Verdict = "agrees" if ok else "partly" if traj.reached_goal else "differs"
+    table = [
+        Row("reaches the goal", "", traj.reached_goal, True, "equals", source="the claim"),
+        Row("largest distance from the ideal path", "m", deviation, PATH_DEVIATION_OK_M,
+            "at_most", source="'follows the simulated path' (our bound)"),
+    ]  # fmt: skip
+    if "final_heading_error_rad" in measured:
+        table.append(
+            Row("final heading error", "rad", measured["final_heading_error_rad"],
+                FINAL_HEADING_OK_RAD, "at_most", source="the goal heading (our bound: 10 deg)",
+                note="the stop radius freezes the heading")
+        )  # fmt: skip
+    table += [
+        Row("time to goal", "s", traj.time_to_goal,
+            note=f"ideal kinematic run: {_fmt_time(ideal.time_to_goal)}"),
+        Row("odometry error at the end", "m", traj.odometry_error),
+        Row("final distance to the goal", "m", traj.final_distance),
+    ]  # fmt: skip
     return FigureResult(
         caption=(
             "The hardware run simulated as the robot would have run it (dynamic model, 100 ms "
@@ -977,7 +1283,19 @@ def _hardware_job(
         },
         claim=claim,
         measured=measured,
-        verdict=verdict,
+        rows=table,
+        errata=(
+            [
+                Erratum(
+                    "departure",
+                    "Sketch A.2 sets the running reference's y with cos where sin is meant, and "
+                    "odometry with R = 2 cm, L = 10 cm (the robot's are 1.9 and 9.9 cm); ours "
+                    "uses sin and the robot's values.",
+                )
+            ]
+            if len(sc.goal) > 2
+            else []
+        ),
         explanation=(
             f"Reached within {sc.sim.goal_tolerance:g} m of the goal at "
             f"{_fmt_time(traj.time_to_goal)} (ideal kinematic run: "

@@ -16,6 +16,7 @@ the goal, "handles concave obstacles" by runs that reach it there and in the Fig
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..compare import heading_reversals
-from .jobs import FigureResult, Verdict, figure, save_figure_files
+from .jobs import Erratum, FigureResult, Row, figure, save_figure_files
 
 __all__: list[str] = []
 
@@ -39,6 +40,18 @@ def _numbers(traj: Any) -> dict[str, Any]:
         "heading_reversals": heading_reversals(traj.command[:, 1]),
         "final_pose": [round(float(v), 4) for v in traj.final_pose],
     }
+
+
+def _run_rows(m: dict[str, Any], case: str) -> list[Row]:
+    """The numbers of one run as rows (shown, not judged)."""
+    return [
+        Row("time to goal", "s", m["time_to_goal_s"], case=case,
+            note="" if m["reached_goal"] else m["status"]),
+        Row("path length", "m", m["path_length_m"], case=case),
+        Row("least clearance", "m", m["min_clearance_m"], case=case),
+        Row("mode switches", "count", m["mode_switches"], case=case),
+        Row("turn reversals", "count", m["heading_reversals"], case=case),
+    ]  # fmt: skip
 
 
 def _run(name: str, controller: str | None = None, **params: Any) -> tuple[Any, Any]:
@@ -83,8 +96,19 @@ def fig_5_4(out: Path) -> FigureResult:
     works = m_band["reached_goal"] and not band.collided
     oscillates = m_none["heading_reversals"] > m_blend["heading_reversals"]
     fails_concave = not m_trap["reached_goal"]
-    held = [works, oscillates, fails_concave]
-    verdict: Verdict = "agrees" if all(held) else "partly" if any(held) else "differs"
+    wall, single = "wall, band 10-12 cm", "wall, single 10 cm threshold (listing A.6)"
+    table = [
+        Row("reaches the goal without collision", "", works, True, "equals", case=wall,
+            source="works with small obstacles"),
+        *_run_rows(m_band, wall),
+        Row("oscillates: more turn reversals than blending on the wall", "", oscillates, True,
+            "equals", case=single, source="produces oscillations",
+            note=f"{m_none['heading_reversals']} against {m_blend['heading_reversals']}"),
+        *_run_rows(m_none, single),
+        Row("reaches the goal", "", m_trap["reached_goal"], False, "equals", case="U-trap",
+            source="fails with concave obstacles"),
+        *_run_rows(m_trap, "U-trap"),
+    ]  # fmt: skip
     return FigureResult(
         caption="Switching between go to goal and avoid past the wall x = 50 cm, 30-70 cm, with "
         "listing A.6's constants (coloured by mode: the run with the 10-12 cm hysteresis band; "
@@ -100,7 +124,14 @@ def fig_5_4(out: Path) -> FigureResult:
             "wall_blending_for_reference": m_blend,
             "u_trap_switching": m_trap,
         },
-        verdict=verdict,
+        rows=table,
+        errata=[
+            Erratum(
+                "departure",
+                "Switching leaves avoid only above 12 cm (a 10-12 cm band); listing A.6 names "
+                "both thresholds but uses only the first (both runs are drawn).",
+            )
+        ],
         explanation=(
             f"Past the wall it {'reaches' if works else 'does not reach'} the goal "
             f"(min clearance {m_band['min_clearance_m']} m). With the listing's single "
@@ -125,7 +156,34 @@ def fig_5_6(out: Path) -> FigureResult:
     s = blending_sigma(d, gamma)
     increasing = bool(np.all(np.diff(s) > 0))
     at = {f"sigma_at_{v:g}cm": round(float(blending_sigma(v, gamma)), 4) for v in (0, 2, 5, 10)}
-    verdict: Verdict = "partly" if increasing else "agrees"
+    table = [
+        Row(f"sigma at {v:g} cm", "1", at[f"sigma_at_{v:g}cm"], 1.0 - math.exp(-gamma * v),
+            tol_abs=1e-4, source="eq 5.8")
+        for v in (0, 2, 5, 10)
+    ]  # fmt: skip
+    table += [
+        Row(
+            "sigma as d_o grows",
+            "",
+            "rises" if increasing else "decays",
+            "decays",
+            "equals",
+            source="section 5.2: 'an exponential decay'",
+        ),
+        Row("distance where sigma reaches 63 %", "cm", 1.0 / gamma, note="1 / gamma"),
+    ]
+    errata = (
+        [
+            Erratum(
+                "thesis",
+                f"Eq 5.8's sigma rises from 0 to 1 ({at['sigma_at_2cm']} at 2 cm, "
+                f"{at['sigma_at_10cm']} at 10 cm); the 'exponential decay' of the text is "
+                "1 - sigma's.",
+            )
+        ]
+        if increasing
+        else []
+    )
     return FigureResult(
         caption="sigma(d_o) = 1 - exp(-gamma d_o) at gamma = 0.5 /cm (50 /m) against the obstacle "
         "distance d_o in cm.",
@@ -133,7 +191,8 @@ def fig_5_6(out: Path) -> FigureResult:
         parameters={"gamma_per_cm": gamma, "gamma_per_m": gamma * 100.0},
         claim="sigma is an exponential decay whose rate depends on d_o and gamma (eq 5.8).",
         measured={**at, "increasing": increasing, "d_at_63_percent_cm": 1.0 / gamma},
-        verdict=verdict,
+        rows=table,
+        errata=errata,
         explanation=(
             "Eq 5.8 is what we plot. sigma rises from 0 at the obstacle to 1 far from it "
             f"({at['sigma_at_2cm']} at 1/gamma = 2 cm, {at['sigma_at_10cm']} at 10 cm): it is "
@@ -163,8 +222,19 @@ def fig_5_7(out: Path) -> FigureResult:
     smoother = m_blend["heading_reversals"] < m_switch["heading_reversals"]
     reached_wall = m_blend["reached_goal"]
     not_ensured = not (m_trap["reached_goal"] and m_low["reached_goal"])
-    held = [smoother, not_ensured]
-    verdict: Verdict = "agrees" if all(held) else "partly" if any(held) else "differs"
+    wall = "wall, gamma = 0.2 /cm (listing A.7)"
+    table = [
+        Row("smoother: fewer turn reversals than switching", "", smoother, True, "equals",
+            case=wall, source="a smoother path than switching",
+            note=f"{m_blend['heading_reversals']} against {m_switch['heading_reversals']}"),
+        Row("reaches the goal", "", reached_wall, case=wall),
+        *_run_rows(m_blend, wall),
+        Row("reaches the goal at both gamma = 10 and 5 /m", "",
+            not not_ensured, False, "equals", case="U-trap",
+            source="does not ensure the goal is reached"),
+        *_run_rows(m_trap, "U-trap, gamma = 10 /m"),
+        *_run_rows(m_low, "U-trap, gamma = 5 /m"),
+    ]  # fmt: skip
 
     def outcome(m: dict[str, Any]) -> str:
         return "reaches the goal" if m["reached_goal"] else m["status"]
@@ -183,7 +253,14 @@ def fig_5_7(out: Path) -> FigureResult:
             "u_trap_blending_default": m_trap,
             "u_trap_blending_gamma_5_per_m": m_low,
         },
-        verdict=verdict,
+        rows=table,
+        errata=[
+            Erratum(
+                "departure",
+                "gamma = 0.2 /cm as listing A.7 (the text says 0.5 /cm), and the speed uses "
+                "the distance as eq 5.9 does where the listing squares it.",
+            )
+        ],
         explanation=(
             f"Past the wall blending {outcome(m_blend)} with {m_blend['heading_reversals']} "
             f"turn reversals against switching's {m_switch['heading_reversals']}"
@@ -224,7 +301,38 @@ def fig_5_9(out: Path) -> FigureResult:
     others_pass_fig59 = (
         m["fig5.9_switching"]["reached_goal"] and m["fig5.9_blending"]["reached_goal"]
     )
-    verdict: Verdict = "agrees" if handles else "differs"
+
+    def clear(k: str) -> bool:
+        return bool(m[k]["reached_goal"] and (m[k]["min_clearance_m"] or 0.0) > 0)
+
+    world, trap_case = "Fig 5.9 world", "U-trap"
+    table = [
+        Row("boundary following reaches the goal without collision", "",
+            clear("fig5.9_boundary_following"), True, "equals", case=world,
+            source="avoids maze-like obstacles"),
+        *_run_rows(m["fig5.9_boundary_following"], world),
+        Row("switching reaches the goal", "", m["fig5.9_switching"]["reached_goal"], case=world,
+            note="the thesis implies it fails here"),
+        Row("blending reaches the goal", "", m["fig5.9_blending"]["reached_goal"], case=world,
+            note="the thesis implies it fails here"),
+        Row("boundary following reaches the goal without collision", "",
+            clear("u_trap_boundary_following"), True, "equals", case=trap_case,
+            source="avoids concave obstacles"),
+        *_run_rows(m["u_trap_boundary_following"], trap_case),
+        Row("switching reaches the goal", "", m["u_trap_switching"]["reached_goal"], False,
+            "equals", case=trap_case, source="where switching fails"),
+    ]  # fmt: skip
+    errata = (
+        [
+            Erratum(
+                "thesis",
+                "The Fig 5.9 world is no trap for the other behaviours: switching and blending "
+                "reach its goal too (the U-trap is the concave case).",
+            )
+        ]
+        if others_pass_fig59
+        else []
+    )
     return FigureResult(
         caption="Boundary following (coloured by mode) round the four walls reconstructed from "
         "listing A.8, with its constants; switching with its defaults dashed.",
@@ -240,7 +348,8 @@ def fig_5_9(out: Path) -> FigureResult:
         claim="Boundary following avoids maze-like and concave obstacles where switching and "
         "blending fail (sections 5.3.2, 5.4).",
         measured=m,
-        verdict=verdict,
+        rows=table,
+        errata=errata,
         explanation=(
             f"Boundary following reaches the goal in the Fig 5.9 world in "
             f"{m['fig5.9_boundary_following']['time_to_goal_s']} s and in the U-trap in "
@@ -291,6 +400,20 @@ def compare_job(out: Path) -> FigureResult:
         parameters={"robot_radius_m": 0.0595, "reversal_deadband_rad_s": 0.05},
         claim="Beyond the thesis: the behaviours of Chapter 5 and its future work side by side.",
         measured={"per_behaviour": by_behaviour, "rows": rows},
+        rows=[
+            row
+            for k, v in by_behaviour.items()
+            for row in (
+                Row(
+                    "worlds where it reaches the goal",
+                    "count",
+                    v["reached"],
+                    case=k,
+                    note=f"of {v['worlds']}",
+                ),
+                Row("worlds where it collides", "count", v["collided"], case=k),
+            )
+        ],
         verdict="new",
         explanation=(
             "Goals reached out of "
