@@ -155,3 +155,54 @@ def test_settling_time_helper():
     t = np.arange(5.0)
     assert ch4.settling_time(t, np.array([0.0, 0.5, 1.1, 1.0, 1.0]), 1.0, 0.2) == 2.0
     assert ch4.settling_time(t, np.array([0.0, 0.5, 1.0, 1.0, 2.0]), 1.0, 0.2) is None
+
+
+def _is_number(v):
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+@pytest.mark.parametrize("fig_id", CH4_IDS)
+def test_every_job_declares_rows_with_units_and_its_verdict_follows(results, fig_id):
+    from diffdrive.report.jobs import figure_verdict
+
+    r = results[1][fig_id]
+    assert r.rows
+    assert any(row.verdict != "info" for row in r.rows)  # every chapter 4 figure is judged
+    for row in r.rows:
+        if _is_number(row.ours):
+            assert row.unit, f"{fig_id}: {row.quantity} has no unit"
+    assert r.verdict == figure_verdict(r.rows)
+
+
+def test_table_rows_carry_the_analysis_cell_verdicts(results):
+    t = results[1]["table4.1"]
+    design_rows = [row for row in t.rows if row.source == "Table 4.1"]
+    cells = []
+    for r in t.measured["rows"]:
+        cells += [r["settling_verdict"], r["overshoot_verdict"]]
+    assert [row.verdict for row in design_rows] == [
+        "agrees" if c == "agrees" else "differs" for c in cells
+    ]
+    # the overshoots the closing note gives: 24.8 % and 24.0 % against 10 % and 5 %
+    over = {row.case: row for row in design_rows if row.quantity == "overshoot"}
+    assert over["g = 5, z = 5"].ours == pytest.approx(24.8, abs=0.1)
+    assert over["g = 9, z = 5.5"].ours == pytest.approx(24.0, abs=0.1)
+    assert any("overshoots" in e.text for e in t.errata)
+
+
+def test_posture_roots_row_and_erratum(results):
+    r = results[1]["fig4.24"]
+    real = [row for row in r.rows if row.quantity == "roots of the eq 4.52 matrix real"]
+    # (k_theta - k_s)^2 < 4 k_s k_theta at (0.1, 0.4) and (0.3, 0.4): 0.09 < 0.16, 0.01 < 0.48
+    assert [row.ours for row in real] == [False, False]
+    assert all(row.verdict == "differs" for row in real)
+    assert any("Eq 4.53" in e.text for e in r.errata)
+    assert not results[1]["fig4.25"].errata  # listed once per sweep
+
+
+def test_eq_4_9_numerator_row(results):
+    rows = {row.quantity: row for row in results[1]["fig4.9"].rows if row.case == "eq 4.9"}
+    assert rows["numerator of H/s"].ours == pytest.approx(7.5 * 3300)
+    assert rows["numerator of H/s"].thesis == 24570
+    assert rows["numerator of H/s"].verdict == "differs"
+    assert any("24570" in e.text and "24750" in e.text for e in results[1]["fig4.9"].errata)

@@ -50,3 +50,18 @@ def test_fig5_6_sigma_values(tmp_path):
     assert m["sigma_at_0cm"] == 0.0
     assert m["sigma_at_2cm"] == pytest.approx(1 - 0.36788, abs=1e-4)
     assert m["increasing"]
+
+
+@pytest.mark.parametrize("fig", CH5)
+def test_ch5_rows_have_units_and_give_the_verdict(fig, tmp_path):
+    from diffdrive.report.jobs import figure_verdict
+
+    result = jobs()[fig].func(tmp_path)
+    assert result.rows
+    for row in result.rows:
+        if isinstance(row.ours, int | float) and not isinstance(row.ours, bool):
+            assert row.unit, f"{fig}: {row.quantity} has no unit"
+    assert result.verdict == figure_verdict(result.rows)
+    if fig == "fig5.6":
+        decays = next(r for r in result.rows if r.quantity == "sigma as d_o grows")
+        assert (decays.ours, decays.thesis, decays.verdict) == ("rises", "decays", "differs")

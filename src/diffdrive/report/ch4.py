@@ -984,10 +984,16 @@ def _sweep_errata(rows: Sequence[dict[str, Any]], system: str) -> list[Erratum]:
     if outside_reached:
         lost = "heading error" if system == "cartesian" else "approach and pointing angles"
         gains = _fmt_list([r["k_s"] for r in outside_reached])
+        fixed = [r for r in outside_reached if r.get("predicted_fixed_heading_error_rad", 0) > 0]
         extra = (
             " (it settles at "
-            + _fmt_list([r["predicted_fixed_heading_error_rad"] for r in outside_reached])
-            + " rad and the robot spirals in)"
+            + ", ".join(
+                f"{r['predicted_fixed_heading_error_rad']:.3g} rad at k_s = {r['k_s']:g}"
+                for r in fixed
+            )
+            + " and the robot spirals in)"
+            if system == "cartesian" and fixed
+            else ""
             if system == "cartesian"
             else " (they keep swinging while the distance shrinks)"
         )
