@@ -64,7 +64,8 @@ def test_summary_has_the_required_keys(traj):
 def test_plot_draws_true_and_odometry_paths(traj):
     import matplotlib.pyplot as plt
 
-    ax = traj.plot()
+    fig = traj.plot()
+    ax = fig.axes[0]  # the Figure comes back, so that a notebook shows it inline
     labels = [line.get_label() for line in ax.get_lines()]
     assert "true path" in labels
     assert "odometry" in labels

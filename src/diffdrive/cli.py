@@ -90,8 +90,7 @@ def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path
     if plot:
         from .plotting.trajectory import save_figure
 
-        ax = traj.plot(world=world)
-        written.append(save_figure(ax.figure, out / "trajectory.png"))
+        written.append(save_figure(traj.plot(world=world), out / "trajectory.png"))
     return written
 
 

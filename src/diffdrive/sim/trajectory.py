@@ -40,6 +40,37 @@ def _frozen(a: NDArray[Any]) -> NDArray[Any]:
     return a
 
 
+def _show_figures_inline() -> None:
+    """In a running IPython kernel, display matplotlib Figures as PNG (once per session).
+
+    Our figures are made without pyplot, so the inline backend never registers them; this
+    registers a PNG formatter for :class:`matplotlib.figure.Figure` with the kernel itself,
+    which needs no backend to be chosen. Outside IPython it does nothing.
+    """
+    import sys
+
+    ipython_module = sys.modules.get("IPython")
+    if ipython_module is None:
+        return
+    shell = ipython_module.get_ipython()
+    if shell is None:
+        return
+    from matplotlib.figure import Figure
+
+    formatter = shell.display_formatter.formatters["image/png"]
+    if Figure in formatter.type_printers:  # already shown (pyplot's inline backend, or us)
+        return
+
+    def png(fig: Any) -> bytes:
+        import io
+
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+        return buf.getvalue()
+
+    formatter.for_type(Figure, png)
+
+
 @dataclass(frozen=True, eq=False)
 class Trajectory:
     """What one run recorded.
@@ -208,13 +239,57 @@ class Trajectory:
         return target
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw the path (true and odometry) and the goal; returns the matplotlib Axes.
+        """Draw the path (true and odometry), the start and the goal.
 
-        Pass ``world=`` to draw the obstacles too.
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new Figure (not attached to pyplot) when omitted.
+        **kwargs
+            Passed to :func:`diffdrive.plotting.trajectory.plot_trajectory`: ``world=`` draws
+            the obstacles too, ``odometry=False`` leaves out the estimate.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on (its first Axes is the path), so that a notebook shows it
+            inline as the value of a cell.
         """
         from ..plotting.trajectory import plot_trajectory
 
-        return plot_trajectory(self, ax=ax, **kwargs)
+        fig = plot_trajectory(self, ax=ax, **kwargs).figure
+        _show_figures_inline()
+        return fig
+
+    def _repr_html_(self) -> str:
+        """A compact summary table for Jupyter."""
+        import html
+
+        def num(v: float | None, unit: str, digits: int = 4) -> str:
+            return "—" if v is None else f"{v:.{digits}g} {unit}".strip()
+
+        fp = self.final_pose
+        duration = float(self.time[-1]) if len(self.time) else 0.0
+        rows = [
+            ("status", self.status),
+            ("time to goal", "never" if self.time_to_goal is None else num(self.time_to_goal, "s")),
+            ("final pose", f"({fp[0]:.4g} m, {fp[1]:.4g} m, {float(wrap_to_pi(fp[2])):.4g} rad)"),
+            ("distance to goal", num(self.final_distance, "m")),
+            ("path length", num(self.path_length, "m")),
+            ("least clearance", num(self.min_clearance, "m")),
+            ("odometry error", num(self.odometry_error, "m")),
+            ("mode switches", str(self.mode_switches)),
+            ("samples", f"{len(self.time)} over {num(duration, 's')}"),
+        ]
+        body = "".join(
+            f"<tr><th style='text-align:left'>{html.escape(k)}</th>"
+            f"<td style='text-align:left'>{html.escape(v)}</td></tr>"
+            for k, v in rows
+        )
+        return (
+            f"<table class='diffdrive-trajectory'><caption style='text-align:left'>"
+            f"<b>Trajectory</b> {html.escape(self.scenario)}</caption>{body}</table>"
+        )
 
     def __repr__(self) -> str:
         ttg = "never" if self.time_to_goal is None else f"{self.time_to_goal:.3f} s"
