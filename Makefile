@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test lint typecheck native pytest bench firmware clean
+.PHONY: demo test lint typecheck native pytest bench firmware docs clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -15,6 +15,21 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	$(BIN)/diffdrive reproduce --out $(OUT)
+
+# the documentation site (Sphinx, furo, numpydoc, myst-nb) into docs/_build/html; warnings are
+# errors and every tutorial is executed. The firmware tutorial needs the C core (SIL); its HIL
+# part runs where simavr and gcc-avr are installed (sh hil/install-deps.sh).
+DOCS_STAMP := $(VENV)/.docs-installed
+$(DOCS_STAMP): pyproject.toml $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
+	@touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	$(MAKE) -C firmware shared
+	@if command -v simavr >/dev/null 2>&1 && command -v avr-gcc >/dev/null 2>&1; then \
+		$(MAKE) -C firmware avr && $(MAKE) -C hil all; \
+	else echo "docs: no simavr/gcc-avr here: the HIL part of the firmware tutorial says so"; fi
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 test: lint typecheck pytest firmware
 
@@ -47,4 +62,4 @@ bench: $(STAMP)
 	$(BIN)/python bench/run.py
 
 clean:
-	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build
+	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build docs/_build docs/_generated
