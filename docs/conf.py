@@ -112,6 +112,15 @@ def _tidy_docstring(app, what, name, obj, options, lines) -> None:  # noqa: ANN0
         lines[i] = re.sub(r"(?<![\\`|])\|(?=[^\s|])([^|`\n]*?[^\s|])\|(?![|_])", r"\\|\1\\|", line)
     if what != "module":
         return
+    # a definition list's next term must follow a blank line, or docutils warns
+    i = 1
+    while i < len(lines):
+        if lines[i + 1 : i + 2] and set(lines[i + 1].strip()) == {"-"}:
+            break  # numpydoc sections from here on
+        here, before = lines[i], lines[i - 1]
+        if here.strip() and not here[0].isspace() and before.strip() and before[0].isspace():
+            lines.insert(i, "")
+        i += 1
     for i in range(len(lines) - 1):
         title, rule = lines[i].strip(), lines[i + 1].strip()
         if title and rule and set(rule) == {"-"} and len(rule) == len(title):

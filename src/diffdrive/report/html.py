@@ -46,7 +46,7 @@ section.figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
            white-space: nowrap; }
 .agrees { background: #2e7d32; } .differs { background: #c62828; }
 .partly { background: #a34400; } .new { background: #1565c0; } .error { background: #6a1b9a; }
-.info { background: #5b6166; }
+a.anchor { font-weight: 400; text-decoration: none; margin-left: 0.3em; }
 table { border-collapse: collapse; margin: 0.4em 0 0.8em; }
 td, th { border-bottom: 1px solid #ddd; padding: 3px 10px; text-align: left;
          vertical-align: top; }
@@ -131,7 +131,9 @@ def _figure(fig_id: str, r: Mapping[str, Any]) -> str:
     others = [f for f in files if not f.lower().endswith(".png")]
     parts = [
         f'<section class="figure" id="{_e(fig_id)}" aria-labelledby="{_e(fig_id)}-h">',
-        f'<h3 id="{_e(fig_id)}-h">{_e(fig_id)}: {_e(title)} {_badge(verdict)}</h3>',
+        f'<h3 id="{_e(fig_id)}-h">{_e(fig_id)}: {_e(title)} {_badge(verdict)} '
+        f'<a class="anchor noprint" href="#{_e(fig_id)}" aria-label="link to {_e(fig_id)}">#</a>'
+        "</h3>",
     ]
     alt = r.get("caption") or title
     for img in images:
