@@ -52,13 +52,14 @@ __all__ = [
     "declare",
     "index_of",
     "param",
+    "require_prefix",
 ]
 
 #: Largest magnitude a declared number may take: beyond it products of a few parameters
 #: overflow double precision.
 MAX_MAGNITUDE = 1e12
 
-_KINDS = ("float", "int", "bool", "points")
+_KINDS = ("float", "int", "bool", "choice", "points")
 
 
 def param(
@@ -73,6 +74,7 @@ def param(
     kind: str = "float",
     inf: bool = False,
     min_points: int = 1,
+    choices: Sequence[str] = (),
 ) -> Any:
     """Declare one parameter of a law (a dataclass field with its metadata).
 
@@ -86,16 +88,21 @@ def param(
         One line: what the parameter does (and what goes wrong when it is wrong).
     gt, ge, lt, le : float, optional
         Allowed range: ``> gt``, ``>= ge``, ``< lt``, ``<= le``.
-    kind : {"float", "int", "bool", "points"}
-        A number, a whole number, a switch (packed as 0/1) or a list of ``[x, y]`` points
-        (packed as their count then the coordinates; at most one per law, declared last).
+    kind : {"float", "int", "bool", "choice", "points"}
+        A number, a whole number, a switch (packed as 0/1), one of ``choices`` (a string,
+        packed as its index) or a list of ``[x, y]`` points (packed after the numbers as their
+        count then the coordinates; at most one per law).
     inf : bool
         Whether ``inf`` is allowed (it means "no limit").
     min_points : int
         Fewest points a ``points`` parameter takes.
+    choices : sequence of str
+        The names a ``choice`` parameter takes.
     """
     if kind not in _KINDS:
         raise ValueError(f"kind must be one of {_KINDS}, got {kind!r}")
+    if (kind == "choice") != bool(choices):
+        raise ValueError("a choice parameter needs its choices, and only it")
     meta = {
         "unit": unit,
         "doc": doc,
@@ -106,6 +113,7 @@ def param(
         "kind": kind,
         "inf": inf,
         "min_points": min_points,
+        "choices": tuple(choices),
     }
     if kind == "points" and default is not dataclasses.MISSING:
         pts = tuple(tuple(float(c) for c in p) for p in default)
@@ -123,6 +131,16 @@ def _range_text(m: dict[str, Any]) -> str:
 
 def _check_number(name: str, value: Any, m: dict[str, Any]) -> float:
     kind = m["kind"]
+    if kind == "choice":
+        if not isinstance(value, str) or value not in m["choices"]:
+            from .params import did_you_mean
+
+            hint = did_you_mean(str(value), list(m["choices"])) if isinstance(value, str) else ""
+            raise ParameterError(
+                f"{name} must be one of {', '.join(m['choices'])}, got {_short(value)}{hint}",
+                field=name,
+            )
+        return float(m["choices"].index(value))
     if kind == "bool":
         if not isinstance(value, bool):
             raise ParameterError(f"{name} must be true or false, got {value!r}", field=name)
@@ -159,19 +177,36 @@ def _check_number(name: str, value: Any, m: dict[str, Any]) -> float:
 
 
 def _check_points(name: str, value: Any, m: dict[str, Any]) -> tuple[tuple[float, float], ...]:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a list of [x, y] points", field=name) from None
-    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < m["min_points"]:
+    if isinstance(value, str | bytes) or not hasattr(value, "__len__"):
+        raise ParameterError(f"{name} must be a list of [x, y] points [m]", field=name)
+    points = []
+    for i, point in enumerate(value):
+        if isinstance(point, str | bytes) or not hasattr(point, "__len__") or len(point) != 2:
+            raise ParameterError(
+                f"{name}[{i}] must be [x, y] (two numbers), got {_short(point)}", field=name
+            )
+        pair = []
+        for c in point:
+            if isinstance(c, bool) or not isinstance(c, int | float | np.integer | np.floating):
+                raise ParameterError(
+                    f"{name}[{i}] must hold numbers, got {_short(point)}", field=name
+                )
+            if not math.isfinite(float(c)) or abs(float(c)) > MAX_MAGNITUDE:
+                raise ParameterError(
+                    f"{name}[{i}] must be finite and within +-{MAX_MAGNITUDE:g}, got "
+                    f"{_short(point)}",
+                    field=name,
+                )
+            pair.append(float(c))
+        points.append((pair[0], pair[1]))
+    if len(points) < m["min_points"]:
         raise ParameterError(
-            f"{name} must be a list of at least {m['min_points']} [x, y] point(s), "
-            f"got shape {arr.shape}",
+            f"{name} must hold at least one [x, y] point"
+            if m["min_points"] == 1
+            else f"{name} must hold at least {m['min_points']} [x, y] points",
             field=name,
         )
-    if not np.all(np.isfinite(arr)) or np.any(np.abs(arr) > MAX_MAGNITUDE):
-        raise ParameterError(f"{name} must be finite points within +-1e12 m", field=name)
-    return tuple((float(a), float(b)) for a, b in arr)
+    return tuple(points)
 
 
 def _short(value: Any, limit: int = 40) -> str:
@@ -185,6 +220,19 @@ def index_of(cls: type) -> Any:
     if index is None:
         raise TypeError(f"{cls.__name__} is not a declared config class (use @declare)")
     return index
+
+
+def require_prefix(cls: type, prefix: type) -> None:
+    """Fail unless ``cls`` packs the parameters of ``prefix`` first, at the same offsets.
+
+    A law that hands its packed parameters to another law's compiled code (as the path
+    tracker does to the cartesian law) states it with this, next to its declaration.
+    """
+    a, b = index_of(cls), index_of(prefix)
+    if a._fields[: len(b)] != b._fields or tuple(a)[: len(b)] != tuple(b):
+        raise TypeError(
+            f"{cls.__name__} must declare {', '.join(b._fields)} first, as {prefix.__name__} does"
+        )
 
 
 def declared_fields(cls: type) -> list[dataclasses.Field[Any]]:
@@ -209,17 +257,22 @@ def _post_init(self: Any) -> None:
 
 def _pack(self: Any) -> NDArray[np.float64]:
     out: list[float] = []
+    points: tuple[tuple[float, float], ...] | None = None
     for f in declared_fields(type(self)):
         m = f.metadata["diffdrive"]
         value = getattr(self, f.name)
         if m["kind"] == "points":
-            out.append(float(len(value)))
-            for p in value:
-                out.extend((p[0], p[1]))
+            points = value
         elif m["kind"] == "bool":
             out.append(1.0 if value else 0.0)
+        elif m["kind"] == "choice":
+            out.append(float(m["choices"].index(value)))
         else:
             out.append(float(value))
+    if points is not None:  # after the numbers: its count, then x0, y0, x1, y1, ...
+        out.append(float(len(points)))
+        for p in points:
+            out.extend((p[0], p[1]))
     return np.array(out, dtype=np.float64)
 
 
@@ -228,7 +281,10 @@ def _docs(cls: type) -> str:
     for f in declared_fields(cls):
         m = f.metadata["diffdrive"]
         kind = {"float": "float", "int": "int", "bool": "bool", "points": "sequence of [x, y]"}
-        lines.append(f"{f.name} : {kind[m['kind']]}")
+        if m["kind"] == "choice":
+            lines.append(f"{f.name} : {{{', '.join(repr(c) for c in m['choices'])}}}")
+        else:
+            lines.append(f"{f.name} : {kind[m['kind']]}")
         text = m["doc"].rstrip(".")
         if m["unit"]:
             text += f" [{m['unit']}]"
@@ -252,9 +308,10 @@ def declare(cls: type) -> type:
     """Make ``cls`` a frozen config class whose fields are :func:`param` declarations.
 
     Adds validation (``__post_init__``: every field against its declaration, then the class's
-    own ``check()`` for rules across fields), ``pack()`` (the floats the compiled step reads,
-    in field order), ``index`` (a named tuple of each parameter's offset in the packed array;
-    a ``points`` parameter's offset is that of its count) and the docstring's ``Attributes``.
+    own ``check()`` for rules across fields), ``pack()`` (the floats the compiled step reads:
+    the numbers in field order, then a ``points`` parameter's count and coordinates), ``index``
+    (a named tuple of each parameter's offset in the packed array; a ``points`` parameter's
+    offset is that of its count) and the docstring's ``Attributes``.
     """
     own_post = cls.__dict__.get("__post_init__")
     if own_post is not None:
@@ -264,15 +321,14 @@ def declare(cls: type) -> type:
     dc: Any = dataclasses.dataclass(frozen=True)(cls)
     names: list[str] = []
     offsets: list[int] = []
-    at = 0
     fields = declared_fields(dc)
-    for i, f in enumerate(fields):
+    points = [f for f in fields if f.metadata["diffdrive"]["kind"] == "points"]
+    if len(points) > 1:
+        raise TypeError(f"{cls.__name__}: at most one points parameter")
+    scalars = [f for f in fields if f not in points]
+    for i, f in enumerate(scalars + points):
         names.append(f.name)
-        offsets.append(at)
-        if f.metadata["diffdrive"]["kind"] == "points":
-            if i != len(fields) - 1:
-                raise TypeError(f"{cls.__name__}.{f.name}: a points parameter must be last")
-        at += 1
+        offsets.append(i)
     dc.index = _named(f"{cls.__name__}Index", names, offsets)
     dc.__doc__ = (dc.__doc__ or "").rstrip() + _docs(dc)
     return dc
