@@ -29,8 +29,10 @@ resampling when the effective sample size falls below half the particles, and (`
 the random-particle injection of augmented Monte Carlo localisation (Thrun, Burgard and Fox,
 *Probabilistic Robotics*, table 8.3): the long- and short-term averages of the measurement
 likelihood decide how many particles are redrawn uniformly inside ``bounds``, which is what
-recovers a kidnapped robot. Its reported mean and covariance are the particles' weighted
-moments (heading by circular mean).
+recovers a kidnapped robot; a newcomer starts with a small weight (``INJECTED_LOG_WEIGHT``)
+so that it does not move the reported estimate before a reading supports it. The reported
+mean and covariance are the particles' weighted moments (heading by circular mean), taken
+after the update and before resampling.
 """
 
 from __future__ import annotations
@@ -85,6 +87,10 @@ X_WSLOW, X_WFAST = 15, 16  # augmented MCL likelihood averages
 X_Z = 24  # 24..: this sample's readings (Z_FIELDS per beacon), for records and animation
 X_PART = X_Z + Z_FIELDS * MAX_BEACONS  # particles x, y, theta (3 M), log weights (M), buffer (3 M)
 
+#: Log weight of an injected particle relative to a survivor of resampling: it counts for
+#: next to nothing in the reported moments until a reading supports it (then its likelihood,
+#: against a lost cloud's, wins by far more than this).
+INJECTED_LOG_WEIGHT = -10.0
 #: Counter space of the particle filter's random numbers: 8 per particle and step.
 PF_COUNTER = 1 << 50
 
@@ -410,6 +416,7 @@ def pf_update(
         x[lw + i] += ll
         avg += math.exp(ll / n_used)  # per-reading likelihood, comparable across samples
     avg /= m
+    _pf_moments(x, p)  # report the weighted posterior; resampling prepares the next sample
     if p[E_AUGMENTED] != 0.0:
         if x[X_WSLOW] == 0.0:
             x[X_WSLOW] = avg
@@ -450,6 +457,7 @@ def pf_update(
         x[lw + i] = 0.0
         if inject > 0.0 and uniform(key, base + 8 * i + 3) < inject:
             _uniform_pose(x, p, i, key, base + 8 * i + 4)
+            x[lw + i] = INJECTED_LOG_WEIGHT
 
 
 # --- one entry point ----------------------------------------------------------------------
@@ -518,8 +526,8 @@ def estimator_step(
         ekf_update(x, p, z)
     else:
         pf_predict(x, p, nl, nr, key, k)
+        _pf_moments(x, p)  # the prediction's moments (the update replaces them if it fuses)
         pf_update(x, p, z, key, k)
-        _pf_moments(x, p)
 
 
 @njit(parallel=True, cache=True, **WITH_REFCOUNT)
