@@ -373,6 +373,33 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    """UMBmark on recorded square runs: the wheel-diameter ratio and effective separation."""
+    from .estimation.umbmark import load_square_run, umbmark
+
+    runs = [load_square_run(f) for f in args.runs]
+    cal = umbmark(runs, side=args.side, wheel_separation=args.wheel_separation)
+    summary = cal.summary()
+    if args.json:
+        _emit(json.dumps(summary, indent=2) + "\n", args.out)
+        return EXIT_OK
+    fo = cal.first_order
+    text = (
+        f"UMBmark: {cal.n_cw} cw and {cal.n_ccw} ccw runs round a {cal.side:g} m square\n"
+        f"  end-point error centres [m]: cw ({cal.centre_cw[0]:+.4f}, {cal.centre_cw[1]:+.4f}),"
+        f" ccw ({cal.centre_ccw[0]:+.4f}, {cal.centre_ccw[1]:+.4f})\n"
+        f"  diameter ratio E_d = D_R/D_L = {cal.diameter_ratio:.5f} (first order {fo[0]:.5f})\n"
+        f"  separation factor E_b = {cal.separation_factor:.5f} (first order {fo[1]:.5f}):"
+        f" effective separation {cal.separation_factor * args.wheel_separation:.5f} m\n"
+        f"  radius factors: left {summary['left_radius_factor']:.5f},"
+        f" right {summary['right_radius_factor']:.5f}\n"
+        f"  largest end-point error: {cal.max_error_before:.4f} m before,"
+        f" {cal.max_error_after:.4f} m with the corrections\n"
+    )
+    _emit(text, args.out)
+    return EXIT_OK
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
@@ -458,6 +485,21 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--chunk-size", type=int, help="grid points per batch (default: all)")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser(
+        "calibrate", help="UMBmark odometry calibration from recorded cw and ccw square runs"
+    )
+    p.add_argument("runs", nargs="+", help="trajectory CSVs (as diffdrive run writes them)")
+    p.add_argument("--side", type=float, help="side of the square [m] (default: from the runs)")
+    p.add_argument(
+        "--wheel-separation",
+        type=float,
+        default=0.099,
+        help="nominal wheel separation the odometry used [m] (default 0.099)",
+    )
+    p.add_argument("--json", action="store_true", help="write JSON instead of text")
+    p.add_argument("--out", help="write to this file instead of standard output")
+    p.set_defaults(func=cmd_calibrate)
 
     p = sub.add_parser("check", help="validate a scenario file")
     p.add_argument("scenario")

@@ -133,11 +133,15 @@ class Faults:
     wheel_radius_error : tuple of float
         Relative error of the true ``(left, right)`` wheel radii: the plant uses
         ``R * (1 + e)``, odometry and controllers the nominal ``R``. Each > -1.
+    wheel_separation_error : float
+        Relative error of the true wheel separation, > -1: the plant turns with
+        ``L * (1 + e)``, odometry and controllers use the nominal ``L``.
     """
 
     slip: float = 0.0
     missed_tick_prob: float = 0.0
     wheel_radius_error: tuple[float, float] = (0.0, 0.0)
+    wheel_separation_error: float = 0.0
 
     def __post_init__(self) -> None:
         check_nonnegative(self, "slip", "missed_tick_prob")
@@ -160,8 +164,18 @@ class Faults:
                 f"wheel_radius_error must be [left, right] relative errors > -1, got {err!r}"
             )
         object.__setattr__(self, "wheel_radius_error", (float(err[0]), float(err[1])))
+        sep = self.wheel_separation_error
+        if isinstance(sep, bool) or not isinstance(sep, int | float) or not -1.0 < sep < math.inf:
+            raise ParameterError(
+                f"wheel_separation_error must be a relative error > -1, got {sep!r}"
+            )
 
     @property
     def any(self) -> bool:
         """Whether any fault is on."""
-        return bool(self.slip or self.missed_tick_prob or any(self.wheel_radius_error))
+        return bool(
+            self.slip
+            or self.missed_tick_prob
+            or any(self.wheel_radius_error)
+            or self.wheel_separation_error
+        )

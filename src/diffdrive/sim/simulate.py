@@ -80,7 +80,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_CTRL_DT] = s.dt * s.control_every
     p[K.P_TICKS_PER_RAD] = r.ticks_per_rev / (2.0 * math.pi)
     p[K.P_INV_R] = 1.0 / r.wheel_radius
-    p[K.P_INV_SEP] = 1.0 / r.wheel_separation
+    p[K.P_INV_SEP] = 1.0 / (r.wheel_separation * (1.0 + f.wheel_separation_error))  # plant only
     wl = r.wheel_loop
     if isinstance(wl, FirmwarePIConfig):
         p[K.P_WLOOP] = K.WHEEL_FIRMWARE
