@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -23,6 +23,7 @@ from .beacons import BeaconMap, BeaconSensor
 __all__ = [
     "EKF",
     "ESTIMATORS",
+    "Estimation",
     "Estimator",
     "ParticleFilter",
     "estimator_from_spec",
@@ -233,3 +234,57 @@ def pack_estimator(
             bounds = est.bounds
         p[F.E_BOUNDS : F.E_BOUNDS + 4] = bounds
     return p
+
+
+@dataclass(frozen=True)
+class Estimation:
+    """What a scenario localises with: a filter, the beacons and the sensor that sees them.
+
+    Attributes
+    ----------
+    estimator : EKF or ParticleFilter
+        The filter, stepped at every control sample.
+    beacons : BeaconMap
+        The landmarks (``beacons:`` in a scenario).
+    sensor : BeaconSensor
+        The beacon sensor (``beacon_sensor:``; default range-bearing, 2 cm and 0.02 rad).
+    """
+
+    estimator: Estimator
+    beacons: BeaconMap
+    sensor: BeaconSensor = field(default_factory=BeaconSensor)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.estimator, EKF | ParticleFilter):
+            raise ParameterError("estimator must be an EKF or a ParticleFilter")
+        if not isinstance(self.beacons, BeaconMap):
+            raise ParameterError("beacons must be a BeaconMap (the estimator needs beacons)")
+        if not isinstance(self.sensor, BeaconSensor):
+            raise ParameterError("beacon_sensor must be a BeaconSensor")
+
+    def pack(self, robot: Robot, start: Sequence[float]) -> NDArray[np.float64]:
+        """The filter's parameter vector (layout ``filters.E_*``)."""
+        return pack_estimator(self.estimator, self.beacons, self.sensor, robot, start)
+
+    @property
+    def state_size(self) -> int:
+        """Floats of filter state."""
+        if isinstance(self.estimator, ParticleFilter):
+            return F.state_size(F.EST_PF, self.estimator.particles)
+        return F.state_size(F.EST_EKF)
+
+    @classmethod
+    def from_spec(cls, beacons: Any, sensor: Any, estimator: Any) -> Estimation:
+        """Build from a scenario's ``beacons:``, ``beacon_sensor:`` and ``estimator:``."""
+        if estimator is None:
+            raise ParameterError("estimator: missing; beacons are used by an estimator")
+        if beacons is None:
+            raise ParameterError("beacons: missing; the estimator needs beacons")
+        bm = BeaconMap.from_spec(beacons)
+        if sensor is None:
+            bs = BeaconSensor()
+        elif isinstance(sensor, Mapping):
+            bs = BeaconSensor.from_mapping(sensor)
+        else:
+            raise ParameterError(f"beacon_sensor must be a mapping, got {sensor!r}")
+        return cls(estimator_from_spec(estimator), bm, bs)

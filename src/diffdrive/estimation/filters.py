@@ -50,6 +50,7 @@ from ..sim.noise import uniform
 from .beacons import MAX_BEACONS, SENSOR_PACK, Z_FIELDS, measure_beacons
 
 __all__ = [
+    "EST_COLUMNS",
     "EST_EKF",
     "EST_PF",
     "PARAM_SIZE",
@@ -63,6 +64,7 @@ __all__ = [
     "estimator_init",
     "estimator_step",
     "estimator_step_batch",
+    "record_estimate",
     "state_size",
 ]
 
@@ -86,6 +88,21 @@ X_NIS, X_NIS_DOF, X_NUSED = 12, 13, 14  # this sample's NIS, its degrees of free
 X_WSLOW, X_WFAST = 15, 16  # augmented MCL likelihood averages
 X_Z = 24  # 24..: this sample's readings (Z_FIELDS per beacon), for records and animation
 X_PART = X_Z + Z_FIELDS * MAX_BEACONS  # particles x, y, theta (3 M), log weights (M), buffer (3 M)
+
+#: Recorded columns of a run with a filter (one row per recorded sample).
+EST_COLUMNS = (
+    "x_est",
+    "y_est",
+    "theta_est",
+    "cov_xx",
+    "cov_xy",
+    "cov_xtheta",
+    "cov_yy",
+    "cov_ytheta",
+    "cov_thetatheta",
+    "nis",
+    "nis_dof",
+)
 
 #: Log weight of an injected particle relative to a survivor of resampling: it counts for
 #: next to nothing in the reported moments until a reading supports it (then its likelihood,
@@ -544,3 +561,22 @@ def estimator_step_batch(
         estimator_step(
             x[i], p[i], ticks[i, 0], ticks[i, 1], truth[i, 0], truth[i, 1], truth[i, 2], keys[i], k
         )
+
+
+@njit(cache=True)
+def record_estimate(
+    x: NDArray[np.float64], erec: NDArray[np.float64], row: int
+) -> None:  # pragma: no cover - compiled
+    """Write the estimate, its covariance (upper triangle) and NIS into ``erec[row]``."""
+    c = X_COV
+    erec[row, 0] = x[X_MEAN]
+    erec[row, 1] = x[X_MEAN + 1]
+    erec[row, 2] = x[X_MEAN + 2]
+    erec[row, 3] = x[c]
+    erec[row, 4] = x[c + 1]
+    erec[row, 5] = x[c + 2]
+    erec[row, 6] = x[c + 4]
+    erec[row, 7] = x[c + 5]
+    erec[row, 8] = x[c + 8]
+    erec[row, 9] = x[X_NIS]
+    erec[row, 10] = x[X_NIS_DOF]

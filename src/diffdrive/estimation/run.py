@@ -208,6 +208,7 @@ def run_estimated(
     out_z = np.zeros((n_samples, nb, Z_FIELDS))
     dt = s.dt
     empty = np.zeros(1)
+    none, no_rec = np.zeros(0), np.zeros((0, len(F.EST_COLUMNS)))  # the kernel's own filter: off
     K.init_state(st, start)
     k, row, i = 0, 0, 0
     step, sample, set_command = F.estimator_step, K.sample_odometry, K.set_command
@@ -247,7 +248,26 @@ def run_estimated(
         if k < kid_k <= k_end:
             k_end = kid_k
         k, row = K.advance(
-            st, p, -1, empty, empty, goal, k, k_end, ce, re, key, rec, row, events, w, sensors, obs
+            st,
+            p,
+            -1,
+            empty,
+            empty,
+            goal,
+            k,
+            k_end,
+            ce,
+            re,
+            key,
+            rec,
+            row,
+            events,
+            w,
+            sensors,
+            obs,
+            none,
+            none,
+            no_rec,
         )
         if k == kid_k:
             st[K.S_X : K.S_TH + 1] = kid_pose

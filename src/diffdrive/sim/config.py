@@ -42,9 +42,10 @@ class SimConfig:
         Heading error [rad] also required when the goal has a heading; ``None`` ignores it.
     stop_at_goal : bool
         End the run when the goal is reached (otherwise run the full duration).
-    feedback : {"truth", "odometry"}
-        Which pose the controller sees: the true pose (as the thesis's simulations) or the
-        odometry estimate (as the robot's firmware).
+    feedback : {"truth", "odometry", "estimate"}
+        Which pose the controller sees: the true pose (as the thesis's simulations), the
+        odometry estimate (as the robot's firmware), or the pose filter's estimate (needs
+        an ``estimator`` and ``beacons`` in the scenario, :mod:`diffdrive.estimation`).
     odometry : {"euler", "arc"}
         How the odometry integrates each sample's ticks (eqs 3.16-3.18 or 3.19-3.21).
     """
@@ -58,7 +59,7 @@ class SimConfig:
     goal_tolerance: float = 0.01
     heading_tolerance: float | None = None
     stop_at_goal: bool = True
-    feedback: Literal["truth", "odometry"] = "truth"
+    feedback: Literal["truth", "odometry", "estimate"] = "truth"
     odometry: Literal["euler", "arc"] = "arc"
 
     def __post_init__(self) -> None:
@@ -88,8 +89,10 @@ class SimConfig:
                     f"control_period ({self.control_period} s) must be a whole number of "
                     f"plant steps dt ({self.dt} s)"
                 )
-        if self.feedback not in ("truth", "odometry"):
-            raise ParameterError(f"feedback must be 'truth' or 'odometry', got {self.feedback!r}")
+        if self.feedback not in ("truth", "odometry", "estimate"):
+            raise ParameterError(
+                f"feedback must be 'truth', 'odometry' or 'estimate', got {self.feedback!r}"
+            )
         if self.odometry not in ("euler", "arc"):
             raise ParameterError(f"odometry must be 'euler' or 'arc', got {self.odometry!r}")
         if not isinstance(self.stop_at_goal, bool):

@@ -22,6 +22,7 @@ from .._jit import NO_REFCOUNT
 from ..angles import wrap_angle
 from ..controllers.dispatch import control_step
 from ..controllers.wheel_pi import wheel_pi_step
+from ..estimation.filters import estimator_init, estimator_step, record_estimate
 from ..kinematics import step_pose
 from ..observation import READING_FIELDS
 from ..odometry import odometry_increment
@@ -328,6 +329,9 @@ def advance(
     w: WorldArrays,
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
 ) -> tuple[int, int]:  # pragma: no cover - compiled
     """Run plant steps ``k0 .. k1 - 1``; return ``(next step, next record row)``.
 
@@ -335,6 +339,10 @@ def advance(
     ``kind < 0`` the caller has set the command (a Python controller) and ``k1 - k0`` must
     not cross a sample boundary. Rows are recorded every ``record_every`` steps (``rec`` may
     have zero rows: then nothing is recorded). Stops early when the run ends.
+
+    With a pose filter (``ep`` not empty: :mod:`diffdrive.estimation`), the filter state
+    ``est`` steps at every sample after the odometry, ``P_FEEDBACK = 2`` drives on its
+    estimate, and ``erec`` gets its record next to ``rec``'s rows.
     """
     n_rows = rec.shape[0]
     k = k0
@@ -346,8 +354,14 @@ def advance(
             if sensors.shape[0] > 0:
                 sense_all(w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, obs)
             sample_odometry(st, p)
+            if ep.shape[0] > 0:  # --- estimation: the filter steps on the sample's ticks
+                estimator_step(
+                    est, ep, st[S_SAMPLE_TL], st[S_SAMPLE_TR], st[S_X], st[S_Y], st[S_TH], key, k
+                )
             if p[P_FEEDBACK] == 0.0:
                 x, y, th = st[S_X], st[S_Y], st[S_TH]
+            elif p[P_FEEDBACK] == 2.0:
+                x, y, th = est[0], est[1], est[2]
             else:
                 x, y, th = st[S_XO], st[S_YO], st[S_THO]
             v, om = control_step(
@@ -367,6 +381,8 @@ def advance(
             next_record += record_every
             if row < n_rows:
                 record_row(st, rec, row, obs)
+                if ep.shape[0] > 0:
+                    record_estimate(est, erec, row)
                 row += 1
         plant_step(st, p, k, key)
         k += 1
@@ -422,10 +438,18 @@ def run_one(
     w: WorldArrays,
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
 ) -> int:  # pragma: no cover - compiled
-    """Run one robot with a built-in controller from rest to the end; return rows recorded."""
+    """Run one robot with a built-in controller from rest to the end; return rows recorded.
+
+    The final row of ``erec`` (with a filter) is the caller's to write (``finish`` adds it).
+    """
     init_state(st, start)
     obs[0] = 0.0
+    if ep.shape[0] > 0:
+        estimator_init(est, ep, key)
     k, row = advance(
         st,
         p,
@@ -444,6 +468,9 @@ def run_one(
         w,
         sensors,
         obs,
+        est,
+        ep,
+        erec,
     )
     return finish(st, n_steps, k, rec, row, obs)
 
@@ -467,6 +494,9 @@ def run_batch(
     w: WorldArrays,
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
 ) -> None:  # pragma: no cover - compiled
     """Run N robots (leading axis of every array but the shared world and sensors)."""
     for i in prange(st.shape[0]):
@@ -487,4 +517,7 @@ def run_batch(
             w,
             sensors,
             obs[i],
+            est[i],
+            ep[i],
+            erec[i],
         )

@@ -78,6 +78,7 @@ class Scenario:
     bounds: tuple[float, ...] | None = None
     sensors: tuple[Any, ...] = ()
     world: World | None = None
+    estimation: Any = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", _vector("start", self.start, (3,)))
@@ -91,6 +92,15 @@ class Scenario:
             raise ParameterError("start must be finite")
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
         object.__setattr__(self, "sensors", tuple(self.sensors))
+        if self.estimation is not None:
+            from ..estimation.config import Estimation
+
+            if not isinstance(self.estimation, Estimation):
+                raise ParameterError("estimation must be a diffdrive.estimation.Estimation")
+        if self.sim.feedback == "estimate" and self.estimation is None:
+            raise ParameterError(
+                "simulation.feedback: estimate needs an estimator (and beacons) in the scenario"
+            )
         from ..controllers.wheel_pi import ContinuousPIConfig
         from .sensing import pack_sensors
 

@@ -73,7 +73,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_GTOL] = s.goal_tolerance
     p[K.P_HTOL] = math.inf if s.heading_tolerance is None else s.heading_tolerance
     p[K.P_ODOM] = INTEGRATORS[s.odometry]
-    p[K.P_FEEDBACK] = 0.0 if s.feedback == "truth" else 1.0
+    p[K.P_FEEDBACK] = {"truth": 0.0, "odometry": 1.0, "estimate": 2.0}[s.feedback]
     p[K.P_RADIUS] = r.footprint_radius
     p[K.P_DCGAIN] = r.motor.dc_gain
     p[K.P_STOP] = 1.0 if s.stop_at_goal else 0.0
@@ -112,6 +112,30 @@ def _n_rows(scenario: Scenario) -> int:
     return rows
 
 
+def _estimation(scenario: Scenario, rows: int) -> tuple[NDArray[np.float64], ...]:
+    """The filter's state, parameters and record arrays (empty without one)."""
+    from ..estimation.filters import EST_COLUMNS
+
+    e = scenario.estimation
+    if e is None:
+        return np.zeros(0), np.zeros(0), np.zeros((0, len(EST_COLUMNS)))
+    return (
+        np.zeros(e.state_size),
+        e.pack(scenario.robot, scenario.start),
+        np.zeros((rows, len(EST_COLUMNS))),
+    )
+
+
+def _close_estimate(
+    est: NDArray[np.float64], ep: NDArray[np.float64], erec: NDArray[np.float64], rows: int
+) -> None:
+    """The final recorded row's estimate (``finish`` records the plant's final row)."""
+    from ..estimation.filters import record_estimate
+
+    if ep.shape[0] > 0 and 0 < rows <= erec.shape[0]:
+        record_estimate(est, erec, rows - 1)
+
+
 def _world_and_sensors(scenario: Scenario) -> tuple[Any, NDArray[np.float64]]:
     assert scenario.world is not None  # built in Scenario.__post_init__
     return scenario.world.arrays, pack_sensors(scenario.sensors)
@@ -123,6 +147,7 @@ def _trajectory(
     rec: NDArray[np.float64],
     rows: int,
     events: NDArray[np.float64],
+    erec: NDArray[np.float64] | None = None,
 ) -> Trajectory:
     tg = st[K.S_TGOAL]
     mc = st[K.S_MINCLR]
@@ -140,6 +165,7 @@ def _trajectory(
         seed=scenario.sim.seed,
         scenario=scenario.name,
         mode_names=_mode_names(scenario),
+        estimate=None if erec is None or erec.shape[0] == 0 else erec[:rows].copy(),
     )
 
 
@@ -184,6 +210,7 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     goal = goal_vector(scenario.goal)
     start = np.array(scenario.start)
     key = run_key(s.seed)
+    est, ep, erec = _estimation(scenario, rec.shape[0])
     ctrl = scenario.controller
     if isinstance(ctrl, Controller):
         ctrl.reset()
@@ -204,14 +231,70 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
             w,
             sensors,
             obs,
+            est,
+            ep,
+            erec,
         )
     else:
         rows = _run_python(
-            ctrl, scenario, st, p, goal, start, n_steps, ce, re, key, rec, events, w, sensors, obs
+            ctrl,
+            scenario,
+            st,
+            p,
+            goal,
+            start,
+            n_steps,
+            ce,
+            re,
+            key,
+            rec,
+            events,
+            w,
+            sensors,
+            obs,
+            (est, ep, erec),
         )
     if not record:
         rec, rows = _start_and_end(start, st, obs, width), 2
-    return _trajectory(scenario, st, rec, rows, events)
+        est, ep, erec = _estimation_start_and_end(scenario, est, ep, key)
+    _close_estimate(est, ep, erec, rows)
+    return _trajectory(scenario, st, rec, rows, events, erec)
+
+
+def _batch_estimation(items: Sequence[Scenario], rows: int) -> tuple[NDArray[np.float64], ...]:
+    """Filter arrays of a batch (a leading robot axis): every scenario has a filter, or none."""
+    from ..estimation.filters import EST_COLUMNS
+
+    with_filter = [sc.estimation is not None for sc in items]
+    n = len(items)
+    if not any(with_filter):
+        return np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((n, 0, len(EST_COLUMNS)))
+    if not all(with_filter):
+        i = with_filter.index(False)
+        raise ParameterError(
+            f"scenario {i} ({items[i].name}) has no estimator but others do; a batch runs "
+            "a filter on every robot or on none"
+        )
+    parts = [_estimation(sc, rows) for sc in items]
+    width = max(e.shape[0] for e, _, _ in parts)
+    est = np.zeros((n, width))
+    ep = np.stack([q for _, q, _ in parts])
+    erec = np.zeros((n, rows, len(EST_COLUMNS)))
+    return est, ep, erec
+
+
+def _estimation_start_and_end(
+    scenario: Scenario, est: NDArray[np.float64], ep: NDArray[np.float64], key: np.uint64
+) -> tuple[NDArray[np.float64], ...]:
+    """An unrecorded run's two filter rows: the prior and (by ``_close_estimate``) the end."""
+    from ..estimation.filters import EST_COLUMNS, estimator_init, record_estimate
+
+    erec = np.zeros((2 if ep.shape[0] else 0, len(EST_COLUMNS)))
+    if ep.shape[0]:
+        prior = np.zeros_like(est)
+        estimator_init(prior, ep, key)
+        record_estimate(prior, erec, 0)
+    return est, ep, erec
 
 
 def _start_and_end(
@@ -240,6 +323,7 @@ def _run_python(
     w: Any,
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
+    estimation: tuple[NDArray[np.float64], ...],
 ) -> int:
     """The loop for a Python controller: one compiled call per control sample.
 
@@ -255,6 +339,12 @@ def _run_python(
     K.init_state(st, start)
     k, row = 0, 0
     lo = K.S_XO if feedback_odom else K.S_X
+    est, ep, erec = estimation
+    if ep.shape[0] > 0:  # estimation: a pose filter steps at each sample, as in the kernel
+        from ..estimation.filters import estimator_init, estimator_step
+
+        estimator_init(est, ep, key)
+    on_estimate = scenario.sim.feedback == "estimate"
     advance, sample, set_command = K.advance, K.sample_odometry, K.set_command
     with_obs = _takes_obs(ctrl)
     sensing = sensors.shape[0] > 0
@@ -264,10 +354,14 @@ def _run_python(
                 w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, obs
             )
         sample(st, p)
+        if ep.shape[0] > 0:
+            tl, tr = st[K.S_SAMPLE_TL], st[K.S_SAMPLE_TR]
+            estimator_step(est, ep, tl, tr, st[K.S_X], st[K.S_Y], st[K.S_TH], key, k)
+        pose = est[:3].copy() if on_estimate else st[lo : lo + 3].copy()
         if with_obs:
-            out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user, obs.copy())
+            out = ctrl(k * dt, pose, g_user, obs.copy())
         else:
-            out = ctrl(k * dt, st[lo : lo + 3].copy(), g_user)
+            out = ctrl(k * dt, pose, g_user)
         try:
             v, omega = float(out[0]), float(out[1])
         except (TypeError, IndexError, ValueError):
@@ -293,6 +387,9 @@ def _run_python(
             w,
             sensors,
             obs,
+            est,
+            ep,
+            erec,
         )
         if st[K.S_STATUS] != K.STATUS_RUNNING:
             break
@@ -375,6 +472,7 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     st = np.zeros((n, K.STATE_SIZE))
     cstate = np.zeros((n, CONTROLLER_STATE_SIZE))
     rows = np.zeros(n, dtype=np.int64)
+    est, ep, erec = _batch_estimation(items, rows_per)
     K.run_batch(
         st,
         p,
@@ -393,12 +491,19 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
         w,
         sensors,
         obs,
+        est,
+        ep,
+        erec,
     )
     out = []
     for i, sc in enumerate(items):
         if record:
-            out.append(_trajectory(sc, st[i], rec[i], int(rows[i]), events[i]))
+            e_i, p_i, r_i, n_i = est[i], ep[i], erec[i], int(rows[i])
+            _close_estimate(e_i, p_i, r_i, n_i)
+            out.append(_trajectory(sc, st[i], rec[i], n_i, events[i], r_i))
         else:
             r = _start_and_end(sc.start, st[i], obs[i], width)
-            out.append(_trajectory(sc, st[i], r, 2, events[i]))
+            e_i, p_i, r_i = _estimation_start_and_end(sc, est[i], ep[i], keys[i])
+            _close_estimate(e_i, p_i, r_i, 2)
+            out.append(_trajectory(sc, st[i], r, 2, events[i], r_i))
     return out

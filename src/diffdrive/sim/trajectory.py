@@ -34,6 +34,23 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     return target
 
 
+#: ``(row, column)`` of the covariance columns ``cov_xx, cov_xy, ...`` (upper triangle).
+_COV_INDEX = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+_EST_COLUMNS = (
+    "x_est",
+    "y_est",
+    "theta_est",
+    "cov_xx",
+    "cov_xy",
+    "cov_xtheta",
+    "cov_yy",
+    "cov_ytheta",
+    "cov_thetatheta",
+    "nis",
+    "nis_dof",
+)
+
+
 def _frozen(a: NDArray[Any]) -> NDArray[Any]:
     a = np.ascontiguousarray(a)
     a.setflags(write=False)
@@ -48,7 +65,10 @@ class Trajectory:
     ``x`` [m], ``y`` [m], ``theta`` [rad] (unwrapped); ``command`` is ``(n, 2)`` ``v`` [m/s],
     ``omega`` [rad/s]; ``wheel_speed`` ``(n, 2)`` ``(left, right)`` [rad/s]; ``pwm``
     ``(n, 2)`` signed duty; ``mode`` ``(n,)`` the controller's mode code; ``ranges``
-    ``(n, k)`` the range readings [m] of the k sensors (``inf``: nothing seen).
+    ``(n, k)`` the range readings [m] of the k sensors (``inf``: nothing seen). With a pose
+    filter (:mod:`diffdrive.estimation`): ``estimate`` ``(n, 3)``, its ``covariance``
+    ``(n, 3, 3)``, and the sample's normalised innovation squared ``nis`` with its degrees of
+    freedom ``nis_dof`` ``(n,)``; all ``None`` without one.
 
     ``status`` is ``"goal"``, ``"collided"``, ``"timeout"`` or ``"invalid"`` (the controller
     returned a non-finite command). Goal reached, collision and timeout are fields, never
@@ -74,6 +94,10 @@ class Trajectory:
     scenario: str
     mode_names: tuple[str, ...] = ()
     ranges: NDArray[np.float64] | None = None
+    estimate: NDArray[np.float64] | None = None
+    covariance: NDArray[np.float64] | None = None
+    nis: NDArray[np.float64] | None = None
+    nis_dof: NDArray[np.float64] | None = None
 
     @classmethod
     def from_record(
@@ -82,9 +106,25 @@ class Trajectory:
         *,
         events: NDArray[np.float64],
         n_events: int,
+        estimate: NDArray[np.float64] | None = None,
         **fields: Any,
     ) -> Trajectory:
-        """Build from the kernel's record array (columns ``REC_COLUMNS``)."""
+        """Build from the kernel's record array (columns ``REC_COLUMNS``).
+
+        ``estimate``: the filter's record (columns ``estimation.filters.EST_COLUMNS``), if any.
+        """
+        if estimate is not None:
+            e = estimate
+            cov = np.empty((len(e), 3, 3))
+            for (i, j), col in zip(_COV_INDEX, range(3, 9), strict=True):
+                cov[:, i, j] = e[:, col]
+                cov[:, j, i] = e[:, col]
+            fields.update(
+                estimate=_frozen(e[:, 0:3]),
+                covariance=_frozen(cov),
+                nis=_frozen(e[:, 9]),
+                nis_dof=_frozen(e[:, 10]),
+            )
         ev = tuple(
             (float(e[0]), int(e[1]), int(e[2])) for e in events[: min(n_events, len(events))]
         )
@@ -128,6 +168,14 @@ class Trajectory:
         return math.hypot(self.goal[0] - self.final_pose[0], self.goal[1] - self.final_pose[1])
 
     @property
+    def estimate_error(self) -> float | None:
+        """Distance between the final true and estimated positions [m] (``None``: no filter)."""
+        if self.estimate is None or not len(self.estimate):
+            return None
+        e = self.estimate[-1]
+        return math.hypot(self.final_pose[0] - e[0], self.final_pose[1] - e[1])
+
+    @property
     def odometry_error(self) -> float:
         """Distance between the final true and odometry positions [m]."""
         return math.hypot(
@@ -151,6 +199,7 @@ class Trajectory:
             ],
             "final_distance": self.final_distance,
             "odometry_error": self.odometry_error,
+            "estimate_error": self.estimate_error,
             "path_length": self.path_length,
             "min_clearance": self.min_clearance,
             "collided": self.collided,
@@ -169,7 +218,8 @@ class Trajectory:
     def columns(self) -> tuple[str, ...]:
         """Names of the columns of :meth:`to_array` (and of the CSV)."""
         n = 0 if self.ranges is None else self.ranges.shape[1]
-        return REC_COLUMNS + tuple(f"range_{i}" for i in range(n))
+        est = _EST_COLUMNS if self.estimate is not None else ()
+        return REC_COLUMNS + tuple(f"range_{i}" for i in range(n)) + est
 
     def to_array(self) -> NDArray[np.float64]:
         """All recorded columns as one array (columns :attr:`columns`)."""
@@ -184,6 +234,12 @@ class Trajectory:
         ]
         if self.ranges is not None and self.ranges.shape[1]:
             parts.append(self.ranges)
+        if self.estimate is not None:
+            assert self.covariance is not None
+            assert self.nis is not None
+            assert self.nis_dof is not None
+            cov = [self.covariance[:, i, j] for i, j in _COV_INDEX]
+            parts += [self.estimate, *cov, self.nis, self.nis_dof]
         return np.column_stack(parts)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
