@@ -19,7 +19,7 @@ import math
 import re
 import types
 import typing
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -58,6 +58,9 @@ TOP_LEVEL_KEYS = (
     "obstacles",
     "bounds",
     "sensors",
+    "beacons",
+    "beacon_sensor",
+    "estimator",
     "sweep",
 )
 _PACKAGED = "packaged"
@@ -314,6 +317,7 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
             sensors.append(sensor_from_spec(spec))
         except (ParameterError, ValueError, TypeError) as exc:
             raise _fail(source, f"sensors[{i}]", str(exc)) from None
+    estimation = _estimation(data, source)
     try:
         return Scenario(
             controller=controller,
@@ -327,6 +331,7 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
             description=description,
             bounds=bounds,
             sensors=tuple(sensors),
+            estimation=estimation,
         )
     except ParameterError as exc:
         msg = str(exc)
@@ -335,6 +340,40 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
         if key in ("obstacles", "sensors"):
             msg = msg.split(" ", 1)[1]
         raise _fail(source, key, msg) from None
+
+
+def _estimation(data: Mapping[str, Any], source: str) -> Any:
+    """``beacons``, ``beacon_sensor`` and ``estimator`` (:mod:`diffdrive.estimation`), or None."""
+    if not any(k in data for k in ("beacons", "beacon_sensor", "estimator")):
+        return None
+    from ..estimation import BeaconMap, BeaconSensor, Estimation, estimator_from_spec
+
+    if "estimator" not in data:
+        raise _fail(
+            source, "estimator", "missing; beacons are read by an estimator, e.g. {type: ekf}"
+        )
+    if "beacons" not in data:
+        raise _fail(
+            source, "beacons", "missing; the estimator needs beacons, e.g. [[0, 0], [2, 0]]"
+        )
+
+    def build(key: str, fn: Callable[[Any], Any]) -> Any:
+        try:
+            return fn(data.get(key))
+        except (ParameterError, TypeError) as exc:
+            raise _fail(source, key, str(exc)) from None
+
+    sensor_raw = data.get("beacon_sensor")
+    if sensor_raw is not None and not isinstance(sensor_raw, Mapping):
+        raise _fail(
+            source, "beacon_sensor", f"expected a mapping, e.g. {{kind: range}}, got {sensor_raw!r}"
+        )
+    parts = (
+        build("estimator", estimator_from_spec),
+        build("beacons", BeaconMap.from_spec),
+        BeaconSensor() if sensor_raw is None else build("beacon_sensor", BeaconSensor.from_mapping),
+    )
+    return Estimation(*parts)
 
 
 def _read_yaml(text: str, source: str) -> Any:
