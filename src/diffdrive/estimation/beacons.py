@@ -219,7 +219,7 @@ class BeaconSensor:
         return cls(**dict(raw))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def gaussian(key: np.uint64, counter: int) -> float:  # pragma: no cover - compiled
     """A standard normal number from two counter-based uniforms (Box-Muller)."""
     u1 = 1.0 - uniform(key, counter)  # (0, 1]: log is finite
@@ -227,7 +227,7 @@ def gaussian(key: np.uint64, counter: int) -> float:  # pragma: no cover - compi
     return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measure_beacons(
     beacons: NDArray[np.float64],
     n: int,

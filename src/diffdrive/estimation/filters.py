@@ -86,7 +86,8 @@ X_MEAN = 0  # 0..2: x, y, theta estimate
 X_COV = 3  # 3..11: covariance, row-major 3 x 3
 X_NIS, X_NIS_DOF, X_NUSED = 12, 13, 14  # this sample's NIS, its degrees of freedom, readings
 X_WSLOW, X_WFAST = 15, 16  # augmented MCL likelihood averages
-X_Z = 24  # 24..: this sample's readings (Z_FIELDS per beacon), for records and animation
+X_WORK = 24  # 24..63: scratch of the EKF update (gain, Jacobian, products)
+X_Z = 64  # 64..: this sample's readings (Z_FIELDS per beacon), for records and animation
 X_PART = X_Z + Z_FIELDS * MAX_BEACONS  # particles x, y, theta (3 M), log weights (M), buffer (3 M)
 
 #: Recorded columns of a run with a filter (one row per recorded sample).
@@ -117,13 +118,13 @@ def state_size(kind: int, particles: int = 0) -> int:
     return X_PART + (7 * particles if kind == EST_PF else 0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _wheel_var(p: NDArray[np.float64], s: float) -> float:  # pragma: no cover - compiled
     mpt = p[E_MPT]
     return p[E_TICK_VAR] * mpt * mpt + (p[E_WHEEL_STD] * s) ** 2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _gauss_pair(key: np.uint64, c: int) -> tuple[float, float]:  # pragma: no cover - compiled
     u1 = 1.0 - uniform(key, c)
     u2 = uniform(key, c + 1)
@@ -132,7 +133,7 @@ def _gauss_pair(key: np.uint64, c: int) -> tuple[float, float]:  # pragma: no co
 
 
 # --- EKF ----------------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ekf_predict(
     x: NDArray[np.float64], p: NDArray[np.float64], nl: float, nr: float
 ) -> None:  # pragma: no cover - compiled
@@ -180,7 +181,7 @@ def ekf_predict(
     x[c + 7] = x12
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _innovation(
     x: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -232,17 +233,18 @@ def _innovation(
     return y0, y1, s00, s01, s11, d2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ekf_update(
     x: NDArray[np.float64], p: NDArray[np.float64], z: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
     """Fuse this sample's valid readings ``z`` one beacon at a time (Joseph form)."""
     kind = int(p[E_SENSOR])
     nb = int(p[E_NB])
-    h = np.empty(6)
-    kg = np.empty(6)
-    pn = np.empty(9)
-    ikh = np.empty(9)
+    # scratch in the state (no allocation in the loop): Jacobian, gain, I - K H, products
+    h = x[X_WORK : X_WORK + 6]
+    kg = x[X_WORK + 6 : X_WORK + 12]
+    ikh = x[X_WORK + 12 : X_WORK + 21]
+    pn = x[X_WORK + 21 : X_WORK + 30]
     dof = 1 if kind != 0 else 2
     rs, bs = p[E_SENSOR + 3], p[E_SENSOR + 4]
     r0 = bs * bs if kind == 2 else rs * rs
@@ -307,7 +309,7 @@ def ekf_update(
 
 
 # --- particle filter ----------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _pf_moments(x: NDArray[np.float64], p: NDArray[np.float64]) -> None:  # pragma: no cover
     m = int(p[E_NPART])
     part = X_PART
@@ -344,7 +346,7 @@ def _pf_moments(x: NDArray[np.float64], p: NDArray[np.float64]) -> None:  # prag
     x[c + 6], x[c + 7], x[c + 8] = cxt, cyt, ctt
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _uniform_pose(
     x: NDArray[np.float64], p: NDArray[np.float64], i: int, key: np.uint64, c: int
 ) -> None:  # pragma: no cover - compiled
@@ -354,7 +356,7 @@ def _uniform_pose(
     x[X_PART + 3 * i + 2] = math.pi * (2.0 * uniform(key, c + 2) - 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pf_predict(
     x: NDArray[np.float64], p: NDArray[np.float64], nl: float, nr: float, key: np.uint64, k: int
 ) -> None:  # pragma: no cover - compiled
@@ -380,7 +382,7 @@ def pf_predict(
         x[j + 2] = wrap_angle(x[j + 2] + dth)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _loglik(
     p: NDArray[np.float64], px: float, py: float, pt: float, j: int, zr: float, zb: float
 ) -> float:  # pragma: no cover - compiled
@@ -397,7 +399,7 @@ def _loglik(
     return ll
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pf_update(
     x: NDArray[np.float64], p: NDArray[np.float64], z: NDArray[np.float64], key: np.uint64, k: int
 ) -> None:  # pragma: no cover - compiled
@@ -478,7 +480,7 @@ def pf_update(
 
 
 # --- one entry point ----------------------------------------------------------------------
-@njit(cache=True, **WITH_REFCOUNT)
+@njit(cache=True, error_model="numpy", **WITH_REFCOUNT)
 def estimator_init(
     x: NDArray[np.float64], p: NDArray[np.float64], key: np.uint64
 ) -> None:  # pragma: no cover - compiled
@@ -504,7 +506,7 @@ def estimator_init(
         _pf_moments(x, p)
 
 
-@njit(cache=True, **WITH_REFCOUNT)
+@njit(cache=True, error_model="numpy", **WITH_REFCOUNT)
 def estimator_step(
     x: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -547,7 +549,7 @@ def estimator_step(
         pf_update(x, p, z, key, k)
 
 
-@njit(parallel=True, cache=True, **WITH_REFCOUNT)
+@njit(parallel=True, cache=True, error_model="numpy", **WITH_REFCOUNT)
 def estimator_step_batch(
     x: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -563,7 +565,7 @@ def estimator_step_batch(
         )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def record_estimate(
     x: NDArray[np.float64], erec: NDArray[np.float64], row: int
 ) -> None:  # pragma: no cover - compiled
