@@ -2,11 +2,12 @@
 
 Each case times the same run twice (CPU time), alternating in rounds: without a filter
 (feedback on the truth) and with the filter stepping at every control sample (feedback on
-its estimate). Both run the cartesian go-to-point law of ``bench_sim.py`` with ``stop_at_goal=False`` and
-``record=False`` for 100,000 plant steps of 1 ms. The ratio of the two best times is the
-filter's cost in the loop; the target is <= 2x at the 50 ms control period the packaged
-estimation scenarios use (the thesis firmware samples every 100 ms). The other periods show
-how the ratio scales: the filter's cost is per control sample, the loop's per plant step.
+its estimate). Both run the cartesian go-to-point law of ``bench_sim.py`` with
+``stop_at_goal=False`` and ``record=False`` for 100,000 plant steps of 1 ms. The ratio of
+the two best times is the filter's cost in the loop; the target is <= 2x at the 50 ms
+control period the packaged estimation scenarios use (the thesis firmware samples every
+100 ms). The other periods show how the ratio scales: the filter's cost is per control
+sample, the loop's per plant step.
 
 Also timed alone, in a compiled loop: one filter step (predict, measure, update) [ns].
 
