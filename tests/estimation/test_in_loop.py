@@ -73,10 +73,17 @@ def test_batch_equals_single_and_python_controller_equals_builtin() -> None:
     # a Python callable giving the built-in's commands runs the Python loop: same run (but
     # for the mode column, which only built-in laws report)
     inner = make_controller("pure_pursuit", waypoints=LOOP, lookahead=0.12, speed=0.1)
-    inner.reset()
-    py = _scenario(
-        EKF(slip=0.05), seed=1, controller=lambda t, pose, goal: inner(t, pose, goal, 0.05)
-    )
+
+    class Wrapped:  # a Python-side controller in the one call convention
+        observes = True
+
+        def reset(self) -> None:
+            inner.reset()
+
+        def __call__(self, obs):
+            return inner(obs)
+
+    py = _scenario(EKF(slip=0.05), seed=1, controller=Wrapped())
     mode = batch[0].columns.index("mode")
     np.testing.assert_array_equal(
         np.delete(simulate(py).to_array(), mode, axis=1),

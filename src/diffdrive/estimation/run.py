@@ -17,9 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
-from ..controllers.base import Controller
-from ..controllers.dispatch import goal_vector
-from ..observation import OBS_SIZE
+from ..law import Observation, as_controller, goal_vector
+from ..observation import OBS_HEADER, OBS_SIZE
 from ..params import ParameterError
 from ..sim import kernel as K
 from ..sim.scenario import Scenario
@@ -110,22 +109,6 @@ class EstimatedRun:
         return out
 
 
-def _command(
-    ctrl: Any, t: float, pose: NDArray[np.float64], goal: Any, dt: float, obs: Any
-) -> tuple[float, float]:
-    if isinstance(ctrl, Controller):
-        return ctrl(t, pose, goal, dt, obs)
-    from ..sim.simulate import _takes_obs
-
-    out = ctrl(t, pose, goal, obs) if _takes_obs(ctrl) else ctrl(t, pose, goal)
-    try:
-        return float(out[0]), float(out[1])
-    except (TypeError, IndexError, ValueError):
-        raise ParameterError(
-            f"the Python controller must return (v, omega) as two numbers, got {out!r}"
-        ) from None
-
-
 def run_estimated(
     scenario: Scenario,
     estimator: Estimator,
@@ -194,9 +177,8 @@ def run_estimated(
     nb = len(beacons)
     ex = np.zeros(F.state_size(int(ep[F.E_KIND]), int(ep[F.E_NPART])))
     F.estimator_init(ex, ep, key)
-    ctrl = scenario.controller
-    if hasattr(ctrl, "reset"):
-        ctrl.reset()
+    ctrl = as_controller(scenario.controller)
+    ctrl.reset()
     n_samples = -(-n_steps // ce) + 1
     out_t = np.zeros(n_samples)
     out_truth = np.zeros((n_samples, 3))
@@ -212,10 +194,13 @@ def run_estimated(
     K.init_state(st, start)
     k, row, i = 0, 0, 0
     step, sample, set_command = F.estimator_step, K.sample_odometry, K.set_command
+    block = obs[OBS_HEADER:]
+    from ..sim.simulate import _command
+
     while k < n_steps:
         if sensors.shape[0] > 0:
             sense_all(
-                w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, obs
+                w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, block
             )
         sample(st, p)
         step(ex, ep, st[K.S_SAMPLE_TL], st[K.S_SAMPLE_TR], st[K.S_X], st[K.S_Y], st[K.S_TH], key, k)
@@ -234,23 +219,16 @@ def run_estimated(
             pose = st[K.S_XO : K.S_THO + 1].copy()
         else:
             pose = st[K.S_X : K.S_TH + 1].copy()
-        v, om = _command(ctrl, k * dt, pose, g_user, dt * ce, obs)
+        v, om, mode = _command(ctrl(Observation(k * dt, dt * ce, pose, g_user, block.copy())))
         set_command(st, p, v, om)
-        if isinstance(ctrl, Controller):
-            mode = ctrl.state[-1]
-            if mode != st[K.S_MODE]:
-                ne = int(st[K.S_NSWITCH])
-                if ne < events.shape[0]:
-                    events[ne] = (k * dt, st[K.S_MODE], mode)
-                st[K.S_NSWITCH] = ne + 1
-                st[K.S_MODE] = mode
+        K.note_mode(st, events, k * dt, float(mode))
         k_end = min(k + ce, n_steps)
         if k < kid_k <= k_end:
             k_end = kid_k
         k, row = K.advance(
             st,
             p,
-            -1,
+            0,
             empty,
             empty,
             goal,
