@@ -159,7 +159,7 @@ class BeaconSensor:
     dropout : float
         Probability in [0, 1) that a beacon in view gives no reading in a sample.
     known_ids : bool
-        Whether a reading says which beacon it is (``False``: the filter associates it).
+        Whether a reading says which beacon it is (false: the filter associates it).
     """
 
     kind: Literal["range_bearing", "range", "bearing"] = "range_bearing"

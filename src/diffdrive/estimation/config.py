@@ -103,7 +103,14 @@ class ParticleFilter(_Common):
 
     Attributes
     ----------
-    initial_pose, initial_std, tick_std, slip : see :class:`EKF`
+    initial_pose : (float, float, float) or None
+        Prior mean ``[x, y, theta]`` [m, m, rad]; ``None``: the scenario's start.
+    initial_std : (float, float, float)
+        Prior standard deviations [m, m, rad], each > 0 (particles drawn around the mean).
+    tick_std : float
+        Standard deviation of one sample's count [ticks], >= 0 (as for the EKF).
+    slip : float
+        Expected mean wheel slip, a fraction in [0, 1): the arcs are scaled by ``1 - slip``.
     wheel_std : float
         Relative standard deviation of each wheel's sampled arc per sample (default 0.05:
         particles need more spread than the EKF's covariance).

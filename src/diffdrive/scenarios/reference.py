@@ -149,7 +149,31 @@ def scenario_reference() -> str:
     for name, cls in SENSOR_TYPES.items():
         summary = (inspect.getdoc(cls) or "").split("\n", 1)[0]
         out += [f"#### `type: {name}`: {summary.replace('``', '`')}", "", *_table(cls), ""]
+    out += _estimation_reference()
     return "\n".join(out).rstrip() + "\n"
+
+
+def _estimation_reference() -> list[str]:
+    """``beacons``, ``beacon_sensor`` and ``estimator`` (:mod:`diffdrive.estimation`)."""
+    from ..estimation import ESTIMATORS, BeaconSensor
+
+    out = [
+        "### `beacons`, `beacon_sensor` and `estimator`",
+        "",
+        "Localisation (`simulation.feedback: estimate` drives on it). `beacons` is a list of "
+        "`[x, y]` or `{id: n, position: [x, y]}` [m]; `beacon_sensor` measures them from the "
+        "robot's centre; `estimator` is `{type: ekf | particle, ...}`, stepped at every control "
+        "sample on the sample's encoder ticks and the beacon readings.",
+        "",
+        "#### `beacon_sensor`",
+        "",
+        *_table(BeaconSensor),
+        "",
+    ]
+    for name, cls in ESTIMATORS.items():
+        summary = (inspect.getdoc(cls) or "").split("\n", 1)[0]
+        out += [f"#### `estimator: {{type: {name}}}`: {summary}", "", *_table(cls), ""]
+    return out
 
 
 def update_file(path: Path) -> bool:
