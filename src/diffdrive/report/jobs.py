@@ -38,7 +38,11 @@ __all__ = [
 Verdict = Literal["agrees", "differs", "partly", "new", "error"]
 
 #: Modules whose import registers jobs (each registers its own figures).
-JOB_MODULES: tuple[str, ...] = ("diffdrive.report.ch4", "diffdrive.report.ch5")
+JOB_MODULES: tuple[str, ...] = (
+    "diffdrive.report.ch4",
+    "diffdrive.report.ch5",
+    "diffdrive.report.ch6",
+)
 
 
 @dataclass
