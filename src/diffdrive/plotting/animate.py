@@ -3,7 +3,9 @@
 Each frame shows the obstacles, the path driven so far, the robot (a body disc of its
 footprint radius, the two wheels at ``±wheel_separation / 2`` and a heading line), every
 range sensor's beam from its mount to the point it reads (no beam while it reads nothing),
-the controller's current mode as the body's colour, and the time. Frames are samples of
+the controller's current mode as the body's colour, and the time. With a pose filter
+(:mod:`diffdrive.estimation`) it also shows the beacons, rays to those in the sensor's view,
+and the filter's estimate with its 95 % covariance ellipse. Frames are samples of
 the recorded trajectory, evenly spaced, at most ``max_frames`` of them.
 
 GIFs are written through Pillow, MP4s through ffmpeg (when it is installed). Figures are
@@ -407,7 +409,8 @@ def _render(
             Line2D([], [], marker="o", ls="", color=colours[c], label=labels[c]) for c in codes
         ]
         ax.legend(handles=handles, loc="lower right", fontsize="x-small", framealpha=0.7)
-    moving = [path_line, beams, hits, body, *wheels, heading, clock]
+    estimation_artists, update_estimation = _estimation_layer(ax, scenario, traj, idx)
+    moving = [path_line, beams, hits, body, *wheels, heading, clock, *estimation_artists]
     _freeze_background(fig, ax, moving)
 
     # enough decimals that consecutive frames never show the same time (GIF writers
@@ -434,4 +437,48 @@ def _render(
             hits.set_data(live[:, 1, 0], live[:, 1, 1])
             mode = labels[int(modes[f])]
             clock.set_text(f"t = {traj.time[i]:.{decimals}f} s   {mode}")
+            update_estimation(f, i)
             writer.grab_frame()
+
+
+def _estimation_layer(ax: Any, scenario: Any, traj: Any, idx: Any) -> tuple[list[Any], Any]:
+    """Beacons, rays to those in view, the estimate and its 95 % ellipse (with a filter).
+
+    Returns the moving artists and a function ``update(frame, sample)``; nothing (and a
+    no-op) without a filter.
+    """
+    est = getattr(scenario, "estimation", None)
+    if est is None or traj.estimate is None:
+        return [], lambda f, i: None
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Ellipse
+
+    from .estimation import covariance_ellipse
+
+    b = est.beacons.array
+    sensor = est.sensor
+    ax.scatter(b[:, 0], b[:, 1], marker="^", s=40, color="C2", zorder=3)
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    ax.set_xlim(min(x0, b[:, 0].min() - 0.1), max(x1, b[:, 0].max() + 0.1))
+    ax.set_ylim(min(y0, b[:, 1].min() - 0.1), max(y1, b[:, 1].max() + 0.1))
+    rays = LineCollection([], colors="C2", linewidths=0.6, alpha=0.6, zorder=3)
+    ax.add_collection(rays)
+    ellipse = Ellipse((0.0, 0.0), 0.0, 0.0, fill=False, color="C0", lw=1.0, zorder=8)
+    ax.add_patch(ellipse)
+    (dot,) = ax.plot([], [], "+", color="C0", ms=8, zorder=8)
+
+    def update(f: int, i: int) -> None:
+        x, y, th = traj.pose[i]
+        d = b - (x, y)
+        rng = np.hypot(d[:, 0], d[:, 1])
+        bearing = np.angle(np.exp(1j * (np.arctan2(d[:, 1], d[:, 0]) - th)))
+        seen = (rng <= sensor.max_range) & (np.abs(bearing) <= 0.5 * sensor.fov)
+        rays.set_segments([np.array([(x, y), tuple(q)]) for q in b[seen]])
+        ex, ey = traj.estimate[i, :2]
+        w, h, a = covariance_ellipse(traj.covariance[i])
+        ellipse.center = (ex, ey)
+        ellipse.width, ellipse.height, ellipse.angle = w, h, a
+        dot.set_data([ex], [ey])
+
+    return [rays, ellipse, dot], update
