@@ -50,6 +50,7 @@ from ..sim.noise import uniform
 from .beacons import MAX_BEACONS, SENSOR_PACK, Z_FIELDS, measure_beacons
 
 __all__ = [
+    "COV_INDEX",
     "EST_COLUMNS",
     "EST_EKF",
     "EST_PF",
@@ -104,6 +105,9 @@ EST_COLUMNS = (
     "nis",
     "nis_dof",
 )
+
+#: ``(row, column)`` of the covariance in the columns ``cov_xx .. cov_thetatheta`` above.
+COV_INDEX = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 #: Log weight of an injected particle relative to a survivor of resampling: it counts for
 #: next to nothing in the reported moments until a reading supports it (then its likelihood,

@@ -14,6 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
+from ..estimation.filters import COV_INDEX as _COV_INDEX
+from ..estimation.filters import EST_COLUMNS as _EST_COLUMNS
 from .kernel import REC_COLUMNS
 
 __all__ = ["Trajectory", "atomic_write_text"]
@@ -32,23 +34,6 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return target
-
-
-#: ``(row, column)`` of the covariance columns ``cov_xx, cov_xy, ...`` (upper triangle).
-_COV_INDEX = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
-_EST_COLUMNS = (
-    "x_est",
-    "y_est",
-    "theta_est",
-    "cov_xx",
-    "cov_xy",
-    "cov_xtheta",
-    "cov_yy",
-    "cov_ytheta",
-    "cov_thetatheta",
-    "nis",
-    "nis_dof",
-)
 
 
 def _frozen(a: NDArray[Any]) -> NDArray[Any]:
