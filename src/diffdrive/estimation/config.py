@@ -188,7 +188,7 @@ def estimator_from_spec(raw: Any) -> Estimator:
             continue
         if key not in names:
             raise ParameterError(
-                f"estimator ({kind}): unknown key {key!r}" + did_you_mean(str(key), names)
+                f"unknown key {key!r} for type {kind}" + did_you_mean(str(key), names)
             )
         if isinstance(value, list):
             value = tuple(value)
@@ -196,7 +196,7 @@ def estimator_from_spec(raw: Any) -> Estimator:
     try:
         return cls(**args)
     except TypeError as exc:
-        raise ParameterError(f"estimator ({kind}): {exc}") from None
+        raise ParameterError(f"type {kind}: {exc}") from None
 
 
 def pack_estimator(
