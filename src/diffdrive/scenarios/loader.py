@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import re
 import types
 import typing
@@ -34,6 +35,8 @@ from ..robot import Robot
 from ..sensors import sensor_from_spec
 from ..sim.config import Faults, SimConfig
 from ..sim.scenario import Scenario
+from . import guard
+from .guard import GuardError, check_name, check_tree, read_bounded, short
 
 __all__ = [
     "TOP_LEVEL_KEYS",
@@ -63,7 +66,11 @@ TOP_LEVEL_KEYS = (
 _PACKAGED = "packaged"
 
 
-_FLOAT_TEXT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
+#: Most runs one sweep may expand into.
+MAX_SWEEP_RUNS = 100_000
+
+#: Longest ``--set`` value [characters].
+MAX_OVERRIDE_LENGTH = 10_000
 
 
 class ScenarioError(ValueError):
@@ -71,21 +78,62 @@ class ScenarioError(ValueError):
 
 
 class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader that rejects duplicated mapping keys."""
+    """SafeLoader that bounds what a document may cost.
+
+    It refuses aliases (``*name``: the only way a short file expands into a huge tree, and
+    no scenario needs a shared value; anchors alone are harmless), nesting deeper than
+    :data:`~diffdrive.scenarios.guard.MAX_DEPTH` (refused while composing, before the
+    recursion goes on), keys that are not text and duplicated keys. It reads ``1e-3`` (no
+    dot) as a number, as YAML 1.2 does, so that a quoted ``"1e-3"`` is the only text form.
+    """
+
+    def __init__(self, stream: Any) -> None:
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            line = event.start_mark.line + 1
+            raise ScenarioError(
+                f"line {line}: the alias *{short(event.anchor, 30)} is not allowed; scenario "
+                "files refuse YAML aliases (they can expand a small file enormously): write "
+                "the value out"
+            )
+        self._depth += 1
+        try:
+            if self._depth > guard.MAX_DEPTH:
+                line = self.peek_event().start_mark.line + 1
+                raise ScenarioError(f"line {line}: nested deeper than {guard.MAX_DEPTH} levels")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
 def _no_duplicates(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> Any:
     seen: dict[Any, Any] = {}
     for key_node, _ in node.value:
+        line = key_node.start_mark.line + 1
+        if not isinstance(key_node, yaml.ScalarNode):
+            raise ScenarioError(
+                f"line {line}: a {'list' if isinstance(key_node, yaml.SequenceNode) else 'mapping'}"
+                " is used as a key; every key is a word, e.g. k_s"
+            )
         key = loader.construct_object(key_node, deep=deep)
+        if not isinstance(key, str):
+            raise ScenarioError(f"line {line}: key {short(key)} is not text; every key is a word")
         if key in seen:
-            line = key_node.start_mark.line + 1
-            raise ScenarioError(f"line {line}: key {key!r} appears twice")
+            raise ScenarioError(f"line {line}: key {short(key)} appears twice")
         seen[key] = True
     return loader.construct_mapping(node, deep=deep)
 
 
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _no_duplicates)
+_StrictLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*\.?[0-9_]*|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
 
 
 def _fail(source: str, path: str, message: str) -> ScenarioError:
@@ -95,18 +143,6 @@ def _fail(source: str, path: str, message: str) -> ScenarioError:
 
 def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
-
-
-def _check_finite(value: Any, source: str, path: str) -> None:
-    """Reject NaN and infinities anywhere in a file."""
-    if _is_number(value) and not math.isfinite(value):
-        raise _fail(source, path, f"{value!r} is not a finite number")
-    if isinstance(value, Mapping):
-        for k, v in value.items():
-            _check_finite(v, source, f"{path}.{k}" if path else str(k))
-    elif isinstance(value, list):
-        for i, v in enumerate(value):
-            _check_finite(v, source, f"{path}[{i}]")
 
 
 def _describe(tp: Any) -> str:
@@ -129,7 +165,7 @@ def _describe(tp: Any) -> str:
 def _coerce(tp: Any, value: Any, source: str, path: str) -> Any:
     """Check ``value`` against the annotation ``tp``; return it in the field's type."""
     origin = typing.get_origin(tp)
-    bad = _fail(source, path, f"got {value!r}; expected {_describe(tp)}")
+    bad = _fail(source, path, f"got {short(value)}; expected {_describe(tp)}")
     if origin in (types.UnionType, typing.Union):
         args = typing.get_args(tp)
         if value is None and type(None) in args:
@@ -146,12 +182,9 @@ def _coerce(tp: Any, value: Any, source: str, path: str) -> Any:
         if value not in typing.get_args(tp):
             choices = [str(a) for a in typing.get_args(tp)]
             hint = did_you_mean(str(value), choices)
-            raise _fail(source, path, f"got {value!r}{hint}; expected {_describe(tp)}")
+            raise _fail(source, path, f"got {short(value)}{hint}; expected {_describe(tp)}")
         return value
     if tp is float:
-        if isinstance(value, str) and _FLOAT_TEXT.fullmatch(value.strip()):
-            # YAML 1.1 reads 1e-3 (no dot) as text; it is plainly meant as a number
-            return float(value)
         if not _is_number(value):
             raise bad
         return float(value)
@@ -187,7 +220,7 @@ def build_config(cls: type, raw: Any, source: str, path: str, nested: Mapping[st
     if raw is None:
         raw = {}
     if not isinstance(raw, Mapping):
-        raise _fail(source, path, f"expected a mapping of keys, got {raw!r}")
+        raise _fail(source, path, f"expected a mapping of keys, got {short(raw)}")
     hints = typing.get_type_hints(cls)
     names = [f.name for f in dataclasses.fields(cls)]
     kwargs: dict[str, Any] = {}
@@ -240,23 +273,28 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
             "",
             "a scenario file must be a mapping of the top-level keys " + ", ".join(TOP_LEVEL_KEYS),
         )
+    try:
+        check_tree(data)
+    except GuardError as exc:
+        raise ScenarioError(f"{source}: {exc}") from None
     for key in data:
         if key not in TOP_LEVEL_KEYS:
             raise _fail(
                 source,
-                str(key),
+                short(key, 40),
                 f"unknown top-level key{did_you_mean(str(key), TOP_LEVEL_KEYS)}; "
                 f"allowed: {', '.join(TOP_LEVEL_KEYS)}",
             )
-    _check_finite(dict(data), source, "")
     if "controller" not in data:
         raise _fail(source, "controller", "missing; e.g. {type: cartesian, k_s: 0.4, k_theta: 0.5}")
     name = data.get("name", Path(source).stem)
-    if not isinstance(name, str) or not name:
-        raise _fail(source, "name", f"expected a non-empty string, got {name!r}")
+    try:
+        check_name(name)
+    except GuardError as exc:
+        raise _fail(source, "name", str(exc)) from None
     description = data.get("description", "")
     if not isinstance(description, str):
-        raise _fail(source, "description", f"expected text, got {description!r}")
+        raise _fail(source, "description", f"expected text, got {short(description)}")
 
     def motor(raw: Any, path: str) -> MotorParams:
         return build_config(MotorParams, raw, source, path, {})
@@ -301,13 +339,14 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     controller = _controller(data["controller"], source)
     obstacles = data.get("obstacles") or []
     if not isinstance(obstacles, list):
-        raise _fail(source, "obstacles", f"expected a list, got {obstacles!r}")
+        raise _fail(source, "obstacles", f"expected a list, got {short(obstacles)}")
     bounds = data.get("bounds")
     if bounds is not None:
         bounds = _coerce(tuple[float, ...], bounds, source, "bounds")
     sensors_raw = data.get("sensors") or []
     if not isinstance(sensors_raw, list):
-        raise _fail(source, "sensors", f"expected a list of sensors, got {sensors_raw!r}")
+        raise _fail(source, "sensors", f"expected a list of sensors, got {short(sensors_raw)}")
+    _check_sensor_count(sensors_raw, source)
     sensors = []
     for i, spec in enumerate(sensors_raw):
         try:
@@ -337,6 +376,29 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
         raise _fail(source, key, msg) from None
 
 
+def _check_sensor_count(sensors_raw: list[Any], source: str) -> None:
+    """Refuse more sensors than the compiled loop carries, before any is built."""
+    from ..observation import MAX_READINGS
+
+    total = 0
+    for i, spec in enumerate(sensors_raw):
+        count: Any = 1
+        if isinstance(spec, Mapping) and spec.get("type") == "ring":
+            count = spec.get("count", 8)
+            if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+                raise _fail(
+                    source, f"sensors[{i}].count", f"got {short(count)}; expected an integer >= 1"
+                )
+        total += count
+        if total > MAX_READINGS:
+            raise _fail(
+                source,
+                f"sensors[{i}]" + (".count" if count != 1 else ""),
+                f"{total:,} sensors in all is more than the {MAX_READINGS} a run carries "
+                "(a ring counts each member)",
+            )
+
+
 def _read_yaml(text: str, source: str) -> Any:
     try:
         return yaml.load(text, Loader=_StrictLoader)  # a SafeLoader subclass
@@ -346,15 +408,33 @@ def _read_yaml(text: str, source: str) -> Any:
         mark = getattr(exc, "problem_mark", None)
         where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc)
-        raise ScenarioError(f"{source}:{where}: not valid YAML: {problem}") from None
+        raise ScenarioError(f"{source}:{where}: not valid YAML: {short(problem, 120)}") from None
+    except (ValueError, TypeError, OverflowError, RecursionError) as exc:
+        # a scalar the constructors cannot build (an integer of 5000 digits, a bad date...)
+        raise ScenarioError(f"{source}: not valid YAML: {short(str(exc), 120)}") from None
 
 
 def parse_value(text: str) -> Any:
-    """Parse an override's value as a YAML scalar or flow collection (``0.3``, ``[1, 2]``)."""
+    """Parse an override's value as a YAML scalar or flow collection (``0.3``, ``[1, 2]``).
+
+    The value is read as strictly as a file (no aliases, bounded nesting); a value that is
+    not valid YAML is taken as text.
+
+    Raises
+    ------
+    ScenarioError
+        For a value longer than :data:`MAX_OVERRIDE_LENGTH` or one the strict reader refuses.
+    """
+    if len(text) > MAX_OVERRIDE_LENGTH:
+        raise ScenarioError(
+            f"--set value of {len(text):,} characters is longer than {MAX_OVERRIDE_LENGTH:,}"
+        )
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_StrictLoader)
     except yaml.YAMLError:
         return text
+    except (ValueError, TypeError, OverflowError, RecursionError) as exc:
+        raise ScenarioError(f"--set value {short(text)}: {short(str(exc), 120)}") from None
 
 
 def apply_overrides(data: Any, overrides: list[str], source: str) -> Any:
@@ -364,11 +444,13 @@ def apply_overrides(data: Any, overrides: list[str], source: str) -> Any:
     out = copy.deepcopy(data) if isinstance(data, dict) else {}
     for item in overrides:
         if "=" not in item:
-            raise ScenarioError(f"--set {item!r}: expected key.path=value, e.g. controller.k_s=0.3")
+            raise ScenarioError(
+                f"--set {short(item)}: expected key.path=value, e.g. controller.k_s=0.3"
+            )
         path, _, value = item.partition("=")
         keys = [k for k in path.strip().split(".") if k]
         if not keys:
-            raise ScenarioError(f"--set {item!r}: empty key path")
+            raise ScenarioError(f"--set {short(item)}: empty key path")
         node = out
         for k in keys[:-1]:
             child = node.get(k)
@@ -376,7 +458,7 @@ def apply_overrides(data: Any, overrides: list[str], source: str) -> Any:
                 child = {}
                 node[k] = child
             if not isinstance(child, dict):
-                raise ScenarioError(f"--set {item!r}: {k!r} is not a mapping in {source}")
+                raise ScenarioError(f"--set {short(item)}: {short(k)} is not a mapping in {source}")
             node = child
         node[keys[-1]] = parse_value(value)
     return out
@@ -396,14 +478,18 @@ def list_packaged() -> list[str]:
 
 def resolve_scenario(name_or_path: str) -> tuple[str, str]:
     """Return ``(source, text)`` for a file path or a packaged scenario name."""
+    if not isinstance(name_or_path, str | Path) or "\x00" in str(name_or_path):
+        raise ScenarioError(f"{short(name_or_path)}: not a file name")
     path = Path(name_or_path)
-    if path.suffix in {".yaml", ".yml"} or path.exists():
+    try:
+        exists = os.path.lexists(path)
+    except (OSError, ValueError):
+        exists = False
+    if path.suffix in {".yaml", ".yml"} or exists:
         try:
-            return str(path), path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ScenarioError(f"{path}: no such file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ScenarioError(f"{path}: cannot read: {exc}") from None
+            return str(path), read_bounded(path)
+        except GuardError as exc:
+            raise ScenarioError(str(exc)) from None
     names = list_packaged()
     if name_or_path in names:
         text = _packaged_root().joinpath(f"{name_or_path}.yaml").read_text(encoding="utf-8")
@@ -443,15 +529,25 @@ def expand_sweep(data: Any, source: str, overrides: list[str] | None = None) -> 
     if sweep is None:
         return [base]
     if not isinstance(sweep, Mapping) or not sweep:
-        raise _fail(source, "sweep", f"expected a mapping of key.path: [values], got {sweep!r}")
+        raise _fail(
+            source, "sweep", f"expected a mapping of key.path: [values], got {short(sweep)}"
+        )
     axes = []
     for key, values in sweep.items():
         if not isinstance(values, list) or not values:
-            raise _fail(source, f"sweep.{key}", f"expected a non-empty list, got {values!r}")
+            raise _fail(source, f"sweep.{key}", f"expected a non-empty list, got {short(values)}")
         if key not in overridden:
             axes.append((str(key), values))
     if not axes:
         return [base]
+    n_runs = math.prod(len(v) for _, v in axes)
+    if n_runs > MAX_SWEEP_RUNS:
+        raise _fail(
+            source,
+            "sweep",
+            f"{n_runs:,} runs is more than the {MAX_SWEEP_RUNS:,} a sweep may expand into; "
+            "use fewer values per key",
+        )
     out = []
     for combo in itertools.product(*(vals for _, vals in axes)):
         sets = [

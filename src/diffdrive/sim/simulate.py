@@ -22,6 +22,7 @@ from ..robot import PLANT_MODELS
 from . import kernel as K
 from .scenario import Scenario
 from .sensing import pack_sensors, sense_all
+from .slices import run_batch_sliced, run_one_sliced
 from .trajectory import Trajectory
 
 __all__ = ["pack_params", "run_key", "simulate", "simulate_batch"]
@@ -187,7 +188,7 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     ctrl = scenario.controller
     if isinstance(ctrl, Controller):
         ctrl.reset()
-        rows = K.run_one(
+        rows = run_one_sliced(  # in slices: Ctrl-C is honoured between two
             st,
             p,
             ctrl.spec.kind,
@@ -375,7 +376,7 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     st = np.zeros((n, K.STATE_SIZE))
     cstate = np.zeros((n, CONTROLLER_STATE_SIZE))
     rows = np.zeros(n, dtype=np.int64)
-    K.run_batch(
+    run_batch_sliced(  # in slices: Ctrl-C is honoured between two
         st,
         p,
         kinds,

@@ -1,0 +1,225 @@
+"""The compiled loop in slices: a long run can be interrupted, and its progress shown.
+
+Compiled code does not look at signals: a run handed whole to the kernel ignores Ctrl-C until
+it ends. Here the kernel's :func:`~diffdrive.sim.kernel.advance` runs a slice of plant steps
+at a time, sized to take about :data:`SLICE_SECONDS` of wall time, and Python's
+``KeyboardInterrupt`` is raised between two slices. A slice boundary changes nothing in the
+result: ``advance`` keeps no state between calls beyond the state array, the step and the
+record row (control samples fall on multiples of ``control_every`` and records on multiples
+of ``record_every``, wherever a slice starts), so a sliced run equals a whole one bit for bit.
+
+A caller that wants to see progress installs a callback with :func:`reporting`; it is called
+after each slice with ``(steps done, steps in all)``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import contextvars
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+from .._jit import NO_REFCOUNT
+from . import kernel as K
+
+__all__ = ["SLICE_SECONDS", "reporting", "run_batch_sliced", "run_one_sliced"]
+
+#: Wall time [s] one slice aims at: Ctrl-C is honoured within about this long.
+SLICE_SECONDS = 0.05
+
+_FIRST_SLICE = 2048  # plant steps; grown or shrunk after each slice to match SLICE_SECONDS
+_MIN_SLICE, _MAX_SLICE = 64, 1 << 26
+
+Progress = Callable[[int, int], None]
+_PROGRESS: contextvars.ContextVar[Progress | None] = contextvars.ContextVar(
+    "diffdrive_progress", default=None
+)
+
+
+@contextlib.contextmanager
+def reporting(callback: Progress | None) -> Iterator[None]:
+    """Within the block, runs call ``callback(steps_done, steps_total)`` after each slice."""
+    token = _PROGRESS.set(callback)
+    try:
+        yield
+    finally:
+        _PROGRESS.reset(token)
+
+
+class _Slicer:
+    """Yields slice ends ``k1``, sized so that each slice takes about SLICE_SECONDS."""
+
+    def __init__(self, n_steps: int) -> None:
+        self.n_steps = n_steps
+        self.size = _FIRST_SLICE
+        self.report = _PROGRESS.get()
+
+    def slices(self, done: Callable[[], bool]) -> Iterator[tuple[int, int]]:
+        k0 = 0
+        while k0 < self.n_steps and not done():
+            k1 = min(k0 + self.size, self.n_steps)
+            t0 = time.perf_counter()
+            yield k0, k1
+            took = time.perf_counter() - t0
+            if took > 0.0:  # aim the next slice at SLICE_SECONDS, changing by at most 4x
+                scale = min(4.0, max(0.25, SLICE_SECONDS / took))
+                self.size = int(min(_MAX_SLICE, max(_MIN_SLICE, self.size * scale)))
+            if self.report is not None:
+                self.report(k1, self.n_steps)
+            k0 = k1
+
+
+def run_one_sliced(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    kind: int,
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    start: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    record_every: int,
+    key: np.uint64,
+    rec: NDArray[np.float64],
+    events: NDArray[np.float64],
+    w: Any,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
+) -> int:
+    """:func:`~diffdrive.sim.kernel.run_one` in slices (same arguments, same result)."""
+    K.init_state(st, start)
+    obs[0] = 0.0
+    k, row = 0, 0
+    slicer = _Slicer(n_steps)
+    for k0, k1 in slicer.slices(lambda: st[K.S_STATUS] != K.STATUS_RUNNING):
+        k, row = K.advance(
+            st,
+            p,
+            kind,
+            cparams,
+            cstate,
+            goal,
+            k0,
+            k1,
+            control_every,
+            record_every,
+            key,
+            rec,
+            row,
+            events,
+            w,
+            sensors,
+            obs,
+        )
+    return int(K.finish(st, n_steps, k, rec, row, obs))
+
+
+@njit(parallel=True, cache=True, error_model="numpy", **NO_REFCOUNT)
+def _advance_batch(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    kinds: NDArray[np.int64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    k0: int,
+    k1: int,
+    control_every: int,
+    record_every: int,
+    keys: NDArray[np.uint64],
+    rec: NDArray[np.float64],
+    ks: NDArray[np.int64],
+    rows: NDArray[np.int64],
+    events: NDArray[np.float64],
+    w: Any,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
+) -> int:  # pragma: no cover - compiled
+    """Advance every robot still running through steps ``k0 .. k1 - 1``; return how many run."""
+    for i in prange(st.shape[0]):
+        if st[i, K.S_STATUS] == K.STATUS_RUNNING:
+            k, r = K.advance(
+                st[i],
+                p[i],
+                kinds[i],
+                cparams[i],
+                cstate[i],
+                goals[i],
+                k0,
+                k1,
+                control_every,
+                record_every,
+                keys[i],
+                rec[i],
+                rows[i],
+                events[i],
+                w,
+                sensors,
+                obs[i],
+            )
+            ks[i] = k
+            rows[i] = r
+    running = 0
+    for i in range(st.shape[0]):
+        if st[i, K.S_STATUS] == K.STATUS_RUNNING:
+            running += 1
+    return running
+
+
+def run_batch_sliced(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    kinds: NDArray[np.int64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    record_every: int,
+    keys: NDArray[np.uint64],
+    rec: NDArray[np.float64],
+    events: NDArray[np.float64],
+    rows: NDArray[np.int64],
+    w: Any,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
+) -> None:
+    """:func:`~diffdrive.sim.kernel.run_batch` in slices (same arguments, same result)."""
+    n = st.shape[0]
+    for i in range(n):
+        K.init_state(st[i], starts[i])
+    obs[:, 0] = 0.0
+    rows[:] = 0
+    ks = np.zeros(n, dtype=np.int64)
+    running = [n]
+    slicer = _Slicer(n_steps)
+    for k0, k1 in slicer.slices(lambda: running[0] == 0):
+        running[0] = _advance_batch(
+            st,
+            p,
+            kinds,
+            cparams,
+            cstate,
+            goals,
+            k0,
+            k1,
+            control_every,
+            record_every,
+            keys,
+            rec,
+            ks,
+            rows,
+            events,
+            w,
+            sensors,
+            obs,
+        )
+    for i in range(n):
+        rows[i] = K.finish(st[i], n_steps, ks[i], rec[i], rows[i], obs[i])
