@@ -60,7 +60,79 @@ def _progress_bar(what: str) -> Iterator[Callable[[int, int, str], None]]:
 
 
 def _default_out(name: str) -> Path:
-    return Path("out") / name
+    """``out/<name>``: a scenario's name is a label, made into one safe folder name."""
+    from .scenarios.guard import safe_folder_name
+
+    return Path("out") / safe_folder_name(name)
+
+
+def _check_out(out: Path, *, folder: bool = True) -> Path:
+    """Refuse an ``--out`` that cannot be written, before any work starts.
+
+    ``folder``: ``out`` is a folder (created later); otherwise a file in a folder.
+    """
+    if "\x00" in str(out):
+        raise UsageError("--out: a path cannot contain a NUL character")
+    try:
+        if folder and out.exists() and not out.is_dir():
+            raise UsageError(f"--out {out}: exists and is not a folder; give a folder")
+        if not folder and out.is_dir():
+            raise UsageError(f"--out {out}: is a folder; give a file name")
+        parent = out if folder else out.parent
+        while not parent.exists():
+            if parent.is_symlink():  # a dangling link
+                raise UsageError(f"--out {out}: {parent} is a broken link")
+            parent = parent.parent
+        if not parent.is_dir():
+            raise UsageError(f"--out {out}: {parent} is not a folder")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise UsageError(f"--out {out}: cannot write in {parent} (permission denied)")
+    except OSError as exc:  # e.g. a name longer than the file system allows
+        raise UsageError(f"--out {out}: {exc.strerror or exc}") from None
+    return out
+
+
+@contextlib.contextmanager
+def _run_progress(enabled: bool, what: str) -> Iterator[None]:
+    """A progress bar on stderr for runs expected to take more than about 2 s."""
+    from .sim.slices import reporting
+
+    if not enabled:
+        yield
+        return
+    import time
+
+    t0 = time.monotonic()
+    state: dict[str, Any] = {}
+
+    def tick(done: int, total: int) -> None:
+        if "bar" not in state:
+            elapsed = time.monotonic() - t0
+            if elapsed < 0.5 or elapsed * total / max(done, 1) < 2.0:
+                return
+            from rich.progress import BarColumn, Progress, TimeElapsedColumn, TimeRemainingColumn
+
+            bar = Progress(
+                "[progress.description]{task.description}",
+                BarColumn(),
+                "[progress.percentage]{task.percentage:>3.0f}%",
+                TimeElapsedColumn(),
+                TimeRemainingColumn(),
+                console=_console(stderr=True),
+                transient=True,
+            )
+            bar.start()
+            from rich.markup import escape
+
+            state["bar"], state["task"] = bar, bar.add_task(escape(what), total=total)
+        state["bar"].update(state["task"], completed=done, total=total)
+
+    try:
+        with reporting(tick):
+            yield
+    finally:
+        if "bar" in state:
+            state["bar"].stop()
 
 
 def _fmt(value: Any) -> str:
@@ -75,10 +147,12 @@ def _fmt(value: Any) -> str:
 
 def _label(scenario: Any) -> str:
     """The folder name of one run of a sweep: the part of its name in brackets."""
+    from .scenarios.guard import safe_folder_name
+
     name = scenario.name
     if "[" in name and name.endswith("]"):
         name = name[name.index("[") + 1 : -1]
-    return "".join(c if c.isalnum() or c in "=.-_," else "_" for c in name).replace(",", "_")
+    return safe_folder_name(name.replace(",", "_"))
 
 
 def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path]:
@@ -100,17 +174,19 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .controllers.base import Controller
     from .scenarios import load_scenarios
     from .sim import simulate, simulate_batch
+    from .sim.budget import SHOW_ABOVE_BYTES, recording_budget
     from .sim.trajectory import atomic_write_text
 
+    if args.out:
+        _check_out(Path(args.out))
     scenarios = load_scenarios(args.scenario, args.set or [])
     base_name = scenarios[0].name.split("[", 1)[0]
-    out = Path(args.out) if args.out else _default_out(base_name)
-    status = None
-    if not args.quiet and sys.stderr.isatty():  # a spinner while the runs go
-        runs = f"{len(scenarios)} runs" if len(scenarios) > 1 else "1 run"
-        status = _console(stderr=True).status(f"running {base_name} ({runs})")
-        status.start()
-    try:
+    out = _check_out(Path(args.out) if args.out else _default_out(base_name))
+    budget = recording_budget(scenarios)  # refused here, before the run, when too large
+    if budget.peak_bytes > SHOW_ABOVE_BYTES and not args.quiet:
+        print(f"diffdrive: {budget.describe()}", file=sys.stderr)
+    runs = f"{len(scenarios)} runs" if len(scenarios) > 1 else "1 run"
+    with _run_progress(not args.quiet and sys.stderr.isatty(), f"running {base_name} ({runs})"):
         if len(scenarios) == 1:
             trajs = [simulate(scenarios[0])]
         elif all(isinstance(sc.controller, Controller) for sc in scenarios):
@@ -120,9 +196,6 @@ def cmd_run(args: argparse.Namespace) -> int:
                 trajs = [simulate(sc) for sc in scenarios]
         else:
             trajs = [simulate(sc) for sc in scenarios]
-    finally:
-        if status is not None:
-            status.stop()
     written: list[Path] = []
     if len(trajs) == 1:
         written += _write_run(trajs[0], out, not args.no_plot, scenarios[0].world)
@@ -150,16 +223,19 @@ def cmd_run(args: argparse.Namespace) -> int:
         from rich.table import Table
 
         keys = ("status", "time_to_goal", "final_distance", "path_length", "odometry_error")
-        table = Table(title=base_name)
+        from rich.markup import escape
+
+        table = Table(title=escape(base_name))
         table.add_column("run")
         for key in keys:
             table.add_column(key)
         for sc, traj in zip(scenarios, trajs, strict=True):
             summ = traj.summary()
-            table.add_row(_label(sc) if len(trajs) > 1 else sc.name, *(_fmt(summ[k]) for k in keys))
+            run_name = escape(_label(sc) if len(trajs) > 1 else sc.name)
+            table.add_row(run_name, *(_fmt(summ[k]) for k in keys))
         con = _console()
         con.print(table)
-        con.print(f"wrote {len(written)} files under {out}")
+        con.print(f"wrote {len(written)} files under {escape(str(out))}")
     return EXIT_OK
 
 
@@ -199,14 +275,19 @@ def _emit(text: str, out: str | None) -> None:
 def cmd_check(args: argparse.Namespace) -> int:
     """Validate a scenario file; print what is wrong, or that it is valid."""
     from .scenarios import load_scenarios
+    from .sim.budget import SHOW_ABOVE_BYTES, recording_budget
 
+    if args.out:
+        _check_out(Path(args.out), folder=False)
     scs = load_scenarios(args.scenario, args.set or [])
+    budget = recording_budget(scs)  # what `run` would refuse, `check` refuses too
     sc = scs[0]
     runs = f", a sweep of {len(scs)} runs" if len(scs) > 1 else ""
+    memory = f"; {budget.describe()}" if budget.peak_bytes > SHOW_ABOVE_BYTES else ""
     _emit(
         f"{args.scenario}: ok ({sc.name.split('[', 1)[0]}: "
         f"{getattr(sc.controller, 'name', 'python')}, {sc.robot.model} model, "
-        f"{sc.sim.duration:g} s{runs})\n",
+        f"{sc.sim.duration:g} s{runs}{memory})\n",
         args.out,
     )
     return EXIT_OK
@@ -230,7 +311,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     """Regenerate every figure and table of the thesis into a report."""
     from .report.build import reproduce
 
-    out = Path(args.out)
+    out = _check_out(Path(args.out))
     quiet = args.quiet or not sys.stderr.isatty()
     if quiet:
         result = reproduce(out, only=args.only, n_jobs=args.jobs)
@@ -262,7 +343,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     """Run every behaviour on every packaged world; write compare.csv and compare.md."""
     from .compare import run_compare
 
-    out = Path(args.out)
+    out = _check_out(Path(args.out))
     rows = run_compare(out, quiet=True)
     if not args.quiet:
         from rich.table import Table
@@ -297,7 +378,7 @@ def cmd_hil(args: argparse.Namespace) -> int:
         from .scenarios import load_scenarios
 
         scenario = load_scenarios(args.scenario, args.set or [])[0]
-    out = Path(args.out) if args.out else _default_out(f"hil-{args.example}")
+    out = _check_out(Path(args.out) if args.out else _default_out(f"hil-{args.example}"))
     try:
         summary = run_hil(args.example, scenario, out, duration=args.duration)
     except HILError as exc:
@@ -321,12 +402,12 @@ def cmd_animate(args: argparse.Namespace) -> int:
     from .plotting.animate import animate
 
     if args.out:
-        out = Path(args.out)
+        out = _check_out(Path(args.out), folder=False)
     else:
         from .scenarios import load_scenarios
 
         name = load_scenarios(args.scenario, args.set or [])[0].name.split("[", 1)[0]
-        out = _default_out(name) / "animation.gif"
+        out = _check_out(_default_out(name)) / "animation.gif"
     path = animate(
         args.scenario, out, fps=args.fps, max_frames=args.max_frames, overrides=args.set or []
     )
@@ -342,7 +423,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if not args.param:
         raise UsageError("give at least one --param key.path=start:stop:count")
     base = args.scenario.replace("/", "-").removesuffix(".yaml")
-    out = Path(args.out) if args.out else _default_out(f"sweep-{Path(base).name}")
+    out = _check_out(Path(args.out) if args.out else _default_out(f"sweep-{Path(base).name}"))
     quiet = args.quiet or not sys.stderr.isatty()
 
     def run(progress: Any = None) -> Path:
@@ -468,7 +549,22 @@ def _build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``diffdrive`` console script; returns the exit status."""
+    """Entry point of the ``diffdrive`` console script; returns the exit status.
+
+    With ``argv`` None (the console script, reading ``sys.argv``) the process is about to
+    end: the collector's final pass over the compiled code's many objects (about 1 s) is
+    skipped, so that Ctrl-C ends the command within half a second.
+    """
+    try:
+        return _main(argv)
+    finally:
+        if argv is None:
+            import gc
+
+            gc.freeze()
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = _build_parser()
     args = parser.parse_args(argv)
     func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)

@@ -16,6 +16,7 @@ folder name with no separators, no ``..``, no control characters and a bounded l
 
 from __future__ import annotations
 
+import hashlib
 import math
 import os
 import re
@@ -173,7 +174,7 @@ def safe_folder_name(name: str, fallback: str = "scenario") -> str:
 
     Only letters, digits and ``=.-_`` survive (anything else becomes ``_``); there is no
     separator, no leading dot (so never ``.`` or ``..``) and at most
-    :data:`MAX_FOLDER_NAME` characters.
+    :data:`MAX_FOLDER_NAME` characters (a longer name is cut and ends in a hash of the whole).
 
     Examples
     --------
@@ -184,7 +185,10 @@ def safe_folder_name(name: str, fallback: str = "scenario") -> str:
     """
     text = unicodedata.normalize("NFKC", str(name))
     out = "".join(c if (c.isascii() and c.isalnum()) or c in "=.-_" else "_" for c in text)
-    out = re.sub(r"_{2,}", "_", out).strip("._-")[:MAX_FOLDER_NAME].rstrip("._-")
+    out = out.strip("._-")
+    if len(out) > MAX_FOLDER_NAME:  # cut, keeping distinct names distinct
+        digest = hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest()[:8]
+        out = out[: MAX_FOLDER_NAME - 9].rstrip("._-") + "-" + digest
     return out or fallback
 
 
@@ -227,23 +231,23 @@ def _walk(value: Any, path: str, depth: int, position: bool, key: str) -> None:
     if value is None or isinstance(value, bool):
         return
     if isinstance(value, int):
-        limit = MAX_INT if key in _LARGE_INT_KEYS else NUMBER_BOUND
-        if abs(value) > limit:
-            raise GuardError(f"{where}: {short(value)} is beyond the bound +-{limit:.3g}")
         if position and abs(value) > POSITION_BOUND:
             raise GuardError(
                 f"{where}: {short(value)} m is farther than the bound +-{POSITION_BOUND:g} m"
             )
+        limit = MAX_INT if key in _LARGE_INT_KEYS else NUMBER_BOUND
+        if abs(value) > limit:
+            raise GuardError(f"{where}: {short(value)} is beyond the bound +-{limit:.3g}")
         return
     if isinstance(value, float):
         if not math.isfinite(value):
             raise GuardError(f"{where}: {value!r} is not a finite number")
-        if abs(value) > NUMBER_BOUND:
-            raise GuardError(f"{where}: {value:g} is beyond the bound +-{NUMBER_BOUND:g}")
         if position and abs(value) > POSITION_BOUND:
             raise GuardError(
                 f"{where}: {value:g} m is farther than the bound +-{POSITION_BOUND:g} m"
             )
+        if abs(value) > NUMBER_BOUND:
+            raise GuardError(f"{where}: {value:g} is beyond the bound +-{NUMBER_BOUND:g}")
         return
     if isinstance(value, str):
         if key not in _TEXT_KEYS and len(value) < 64 and _NUMBER_TEXT.fullmatch(value):

@@ -411,7 +411,10 @@ def _read_yaml(text: str, source: str) -> Any:
         raise ScenarioError(f"{source}:{where}: not valid YAML: {short(problem, 120)}") from None
     except (ValueError, TypeError, OverflowError, RecursionError) as exc:
         # a scalar the constructors cannot build (an integer of 5000 digits, a bad date...)
-        raise ScenarioError(f"{source}: not valid YAML: {short(str(exc), 120)}") from None
+        text = str(exc)
+        if "integer string conversion" in text:
+            text = "a number with thousands of digits"
+        raise ScenarioError(f"{source}: not valid YAML: {short(text, 120)}") from None
 
 
 def parse_value(text: str) -> Any:
