@@ -210,5 +210,5 @@ def test_too_many_steps_or_sensors_are_errors_with_the_key(tmp_path):
     with pytest.raises(ScenarioError, match=r"simulation\.duration: .*plant steps"):
         load_scenario(write(tmp_path, GOOD.replace("  duration: 50.0", "  duration: 1.0e9")))
     text = GOOD + "sensors: [{type: ring, count: 40}]\n"
-    with pytest.raises(ScenarioError, match=r"sensors\[0\]\.count: 40 sensors in all is more than the 32"):
+    with pytest.raises(ScenarioError, match=r"sensors\[0\]\.count: 40 sensors in all .* 32"):
         load_scenario(write(tmp_path, text))

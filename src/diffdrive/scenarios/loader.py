@@ -436,6 +436,8 @@ def parse_value(text: str) -> Any:
         return yaml.load(text, Loader=_StrictLoader)
     except yaml.YAMLError:
         return text
+    except ScenarioError as exc:  # an alias, too deep, a key that is not text
+        raise ScenarioError(f"--set value {short(text)}: {exc}") from None
     except (ValueError, TypeError, OverflowError, RecursionError) as exc:
         raise ScenarioError(f"--set value {short(text)}: {short(str(exc), 120)}") from None
 
