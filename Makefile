@@ -5,7 +5,9 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test lint typecheck native pytest bench firmware clean
+FUZZ_SECONDS ?= 600
+
+.PHONY: demo test lint typecheck native pytest bench firmware fuzz clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -42,6 +44,15 @@ pytest: native
 firmware: $(STAMP)
 	sh firmware/install-deps.sh
 	$(MAKE) -C firmware check PYTHON=$(abspath $(BIN)/python)
+
+# coverage-guided fuzzing of the scenario loader (atheris/libFuzzer; not part of `make test`):
+# seeds in tests/fuzz/corpus, the working corpus and any finding under build/fuzz/
+fuzz: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[fuzz]"
+	mkdir -p build/fuzz/corpus
+	cd build/fuzz && $(abspath $(BIN)/python) $(abspath tests/fuzz/fuzz_loader.py) corpus \
+		$(abspath tests/fuzz/corpus) -dict=$(abspath tests/fuzz/yaml.dict) \
+		-max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -timeout=10 -artifact_prefix=./
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py

@@ -193,9 +193,14 @@ def safe_folder_name(name: str, fallback: str = "scenario") -> str:
 
 
 def _key_text(key: Any, path: str) -> str:
+    where = f"{path}: " if path else ""
     if not isinstance(key, str):
-        where = f"{path}: " if path else ""
         raise GuardError(f"{where}key {short(key)} is not text; every key is a word, e.g. k_s")
+    if not key or len(key) > 64 or any(unicodedata.category(c)[0] in "CZ" for c in key):
+        raise GuardError(
+            f"{where}key {short(key)} is not a word (at most 64 printable characters, no "
+            "spaces), e.g. k_s"
+        )
     return key
 
 

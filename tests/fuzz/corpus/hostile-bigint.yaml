@@ -1,0 +1,3 @@
+robot: {ticks_per_rev: 100000000000000000000000}
+controller: {type: cartesian, k_s: 0.4, k_theta: 0.5}
+simulation: {duration: 5}

@@ -1,0 +1,3 @@
+goal: 2001-12-14
+controller: {type: cartesian, k_s: 0.4, k_theta: 0.5}
+simulation: {duration: 5}

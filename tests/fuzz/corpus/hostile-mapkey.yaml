@@ -1,0 +1,3 @@
+robot: {[1, 2]: 3}
+controller: {type: cartesian, k_s: 0.4, k_theta: 0.5}
+simulation: {duration: 5}

@@ -1,0 +1,14 @@
+name: thesis/fig4.16
+description: |
+  Cartesian stabilisation (section 4.3.3, Figs 4.16-4.19: the same runs drawn as the xy path,
+  x(t), y(t) and theta(t)). From (0, 0, 0) to (1 m, 1 m) for k_s in {0.1, 0.3, 0.5, 0.7}, on
+  the kinematic model with a 1 ms Euler step for 100 s, as listing A.4. The text says
+  k_theta = 0.4; listing A.4 uses 0.5, which this scenario follows, so k_s = 0.5 sits on the
+  boundary k_theta = k_s and k_s = 0.7 is outside the region k_theta > k_s > 0 (eq 4.33).
+  Our law wraps the heading error to (-pi, pi]; the listing does not (here it never needs to).
+start: [0.0, 0.0, 0.0]
+goal: [1.0, 1.0]
+controller: {type: cartesian, k_s: 0.1, k_theta: 0.5}
+simulation: {dt: 0.001, duration: 100.0, integrator: euler, stop_at_goal: false}
+sweep:
+  controller.k_s: [0.1, 0.3, 0.5, 0.7]
