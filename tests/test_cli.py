@@ -39,7 +39,7 @@ def test_run_with_set_and_no_plot(tmp_path):
                 "simulation.duration=5",
             ]
         )
-        == 0
+        == 3  # a timeout
     )
     assert not (out / "trajectory.png").exists()
     summary = json.loads((out / "summary.json").read_text())
@@ -173,7 +173,7 @@ def test_run_a_sweep_writes_one_folder_per_run(tmp_path):
                 "simulation.duration=20",
             ]
         )
-        == 0
+        == 3  # k_s = 0.1 needs more than 20 s: a timeout, the worst of the four
     )
     summaries = json.loads((out / "summary.json").read_text())
     assert len(summaries) == 4

@@ -1,6 +1,8 @@
 """The ``diffdrive`` command: the only module that talks to the terminal.
 
-Exit codes: 0 success, 2 bad input (a message, never a traceback), 1 anything else.
+Exit codes: 0 success (for ``run`` and ``hil``: every run reached its goal), 3 a run timed
+out, 4 a run collided, 5 a run ended invalid (a non-finite command), 2 bad input (a message,
+never a traceback), 130 interrupted, 1 anything else.
 """
 
 from __future__ import annotations
@@ -19,6 +21,55 @@ from . import __version__
 __all__ = ["main"]
 
 EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_TIMEOUT, EXIT_COLLIDED, EXIT_INVALID, EXIT_INTERRUPTED = 3, 4, 5, 130
+
+#: A run's status -> the exit status of ``run``; a sweep exits with its worst run's.
+STATUS_EXIT = {"goal": EXIT_OK, "timeout": EXIT_TIMEOUT, "collided": EXIT_COLLIDED}
+_SEVERITY = (EXIT_OK, EXIT_TIMEOUT, EXIT_COLLIDED, EXIT_INVALID)
+
+EXIT_CODES_HELP = """exit status:
+  0  done (run, hil: every run reached its goal)
+  3  a run timed out        4  a run collided        5  a run ended invalid
+  2  bad input (one line on stderr, never a traceback)
+  130 interrupted (Ctrl-C)  1  anything else"""
+
+
+def _status_exit(statuses: Sequence[str]) -> int:
+    """The exit status for runs that ended with ``statuses``: the worst one's."""
+    codes = [STATUS_EXIT.get(s, EXIT_INVALID) for s in statuses]
+    return max(codes, key=_SEVERITY.index, default=EXIT_OK)
+
+
+def strict_json(data: Any) -> str:
+    """``data`` as strict JSON text (RFC 8259): no NaN or Infinity.
+
+    A non-finite number becomes ``null`` and its key path is listed, with the value, under
+    ``"null_reasons"`` of the enclosing top-level mapping (of each mapping of a top-level
+    list), e.g. ``{"odometry_error": null, "null_reasons": {"odometry_error": "nan"}}``.
+    """
+    import math
+
+    def clean(value: Any, path: str, reasons: dict[str, str]) -> Any:
+        if isinstance(value, float) and not math.isfinite(value):
+            reasons[path or "(value)"] = repr(value)
+            return None
+        if isinstance(value, dict):
+            return {
+                k: clean(v, f"{path}.{k}" if path else str(k), reasons) for k, v in value.items()
+            }
+        if isinstance(value, list | tuple):
+            return [clean(v, f"{path}[{i}]", reasons) for i, v in enumerate(value)]
+        return value
+
+    def top(value: Any) -> Any:
+        reasons: dict[str, str] = {}
+        out = clean(value, "", reasons)
+        if reasons and isinstance(out, dict):
+            out["null_reasons"] = {k: f"not a finite number ({v})" for k, v in reasons.items()}
+        return out
+
+    cleaned = [top(v) for v in data] if isinstance(data, list) else top(data)
+    return json.dumps(cleaned, indent=2, allow_nan=False, default=str) + "\n"
 
 
 class UsageError(Exception):
@@ -35,6 +86,9 @@ class _Parser(argparse.ArgumentParser):
 def _console(stderr: bool = False) -> Any:
     from rich.console import Console
 
+    stream = sys.stderr if stderr else sys.stdout
+    if not stream.isatty():  # piped: tables take the width they need, never cut to 80
+        return Console(stderr=stderr, highlight=False, soft_wrap=True, width=100_000)
     return Console(stderr=stderr, highlight=False, soft_wrap=True)
 
 
@@ -159,8 +213,7 @@ def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path
     from .sim.trajectory import atomic_write_text
 
     written = [traj.to_csv(out / "trajectory.csv")]
-    text = json.dumps(traj.summary(), indent=2) + "\n"
-    written.append(atomic_write_text(out / "summary.json", text))
+    written.append(atomic_write_text(out / "summary.json", strict_json(traj.summary())))
     if plot:
         from .plotting.trajectory import save_figure
 
@@ -171,12 +224,16 @@ def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path
 
 def cmd_run(args: argparse.Namespace) -> int:
     """Run a scenario (or each run of a sweep) and write trajectory, summary and figure."""
+    import time
+
     from .controllers.base import Controller
+    from .provenance import MANIFEST, provenance, remove_stale
     from .scenarios import load_scenarios
     from .sim import simulate, simulate_batch
     from .sim.budget import SHOW_ABOVE_BYTES, recording_budget
     from .sim.trajectory import atomic_write_text
 
+    t0 = time.monotonic()
     if args.out:
         _check_out(Path(args.out))
     scenarios = load_scenarios(args.scenario, args.set or [])
@@ -197,14 +254,13 @@ def cmd_run(args: argparse.Namespace) -> int:
         else:
             trajs = [simulate(sc) for sc in scenarios]
     written: list[Path] = []
+    summaries = [t.summary() for t in trajs]
     if len(trajs) == 1:
         written += _write_run(trajs[0], out, not args.no_plot, scenarios[0].world)
     else:
         for sc, traj in zip(scenarios, trajs, strict=True):
             written += _write_run(traj, out / _label(sc), False)
-        summaries = [t.summary() for t in trajs]
-        text = json.dumps(summaries, indent=2) + "\n"
-        written.append(atomic_write_text(out / "summary.json", text))
+        written.append(atomic_write_text(out / "summary.json", strict_json(summaries)))
         if not args.no_plot:
             from .plotting.trajectory import draw_world, new_figure, save_figure
 
@@ -219,24 +275,46 @@ def cmd_run(args: argparse.Namespace) -> int:
             ax.legend(fontsize="small")
             ax.set_title(base_name)
             written.append(save_figure(ax.figure, out / "trajectory.png"))
-    if not args.quiet:
+    remove_stale(out, [*written, out / MANIFEST])  # this command's own files of a former run
+    source_text = _source_text(args.scenario)
+    record = provenance(
+        scenarios,
+        command=["diffdrive", *(args.argv or [])],
+        source=args.scenario,
+        source_text=source_text,
+        overrides=args.set or [],
+        wall_time=time.monotonic() - t0,
+        files=[*written, out / MANIFEST],
+        out=out,
+    )
+    written.append(atomic_write_text(out / MANIFEST, strict_json(record)))
+    if args.json:
+        sys.stdout.write(strict_json(summaries[0] if len(trajs) == 1 else summaries))
+    elif not args.quiet:
+        from rich.markup import escape
         from rich.table import Table
 
         keys = ("status", "time_to_goal", "final_distance", "path_length", "odometry_error")
-        from rich.markup import escape
-
         table = Table(title=escape(base_name))
         table.add_column("run")
         for key in keys:
             table.add_column(key)
-        for sc, traj in zip(scenarios, trajs, strict=True):
-            summ = traj.summary()
+        for sc, summ in zip(scenarios, summaries, strict=True):
             run_name = escape(_label(sc) if len(trajs) > 1 else sc.name)
             table.add_row(run_name, *(_fmt(summ[k]) for k in keys))
         con = _console()
         con.print(table)
         con.print(f"wrote {len(written)} files under {escape(str(out))}")
-    return EXIT_OK
+    return _status_exit([t.status for t in trajs])
+
+
+def _source_text(scenario: str) -> str | None:
+    from .scenarios.loader import resolve_scenario
+
+    try:
+        return resolve_scenario(scenario)[1]
+    except ValueError:  # pragma: no cover - it was read a moment ago
+        return None
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
@@ -282,6 +360,20 @@ def cmd_check(args: argparse.Namespace) -> int:
     scs = load_scenarios(args.scenario, args.set or [])
     budget = recording_budget(scs)  # what `run` would refuse, `check` refuses too
     sc = scs[0]
+    if args.json:
+        verdict = {
+            "scenario": args.scenario,
+            "ok": True,
+            "name": sc.name.split("[", 1)[0],
+            "controller": getattr(sc.controller, "name", "python"),
+            "model": sc.robot.model,
+            "duration": sc.sim.duration,
+            "runs": len(scs),
+            "recorded_rows": budget.rows,
+            "memory_bytes": budget.peak_bytes,
+        }
+        _emit(strict_json(verdict), args.out)
+        return EXIT_OK
     runs = f", a sweep of {len(scs)} runs" if len(scs) > 1 else ""
     memory = f"; {budget.describe()}" if budget.peak_bytes > SHOW_ABOVE_BYTES else ""
     _emit(
@@ -299,7 +391,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
     result = analyze()
     if args.json:
-        text = json.dumps(result, indent=2, allow_nan=False) + "\n"
+        text = strict_json(result)
     else:
         text = format_text(result)
         text = text if text.endswith("\n") else text + "\n"
@@ -345,7 +437,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
     out = _check_out(Path(args.out))
     rows = run_compare(out, quiet=True)
-    if not args.quiet:
+    if args.json:
+        sys.stdout.write(strict_json(rows))
+    elif not args.quiet:
         from rich.table import Table
 
         columns = {  # short headings so the table fits a terminal
@@ -394,7 +488,7 @@ def cmd_hil(args: argparse.Namespace) -> int:
         for key in sorted(k for k in hil if "cycles" in k or "share" in k or "load" in k):
             print(f"  {key}: {_fmt(hil[key])}")
         print(f"wrote {', '.join(summary.get('written', []))}")
-    return EXIT_OK
+    return _status_exit([str(summary.get("status", "invalid"))])
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
@@ -442,11 +536,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     else:
         with _progress_bar("sweeping") as update:
             csv_path = run(lambda done, total: update(done, total, "sweeping"))
-    if not args.quiet:
+    if args.json or not args.quiet:
         import csv
 
         with csv_path.open() as fh:
             rows = list(csv.DictReader(fh))
+    if args.json:
+        sys.stdout.write(strict_json([{k: _typed(v) for k, v in r.items()} for r in rows]))
+    elif not args.quiet:
         reached = sum(r.get("reached_goal") == "true" for r in rows)
         collided = sum(r.get("collided") == "true" for r in rows)
         print(f"{len(rows)} runs: {reached} reached the goal, {collided} collided")
@@ -454,15 +551,67 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _typed(text: str | None) -> Any:
+    """A CSV cell as JSON wants it: true/false, a number, null for empty, else the text."""
+    if text is None or text == "":
+        return None
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
         description="Simulate, analyse and reproduce differential-drive robot control.",
+        epilog=EXIT_CODES_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"diffdrive {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    examples = {
+        "run": [
+            "diffdrive run go-to-point",
+            "diffdrive run my.yaml --set controller.k_s=0.3 --out out/try --no-plot",
+            "diffdrive run thesis/fig4.16 --json | jq '.[].status'",
+        ],
+        "scenarios": ["diffdrive scenarios", "diffdrive scenarios --out list.tsv"],
+        "analyze": ["diffdrive analyze", "diffdrive analyze --json --out analysis.json"],
+        "reproduce": ["diffdrive reproduce", "diffdrive reproduce --only fig4.16 --out out/r"],
+        "compare": ["diffdrive compare", "diffdrive compare --json --quiet > compare.json"],
+        "hil": ["diffdrive hil go_to_point", "diffdrive hil go_to_pose --duration 30"],
+        "animate": [
+            "diffdrive animate go-to-point",
+            "diffdrive animate worlds/maze --out maze.mp4 --fps 30",
+        ],
+        "sweep": [
+            "diffdrive sweep go-to-point --param controller.k_s=0.1:0.7:7",
+            "diffdrive sweep go-to-point --param controller.k_s=0.1,0.3 --param "
+            "controller.k_theta=0.5:1:3 --json",
+        ],
+        "check": ["diffdrive check my.yaml", "diffdrive check my.yaml --json"],
+    }
 
-    p = sub.add_parser("run", help="run a scenario and write trajectory.csv, summary.json, .png")
+    def add(name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        lines = "\n".join(f"  {e}" for e in examples[name])
+        return sub.add_parser(
+            name,
+            epilog=f"examples:\n{lines}\n\n{EXIT_CODES_HELP}",
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+            **kwargs,
+        )
+
+    def json_flag(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
+
+    p = add("run", help="run a scenario and write trajectory.csv, summary.json, .png")
     p.add_argument("scenario", help="scenario file or packaged scenario name")
     p.add_argument("--out", help="output folder (default out/<scenario name>/)")
     p.add_argument(
@@ -473,18 +622,19 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--no-plot", action="store_true", help="do not draw trajectory.png")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    json_flag(p)
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("scenarios", help="list the packaged scenarios")
+    p = add("scenarios", help="list the packaged scenarios")
     p.add_argument("--out", help="write the list to this file")
     p.set_defaults(func=cmd_scenarios)
 
-    p = sub.add_parser("analyze", help="Chapter 4 analysis: plants, Table 4.1, margins, stability")
+    p = add("analyze", help="Chapter 4 analysis: plants, Table 4.1, margins, stability")
     p.add_argument("--json", action="store_true", help="write JSON instead of text tables")
     p.add_argument("--out", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_analyze)
 
-    p = sub.add_parser("reproduce", help="regenerate the thesis's figures and tables as a report")
+    p = add("reproduce", help="regenerate the thesis's figures and tables as a report")
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--only", nargs="+", metavar="FIG", help="figure ids to run, e.g. fig4.16")
     p.add_argument(
@@ -496,14 +646,13 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     p.set_defaults(func=cmd_reproduce)
 
-    p = sub.add_parser("compare", help="every behaviour on every world: compare.csv, compare.md")
+    p = add("compare", help="every behaviour on every world: compare.csv, compare.md")
     p.add_argument("--out", default="out/compare", help="output folder (default out/compare/)")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    json_flag(p)
     p.set_defaults(func=cmd_compare)
 
-    p = sub.add_parser(
-        "hil", help="a firmware example on an emulated ATmega328P against the simulated robot"
-    )
+    p = add("hil", help="a firmware example on an emulated ATmega328P against the simulated robot")
     p.add_argument("example", help="go_to_point, go_to_pose or avoid_obstacles")
     p.add_argument("scenario", nargs="?", help="scenario for the robot and world (optional)")
     p.add_argument("--out", help="output folder (default out/hil-<example>/)")
@@ -512,7 +661,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_hil)
 
-    p = sub.add_parser("animate", help="animate a scenario's run (GIF, or MP4 with ffmpeg)")
+    p = add("animate", help="animate a scenario's run (GIF, or MP4 with ffmpeg)")
     p.add_argument("scenario")
     p.add_argument("--out", help="FILE.gif or FILE.mp4 (default out/<name>/animation.gif)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
@@ -521,7 +670,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_animate)
 
-    p = sub.add_parser("sweep", help="a grid of parameter values as one batch: sweep.csv, .png")
+    p = add("sweep", help="a grid of parameter values as one batch: sweep.csv, .png")
     p.add_argument("scenario")
     p.add_argument(
         "--param",
@@ -538,12 +687,14 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--chunk-size", type=int, help="grid points per batch (default: all)")
     p.add_argument("--quiet", action="store_true")
+    json_flag(p)
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser("check", help="validate a scenario file")
+    p = add("check", help="validate a scenario file")
     p.add_argument("scenario")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.add_argument("--out", help="write the verdict to this file")
+    json_flag(p)
     p.set_defaults(func=cmd_check)
     return parser
 
@@ -567,6 +718,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _main(argv: Sequence[str] | None) -> int:
     parser = _build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
     if func is None:
         parser.print_help(sys.stderr)
@@ -609,7 +761,7 @@ def _main(argv: Sequence[str] | None) -> int:
         return EXIT_FAIL
     except KeyboardInterrupt:
         print("diffdrive: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -27,9 +27,14 @@ def save_figure(fig: Any, path: Any, **kwargs: Any) -> Path:
     target.parent.mkdir(parents=True, exist_ok=True)
     kwargs.setdefault("dpi", 120)
     kwargs.setdefault("format", target.suffix.lstrip(".") or "png")
-    tmp = target.with_name(f".{target.name}.tmp")
+    if kwargs["format"] in ("svg", "pdf", "png"):  # no date stamp: the same figure, same bytes
+        kwargs.setdefault("metadata", {"Date": None} if kwargs["format"] != "png" else {})
+    tmp = target.with_name(f".{target.name[:64]}.tmp")
     try:
-        fig.savefig(tmp, **kwargs)
+        import matplotlib
+
+        with matplotlib.rc_context({"svg.hashsalt": "diffdrive"}):  # fixed element ids
+            fig.savefig(tmp, **kwargs)
         tmp.replace(target)
     except BaseException:
         tmp.unlink(missing_ok=True)
