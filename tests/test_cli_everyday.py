@@ -210,3 +210,29 @@ def test_svgs_are_byte_identical_across_runs(tmp_path):
     a, b = (p.read_bytes() for p in paths)
     assert a == b
     assert b"<dc:date>" not in a
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--param", "controller.k_s=0:1:1000000000"], "count 1,000,000,000 is more than"),
+        (
+            ["--param", "controller.k_s=0:1:1000", "--param", "controller.k_theta=0:1:1000"],
+            "1,000,000 grid points is more than the 100,000",
+        ),
+        (["--param", "controller.k_s=0.1,0.2", "--scheduler", "not a url"], "HOST:PORT"),
+    ],
+)
+def test_sweep_sizes_and_addresses_are_checked_up_front(tmp_path, capsys, argv, message):
+    assert main(["sweep", "go-to-point", *argv, "--out", str(tmp_path / "s")]) == 2
+    err = capsys.readouterr().err
+    assert message in err
+    assert err.count("\n") == 1
+    assert not (tmp_path / "s").exists()
+
+
+def test_check_out_with_a_long_legal_file_name(tmp_path):
+    out = tmp_path / ("x" * 250)  # 250 bytes: legal; a temporary name around it must stay so
+    assert main(["check", "go-to-point", "--out", str(out)]) == 0
+    assert out.read_text().startswith("go-to-point: ok")
+    assert [p.name for p in tmp_path.iterdir()] == [out.name]  # no temporary left behind

@@ -15,6 +15,7 @@ import sys
 import textwrap
 import time
 from pathlib import Path
+from typing import ClassVar
 
 import pytest
 
@@ -253,3 +254,59 @@ def test_the_console_script_refuses_a_fifo_and_a_device_at_once(tmp_path):
         )
         assert done.returncode == 2
         assert done.stderr.startswith(f"diffdrive: error: {path}: is a")
+
+
+class _FakeBar:
+    """Stands in for rich's Progress: records what the command does with its bar."""
+
+    made: ClassVar[list[_FakeBar]] = []
+
+    def __init__(self, *columns, **kwargs):
+        self.updates: list[tuple[int, int]] = []
+        self.started = self.stopped = False
+        _FakeBar.made.append(self)
+
+    def start(self):
+        self.started = True
+
+    def stop(self):
+        self.stopped = True
+
+    def add_task(self, description, total):
+        self.description = description
+        return 0
+
+    def update(self, task, completed, total):
+        self.updates.append((completed, total))
+
+
+def test_the_progress_bar_appears_only_for_runs_longer_than_two_seconds(monkeypatch):
+    import rich.progress
+
+    from diffdrive import cli
+    from diffdrive.sim import slices
+
+    monkeypatch.setattr(rich.progress, "Progress", _FakeBar)
+    clock = [100.0]
+    monkeypatch.setattr(time, "monotonic", lambda: clock[0])
+    _FakeBar.made.clear()
+    with cli._run_progress(True, "running [x]"):
+        tick = slices._PROGRESS.get()
+        assert tick is not None
+        clock[0] += 0.4  # 0.4 s: too early to judge
+        tick(100, 1000)
+        clock[0] += 0.2  # 0.6 s for 60 %: about 1 s in all, no bar
+        tick(600, 1000)
+        assert _FakeBar.made == []
+    with cli._run_progress(True, "running [x]"):
+        tick = slices._PROGRESS.get()
+        clock[0] += 0.6  # 0.6 s for 10 %: about 6 s in all, a bar
+        tick(100, 1000)
+        tick(500, 1000)
+    (bar,) = _FakeBar.made
+    assert bar.started
+    assert bar.stopped  # taken down when the run ends
+    assert bar.updates == [(100, 1000), (500, 1000)]
+    assert bar.description == "running \\[x]"  # a name is never read as markup
+    with cli._run_progress(False, "quiet"):
+        assert slices._PROGRESS.get() is None

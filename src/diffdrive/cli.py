@@ -516,6 +516,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     if not args.param:
         raise UsageError("give at least one --param key.path=start:stop:count")
+    if args.scheduler is not None:
+        import re
+
+        if not re.fullmatch(r"([a-z][a-z0-9+.-]*://)?[^\s/:]+:\d{1,5}/?", args.scheduler):
+            raise UsageError(
+                f"--scheduler {args.scheduler[:60]!r}: expected a Dask scheduler address "
+                "HOST:PORT or tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786"
+            )
     base = args.scenario.replace("/", "-").removesuffix(".yaml")
     out = _check_out(Path(args.out) if args.out else _default_out(f"sweep-{Path(base).name}"))
     quiet = args.quiet or not sys.stderr.isatty()

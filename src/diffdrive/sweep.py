@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .scenarios import ScenarioError, expand_sweep, parse_scenario, resolve_scenario
-from .scenarios.loader import _read_yaml, parse_value
+from .scenarios.loader import MAX_SWEEP_RUNS, _read_yaml, parse_value
 
 __all__ = ["CSV_RESULT_COLUMNS", "SweepError", "build_grid", "parse_param", "run_sweep"]
 
@@ -145,6 +145,8 @@ def _parse_range(spec: str) -> tuple[Any, ...]:
         raise SweepError(f"count {fields[2]!r} must be a whole number") from None
     if count < 2:
         raise SweepError(f"count must be at least 2, got {count} (give one value as key=value)")
+    if count > MAX_SWEEP_RUNS:  # before linspace allocates it
+        raise SweepError(f"count {count:,} is more than the {MAX_SWEEP_RUNS:,} points allowed")
     if start == stop:
         raise SweepError(f"start and stop are equal ({start}): the range has one value")
     grid = np.linspace(float(start), float(stop), count)
@@ -234,6 +236,12 @@ def build_grid(
     if not axes:
         raise SweepError(
             f"{source}: nothing to sweep; give at least one --param key.path=start:stop:count"
+        )
+    n_points = math.prod(len(vals) for _, vals in axes)
+    if n_points > MAX_SWEEP_RUNS:  # before the product is built
+        raise SweepError(
+            f"{n_points:,} grid points is more than the {MAX_SWEEP_RUNS:,} a sweep may have; "
+            "use fewer values per --param"
         )
     base = list(overrides or [])
     points = [
