@@ -310,3 +310,50 @@ def test_the_progress_bar_appears_only_for_runs_longer_than_two_seconds(monkeypa
     assert bar.description == "running \\[x]"  # a name is never read as markup
     with cli._run_progress(False, "quiet"):
         assert slices._PROGRESS.get() is None
+
+
+_REPRODUCE = textwrap.dedent(
+    """
+    import gc, sys
+    from diffdrive.report.build import reproduce
+
+    def done(fig, n, total):
+        print("done", fig, flush=True)
+
+    try:
+        reproduce(sys.argv[1], only=["fig4.16", "fig4.20", "table4.1"], progress=done)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        gc.freeze()
+        sys.exit(130)
+    """
+)
+
+
+@pytest.mark.slow
+def test_an_interrupted_reproduce_writes_what_finished_and_marks_the_rest(tmp_path):
+    out = tmp_path / "report"
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _REPRODUCE, str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline() == "done fig4.16\n"  # the first figure is finished
+        time.sleep(0.3)  # fig4.20 is running now
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+        took = time.monotonic() - t0
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, err
+    assert took < 1.0
+    results = json.loads((out / "results.json").read_text())
+    assert list(results) == ["fig4.16", "fig4.20", "table4.1"]
+    assert results["fig4.16"]["verdict"] in ("agrees", "partly", "differs", "new")
+    assert results["fig4.20"]["verdict"] == "interrupted"
+    assert results["table4.1"]["verdict"] == "interrupted"
+    assert "interrupted" in (out / "index.html").read_text()

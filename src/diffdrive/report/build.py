@@ -124,34 +124,68 @@ def reproduce(
     start = time.perf_counter()
     results: dict[str, dict[str, Any]] = {}
     total = len(ids)
-    if n_jobs == 1 or total <= 1:
-        for fig in ids:
-            results[fig] = run_job(fig, str(target))
-            if progress:
-                progress(fig, len(results), total)
-    else:
-        ctx = get_context("spawn")  # numba's threads and fork do not mix
-        with ProcessPoolExecutor(max_workers=min(n_jobs, total), mp_context=ctx) as pool:
-            futures = {pool.submit(run_job, fig, str(target)): fig for fig in ids}
-            for fut in as_completed(futures):
-                fig = futures[fut]
-                try:
-                    results[fig] = fut.result()
-                except Exception as exc:  # a crashed worker is one failure
-                    results[fig] = FigureResult(
-                        id=fig,
-                        title=registry[fig].title,
-                        verdict="error",
-                        explanation=f"worker failed: {exc}",
-                    ).to_dict()
+    interrupted = False
+    try:
+        if n_jobs == 1 or total <= 1:
+            for fig in ids:
+                results[fig] = run_job(fig, str(target))
                 if progress:
                     progress(fig, len(results), total)
+        else:
+            _run_pool(ids, target, n_jobs, results, progress)
+    except KeyboardInterrupt:  # write what finished, mark the rest, then stop
+        interrupted = True
+        for fig in ids:
+            if fig not in results:
+                results[fig] = {
+                    **FigureResult(id=fig, title=registry[fig].title).to_dict(),
+                    "verdict": "interrupted",
+                    "explanation": "not run: the reproduction was interrupted (Ctrl-C)",
+                }
     ordered = {fig: results[fig] for fig in ids}
     seconds = time.perf_counter() - start
     merged = _merge_previous(target / "results.json", ordered) if only else ordered
     atomic_write_text(target / "results.json", json.dumps(merged, indent=2, allow_nan=False) + "\n")
     atomic_write_text(target / "index.html", render_index(merged, seconds=seconds))
+    if interrupted:
+        raise KeyboardInterrupt
     return ReproduceResult(out=target, results=ordered, seconds=seconds)
+
+
+def _run_pool(
+    ids: Sequence[str],
+    target: Path,
+    n_jobs: int,
+    results: dict[str, dict[str, Any]],
+    progress: Callable[[str, int, int], None] | None,
+) -> None:
+    """Run the jobs in worker processes; on Ctrl-C, cancel the queue and stop the workers."""
+    registry = jobs()
+    ctx = get_context("spawn")  # numba's threads and fork do not mix
+    pool = ProcessPoolExecutor(max_workers=min(n_jobs, len(ids)), mp_context=ctx)
+    try:
+        futures = {pool.submit(run_job, fig, str(target)): fig for fig in ids}
+        for fut in as_completed(futures):
+            fig = futures[fut]
+            try:
+                results[fig] = fut.result()
+            except Exception as exc:  # a crashed worker is one failure
+                results[fig] = FigureResult(
+                    id=fig,
+                    title=registry[fig].title,
+                    verdict="error",
+                    explanation=f"worker failed: {exc}",
+                ).to_dict()
+            if progress:
+                progress(fig, len(results), len(ids))
+    except BaseException:
+        # leaving the pool as a `with` block would wait for every queued job (a minute)
+        workers = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in workers:
+            proc.terminate()  # a figure being written is renamed into place or not at all
+        raise
+    pool.shutdown(wait=True)
 
 
 def _merge_previous(path: Path, new: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:

@@ -24,6 +24,7 @@ section.figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
 .verdict { font-weight: 600; padding: 1px 8px; border-radius: 4px; color: white; }
 .agrees { background: #2e7d32; } .differs { background: #c62828; }
 .partly { background: #ef6c00; } .new { background: #1565c0; } .error { background: #6a1b9a; }
+.interrupted { background: #616161; }
 pre { background: #f6f6f6; padding: 0.6em; white-space: pre-wrap; word-break: break-word;
       font-size: 13px; }
 code { word-break: break-all; }
