@@ -27,10 +27,21 @@ from numpy.typing import NDArray
 from .._jit import NO_REFCOUNT
 from . import kernel as K
 
-__all__ = ["SLICE_SECONDS", "reporting", "run_batch_sliced", "run_one_sliced"]
+__all__ = [
+    "BATCH_SLICE_SECONDS",
+    "SLICE_SECONDS",
+    "reporting",
+    "run_batch_sliced",
+    "run_one_sliced",
+]
 
-#: Wall time [s] one slice aims at: Ctrl-C is honoured within about this long.
+#: Wall time [s] one slice of a single run aims at: Ctrl-C is honoured within about this long.
 SLICE_SECONDS = 0.05
+
+#: The same for a batch, longer: each slice starts the parallel threads anew, which cost
+#: about 40 % of the run at 0.05 s slices on a busy 2-core machine, and 0-20 % (within that
+#: machine's noise) at 0.15 s (``bench/bench_slices.py``).
+BATCH_SLICE_SECONDS = 0.15
 
 _FIRST_SLICE = 2048  # plant steps; grown or shrunk after each slice to match SLICE_SECONDS
 _MIN_SLICE, _MAX_SLICE = 64, 1 << 26
@@ -52,10 +63,11 @@ def reporting(callback: Progress | None) -> Iterator[None]:
 
 
 class _Slicer:
-    """Yields slice ends ``k1``, sized so that each slice takes about SLICE_SECONDS."""
+    """Yields slices ``(k0, k1)``, sized so that each takes about ``seconds`` of wall time."""
 
-    def __init__(self, n_steps: int) -> None:
+    def __init__(self, n_steps: int, seconds: float = SLICE_SECONDS) -> None:
         self.n_steps = n_steps
+        self.seconds = seconds
         self.size = _FIRST_SLICE
         self.report = _PROGRESS.get()
 
@@ -66,8 +78,8 @@ class _Slicer:
             t0 = time.perf_counter()
             yield k0, k1
             took = time.perf_counter() - t0
-            if took > 0.0:  # aim the next slice at SLICE_SECONDS, changing by at most 4x
-                scale = min(4.0, max(0.25, SLICE_SECONDS / took))
+            if took > 0.0:  # aim the next slice at `seconds`, changing by at most 4x
+                scale = min(4.0, max(0.25, self.seconds / took))
                 self.size = int(min(_MAX_SLICE, max(_MIN_SLICE, self.size * scale)))
             if self.report is not None:
                 self.report(k1, self.n_steps)
@@ -199,7 +211,7 @@ def run_batch_sliced(
     rows[:] = 0
     ks = np.zeros(n, dtype=np.int64)
     running = [n]
-    slicer = _Slicer(n_steps)
+    slicer = _Slicer(n_steps, BATCH_SLICE_SECONDS)
     for k0, k1 in slicer.slices(lambda: running[0] == 0):
         running[0] = _advance_batch(
             st,
