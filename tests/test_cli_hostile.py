@@ -181,7 +181,8 @@ def _interrupt(tmp_path: Path, scenario_text: str) -> tuple[int, float, str, Pat
     )
     try:
         assert proc.stdout is not None
-        assert proc.stdout.readline() == "running\n"  # inside the compiled loop now
+        for _ in range(3):  # inside the compiled loop, slices sized to the machine's pace
+            assert proc.stdout.readline() == "running\n"
         time.sleep(0.3)
         t0 = time.monotonic()
         proc.send_signal(signal.SIGINT)
