@@ -59,7 +59,8 @@ def test_no_name_places_a_file_outside_the_output_folder(tmp_path, monkeypatch, 
         ["check", str(scen), "--out", str(given / "check.txt")],
     ]
     for argv in commands:
-        assert main(argv) == 0, argv
+        # 0.5 s does not reach the goal: `run` says so with the timeout code, 3
+        assert main(argv) == (3 if argv[0] == "run" else 0), argv
     new = _files(tmp_path) - before
     assert new  # something was written...
     for path in new:  # ... and all of it inside out/ (the default) or the given --out
