@@ -230,7 +230,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .provenance import MANIFEST, provenance, remove_stale
     from .scenarios import load_scenarios
     from .sim import simulate, simulate_batch
-    from .sim.budget import SHOW_ABOVE_BYTES, recording_budget
+    from .sim.budget import SHOW_ABOVE_BYTES
     from .sim.trajectory import atomic_write_text
 
     t0 = time.monotonic()
@@ -239,7 +239,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     scenarios = load_scenarios(args.scenario, args.set or [])
     base_name = scenarios[0].name.split("[", 1)[0]
     out = _check_out(Path(args.out) if args.out else _default_out(base_name))
-    budget = recording_budget(scenarios)  # refused here, before the run, when too large
+    budget = _budget(args.scenario, scenarios)  # refused here, before the run, when too large
     if budget.peak_bytes > SHOW_ABOVE_BYTES and not args.quiet:
         print(f"diffdrive: {budget.describe()}", file=sys.stderr)
     runs = f"{len(scenarios)} runs" if len(scenarios) > 1 else "1 run"
@@ -308,6 +308,17 @@ def cmd_run(args: argparse.Namespace) -> int:
     return _status_exit([t.status for t in trajs])
 
 
+def _budget(source: str, scenarios: Any) -> Any:
+    """The recording's memory estimate; too large is bad input naming the file."""
+    from .params import ParameterError
+    from .sim.budget import recording_budget
+
+    try:
+        return recording_budget(scenarios)
+    except ParameterError as exc:
+        raise UsageError(f"{source}: {exc}") from None
+
+
 def _source_text(scenario: str) -> str | None:
     from .scenarios.loader import resolve_scenario
 
@@ -353,12 +364,12 @@ def _emit(text: str, out: str | None) -> None:
 def cmd_check(args: argparse.Namespace) -> int:
     """Validate a scenario file; print what is wrong, or that it is valid."""
     from .scenarios import load_scenarios
-    from .sim.budget import SHOW_ABOVE_BYTES, recording_budget
+    from .sim.budget import SHOW_ABOVE_BYTES
 
     if args.out:
         _check_out(Path(args.out), folder=False)
     scs = load_scenarios(args.scenario, args.set or [])
-    budget = recording_budget(scs)  # what `run` would refuse, `check` refuses too
+    budget = _budget(args.scenario, scs)  # what `run` would refuse, `check` refuses too
     sc = scs[0]
     if args.json:
         verdict = {

@@ -69,8 +69,9 @@ def recording_budget(scenarios: Sequence[Scenario], *, record: bool = True) -> B
     budget = Budget(rows, len(items), columns, peak)
     if peak > MAX_RUN_BYTES:
         raise ParameterError(
-            f"{sc.name}: {budget.describe()}, more than the {MAX_RUN_BYTES / 1e9:.2g} GB a run "
-            "may take; raise simulation.record_dt or shorten simulation.duration",
+            f"simulation.record_dt: {budget.describe()} ({sc.name}), more than the "
+            f"{MAX_RUN_BYTES / 1e9:.2g} GB a run may take; raise simulation.record_dt or "
+            "shorten simulation.duration",
             field="simulation.record_dt",
         )
     return budget
