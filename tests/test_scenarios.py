@@ -210,7 +210,8 @@ def test_too_many_steps_or_sensors_are_errors_with_the_key(tmp_path):
     with pytest.raises(ScenarioError, match=r"simulation\.duration: .*plant steps"):
         load_scenario(write(tmp_path, GOOD.replace("  duration: 50.0", "  duration: 1.0e9")))
     text = GOOD + "sensors: [{type: ring, count: 300000}]\n"
-    with pytest.raises(ScenarioError, match=r"sensors: at most 262,176 sensors .*300,000"):
+    msg = r"sensors\[0\]\.count: 300,000 sensors in all .*262,176"
+    with pytest.raises(ScenarioError, match=msg):
         load_scenario(write(tmp_path, text))
     # a 360-beam lidar is fine
     lidar = "sensors: [{type: ring, count: 360, sensor: {type: ultrasonic, rays: 1}}]\n"

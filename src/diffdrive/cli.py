@@ -1,6 +1,8 @@
 """The ``diffdrive`` command: the only module that talks to the terminal.
 
-Exit codes: 0 success, 2 bad input (a message, never a traceback), 1 anything else.
+Exit codes: 0 success (for ``run`` and ``hil``: every run reached its goal), 3 a run timed
+out, 4 a run collided, 5 a run ended invalid (a non-finite command), 2 bad input (a message,
+never a traceback), 130 interrupted, 1 anything else.
 """
 
 from __future__ import annotations
@@ -19,6 +21,55 @@ from . import __version__
 __all__ = ["main"]
 
 EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_TIMEOUT, EXIT_COLLIDED, EXIT_INVALID, EXIT_INTERRUPTED = 3, 4, 5, 130
+
+#: A run's status -> the exit status of ``run``; a sweep exits with its worst run's.
+STATUS_EXIT = {"goal": EXIT_OK, "timeout": EXIT_TIMEOUT, "collided": EXIT_COLLIDED}
+_SEVERITY = (EXIT_OK, EXIT_TIMEOUT, EXIT_COLLIDED, EXIT_INVALID)
+
+EXIT_CODES_HELP = """exit status:
+  0  done (run, hil: every run reached its goal)
+  3  a run timed out        4  a run collided        5  a run ended invalid
+  2  bad input (one line on stderr, never a traceback)
+  130 interrupted (Ctrl-C)  1  anything else"""
+
+
+def _status_exit(statuses: Sequence[str]) -> int:
+    """The exit status for runs that ended with ``statuses``: the worst one's."""
+    codes = [STATUS_EXIT.get(s, EXIT_INVALID) for s in statuses]
+    return max(codes, key=_SEVERITY.index, default=EXIT_OK)
+
+
+def strict_json(data: Any) -> str:
+    """``data`` as strict JSON text (RFC 8259): no NaN or Infinity.
+
+    A non-finite number becomes ``null`` and its key path is listed, with the value, under
+    ``"null_reasons"`` of the enclosing top-level mapping (of each mapping of a top-level
+    list), e.g. ``{"odometry_error": null, "null_reasons": {"odometry_error": "nan"}}``.
+    """
+    import math
+
+    def clean(value: Any, path: str, reasons: dict[str, str]) -> Any:
+        if isinstance(value, float) and not math.isfinite(value):
+            reasons[path or "(value)"] = repr(value)
+            return None
+        if isinstance(value, dict):
+            return {
+                k: clean(v, f"{path}.{k}" if path else str(k), reasons) for k, v in value.items()
+            }
+        if isinstance(value, list | tuple):
+            return [clean(v, f"{path}[{i}]", reasons) for i, v in enumerate(value)]
+        return value
+
+    def top(value: Any) -> Any:
+        reasons: dict[str, str] = {}
+        out = clean(value, "", reasons)
+        if reasons and isinstance(out, dict):
+            out["null_reasons"] = {k: f"not a finite number ({v})" for k, v in reasons.items()}
+        return out
+
+    cleaned = [top(v) for v in data] if isinstance(data, list) else top(data)
+    return json.dumps(cleaned, indent=2, allow_nan=False, default=str) + "\n"
 
 
 class UsageError(Exception):
@@ -35,6 +86,9 @@ class _Parser(argparse.ArgumentParser):
 def _console(stderr: bool = False) -> Any:
     from rich.console import Console
 
+    stream = sys.stderr if stderr else sys.stdout
+    if not stream.isatty():  # piped: tables take the width they need, never cut to 80
+        return Console(stderr=stderr, highlight=False, soft_wrap=True, width=100_000)
     return Console(stderr=stderr, highlight=False, soft_wrap=True)
 
 
@@ -60,7 +114,79 @@ def _progress_bar(what: str) -> Iterator[Callable[[int, int, str], None]]:
 
 
 def _default_out(name: str) -> Path:
-    return Path("out") / name
+    """``out/<name>``: a scenario's name is a label, made into one safe folder name."""
+    from .scenarios.guard import safe_folder_name
+
+    return Path("out") / safe_folder_name(name)
+
+
+def _check_out(out: Path, *, folder: bool = True) -> Path:
+    """Refuse an ``--out`` that cannot be written, before any work starts.
+
+    ``folder``: ``out`` is a folder (created later); otherwise a file in a folder.
+    """
+    if "\x00" in str(out):
+        raise UsageError("--out: a path cannot contain a NUL character")
+    try:
+        if folder and out.exists() and not out.is_dir():
+            raise UsageError(f"--out {out}: exists and is not a folder; give a folder")
+        if not folder and out.is_dir():
+            raise UsageError(f"--out {out}: is a folder; give a file name")
+        parent = out if folder else out.parent
+        while not parent.exists():
+            if parent.is_symlink():  # a dangling link
+                raise UsageError(f"--out {out}: {parent} is a broken link")
+            parent = parent.parent
+        if not parent.is_dir():
+            raise UsageError(f"--out {out}: {parent} is not a folder")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise UsageError(f"--out {out}: cannot write in {parent} (permission denied)")
+    except OSError as exc:  # e.g. a name longer than the file system allows
+        raise UsageError(f"--out {out}: {exc.strerror or exc}") from None
+    return out
+
+
+@contextlib.contextmanager
+def _run_progress(enabled: bool, what: str) -> Iterator[None]:
+    """A progress bar on stderr for runs expected to take more than about 2 s."""
+    from .sim.slices import reporting
+
+    if not enabled:
+        yield
+        return
+    import time
+
+    t0 = time.monotonic()
+    state: dict[str, Any] = {}
+
+    def tick(done: int, total: int) -> None:
+        if "bar" not in state:
+            elapsed = time.monotonic() - t0
+            if elapsed < 0.5 or elapsed * total / max(done, 1) < 2.0:
+                return
+            from rich.progress import BarColumn, Progress, TimeElapsedColumn, TimeRemainingColumn
+
+            bar = Progress(
+                "[progress.description]{task.description}",
+                BarColumn(),
+                "[progress.percentage]{task.percentage:>3.0f}%",
+                TimeElapsedColumn(),
+                TimeRemainingColumn(),
+                console=_console(stderr=True),
+                transient=True,
+            )
+            bar.start()
+            from rich.markup import escape
+
+            state["bar"], state["task"] = bar, bar.add_task(escape(what), total=total)
+        state["bar"].update(state["task"], completed=done, total=total)
+
+    try:
+        with reporting(tick):
+            yield
+    finally:
+        if "bar" in state:
+            state["bar"].stop()
 
 
 def _fmt(value: Any) -> str:
@@ -75,18 +201,19 @@ def _fmt(value: Any) -> str:
 
 def _label(scenario: Any) -> str:
     """The folder name of one run of a sweep: the part of its name in brackets."""
+    from .scenarios.guard import safe_folder_name
+
     name = scenario.name
     if "[" in name and name.endswith("]"):
         name = name[name.index("[") + 1 : -1]
-    return "".join(c if c.isalnum() or c in "=.-_," else "_" for c in name).replace(",", "_")
+    return safe_folder_name(name.replace(",", "_"))
 
 
 def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path]:
     from .sim.trajectory import atomic_write_text
 
     written = [traj.to_csv(out / "trajectory.csv")]
-    text = json.dumps(traj.summary(), indent=2) + "\n"
-    written.append(atomic_write_text(out / "summary.json", text))
+    written.append(atomic_write_text(out / "summary.json", strict_json(traj.summary())))
     if plot:
         from .plotting.trajectory import save_figure
 
@@ -96,20 +223,26 @@ def _write_run(traj: Any, out: Path, plot: bool, world: Any = None) -> list[Path
 
 def cmd_run(args: argparse.Namespace) -> int:
     """Run a scenario (or each run of a sweep) and write trajectory, summary and figure."""
+    import time
+
     from .controllers.base import CompiledController
+    from .provenance import MANIFEST, provenance, remove_stale
     from .scenarios import load_scenarios
     from .sim import simulate, simulate_batch
+    from .sim.budget import SHOW_ABOVE_BYTES
     from .sim.trajectory import atomic_write_text
 
+    t0 = time.monotonic()
+    if args.out:
+        _check_out(Path(args.out))
     scenarios = load_scenarios(args.scenario, args.set or [])
     base_name = scenarios[0].name.split("[", 1)[0]
-    out = Path(args.out) if args.out else _default_out(base_name)
-    status = None
-    if not args.quiet and sys.stderr.isatty():  # a spinner while the runs go
-        runs = f"{len(scenarios)} runs" if len(scenarios) > 1 else "1 run"
-        status = _console(stderr=True).status(f"running {base_name} ({runs})")
-        status.start()
-    try:
+    out = _check_out(Path(args.out) if args.out else _default_out(base_name))
+    budget = _budget(args.scenario, scenarios)  # refused here, before the run, when too large
+    if budget.peak_bytes > SHOW_ABOVE_BYTES and not args.quiet:
+        print(f"diffdrive: {budget.describe()}", file=sys.stderr)
+    runs = f"{len(scenarios)} runs" if len(scenarios) > 1 else "1 run"
+    with _run_progress(not args.quiet and sys.stderr.isatty(), f"running {base_name} ({runs})"):
         if len(scenarios) == 1:
             trajs = [simulate(scenarios[0])]
         elif all(isinstance(sc.controller, CompiledController) for sc in scenarios):
@@ -119,18 +252,14 @@ def cmd_run(args: argparse.Namespace) -> int:
                 trajs = [simulate(sc) for sc in scenarios]
         else:
             trajs = [simulate(sc) for sc in scenarios]
-    finally:
-        if status is not None:
-            status.stop()
     written: list[Path] = []
+    summaries = [t.summary() for t in trajs]
     if len(trajs) == 1:
         written += _write_run(trajs[0], out, not args.no_plot, scenarios[0].world)
     else:
         for sc, traj in zip(scenarios, trajs, strict=True):
             written += _write_run(traj, out / _label(sc), False)
-        summaries = [t.summary() for t in trajs]
-        text = json.dumps(summaries, indent=2) + "\n"
-        written.append(atomic_write_text(out / "summary.json", text))
+        written.append(atomic_write_text(out / "summary.json", strict_json(summaries)))
         if not args.no_plot:
             from .plotting.trajectory import draw_world, new_figure, save_figure
 
@@ -145,21 +274,57 @@ def cmd_run(args: argparse.Namespace) -> int:
             ax.legend(fontsize="small")
             ax.set_title(base_name)
             written.append(save_figure(ax.figure, out / "trajectory.png"))
-    if not args.quiet:
+    remove_stale(out, [*written, out / MANIFEST])  # this command's own files of a former run
+    source_text = _source_text(args.scenario)
+    record = provenance(
+        scenarios,
+        command=["diffdrive", *(args.argv or [])],
+        source=args.scenario,
+        source_text=source_text,
+        overrides=args.set or [],
+        wall_time=time.monotonic() - t0,
+        files=[*written, out / MANIFEST],
+        out=out,
+    )
+    written.append(atomic_write_text(out / MANIFEST, strict_json(record)))
+    if args.json:
+        sys.stdout.write(strict_json(summaries[0] if len(trajs) == 1 else summaries))
+    elif not args.quiet:
+        from rich.markup import escape
         from rich.table import Table
 
         keys = ("status", "time_to_goal", "final_distance", "path_length", "odometry_error")
-        table = Table(title=base_name)
+        table = Table(title=escape(base_name))
         table.add_column("run")
         for key in keys:
             table.add_column(key)
-        for sc, traj in zip(scenarios, trajs, strict=True):
-            summ = traj.summary()
-            table.add_row(_label(sc) if len(trajs) > 1 else sc.name, *(_fmt(summ[k]) for k in keys))
+        for sc, summ in zip(scenarios, summaries, strict=True):
+            run_name = escape(_label(sc) if len(trajs) > 1 else sc.name)
+            table.add_row(run_name, *(_fmt(summ[k]) for k in keys))
         con = _console()
         con.print(table)
-        con.print(f"wrote {len(written)} files under {out}")
-    return EXIT_OK
+        con.print(f"wrote {len(written)} files under {escape(str(out))}")
+    return _status_exit([t.status for t in trajs])
+
+
+def _budget(source: str, scenarios: Any) -> Any:
+    """The recording's memory estimate; too large is bad input naming the file."""
+    from .params import ParameterError
+    from .sim.budget import recording_budget
+
+    try:
+        return recording_budget(scenarios)
+    except ParameterError as exc:
+        raise UsageError(f"{source}: {exc}") from None
+
+
+def _source_text(scenario: str) -> str | None:
+    from .scenarios.loader import resolve_scenario
+
+    try:
+        return resolve_scenario(scenario)[1]
+    except ValueError:  # pragma: no cover - it was read a moment ago
+        return None
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
@@ -198,14 +363,33 @@ def _emit(text: str, out: str | None) -> None:
 def cmd_check(args: argparse.Namespace) -> int:
     """Validate a scenario file; print what is wrong, or that it is valid."""
     from .scenarios import load_scenarios
+    from .sim.budget import SHOW_ABOVE_BYTES
 
+    if args.out:
+        _check_out(Path(args.out), folder=False)
     scs = load_scenarios(args.scenario, args.set or [])
+    budget = _budget(args.scenario, scs)  # what `run` would refuse, `check` refuses too
     sc = scs[0]
+    if args.json:
+        verdict = {
+            "scenario": args.scenario,
+            "ok": True,
+            "name": sc.name.split("[", 1)[0],
+            "controller": getattr(sc.controller, "name", "python"),
+            "model": sc.robot.model,
+            "duration": sc.sim.duration,
+            "runs": len(scs),
+            "recorded_rows": budget.rows,
+            "memory_bytes": budget.peak_bytes,
+        }
+        _emit(strict_json(verdict), args.out)
+        return EXIT_OK
     runs = f", a sweep of {len(scs)} runs" if len(scs) > 1 else ""
+    memory = f"; {budget.describe()}" if budget.peak_bytes > SHOW_ABOVE_BYTES else ""
     _emit(
         f"{args.scenario}: ok ({sc.name.split('[', 1)[0]}: "
         f"{getattr(sc.controller, 'name', 'python')}, {sc.robot.model} model, "
-        f"{sc.sim.duration:g} s{runs})\n",
+        f"{sc.sim.duration:g} s{runs}{memory})\n",
         args.out,
     )
     return EXIT_OK
@@ -217,7 +401,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
     result = analyze()
     if args.json:
-        text = json.dumps(result, indent=2, allow_nan=False) + "\n"
+        text = strict_json(result)
     else:
         text = format_text(result)
         text = text if text.endswith("\n") else text + "\n"
@@ -229,7 +413,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     """Regenerate every figure and table of the thesis into a report."""
     from .report.build import reproduce
 
-    out = Path(args.out)
+    out = _check_out(Path(args.out))
     quiet = args.quiet or not sys.stderr.isatty()
     if quiet:
         result = reproduce(out, only=args.only, n_jobs=args.jobs)
@@ -259,9 +443,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
     """Run every behaviour on every packaged world; write compare.csv and compare.md."""
     from .compare import run_compare
 
-    out = Path(args.out)
+    out = _check_out(Path(args.out))
     rows = run_compare(out, quiet=True)
-    if not args.quiet:
+    if args.json:
+        sys.stdout.write(strict_json(rows))
+    elif not args.quiet:
         from rich.table import Table
 
         columns = {  # short headings so the table fits a terminal
@@ -294,7 +480,7 @@ def cmd_hil(args: argparse.Namespace) -> int:
         from .scenarios import load_scenarios
 
         scenario = load_scenarios(args.scenario, args.set or [])[0]
-    out = Path(args.out) if args.out else _default_out(f"hil-{args.example}")
+    out = _check_out(Path(args.out) if args.out else _default_out(f"hil-{args.example}"))
     try:
         summary = run_hil(args.example, scenario, out, duration=args.duration)
     except HILError as exc:
@@ -310,7 +496,7 @@ def cmd_hil(args: argparse.Namespace) -> int:
         for key in sorted(k for k in hil if "cycles" in k or "share" in k or "load" in k):
             print(f"  {key}: {_fmt(hil[key])}")
         print(f"wrote {', '.join(summary.get('written', []))}")
-    return EXIT_OK
+    return _status_exit([str(summary.get("status", "invalid"))])
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
@@ -318,12 +504,12 @@ def cmd_animate(args: argparse.Namespace) -> int:
     from .plotting.animate import animate
 
     if args.out:
-        out = Path(args.out)
+        out = _check_out(Path(args.out), folder=False)
     else:
         from .scenarios import load_scenarios
 
         name = load_scenarios(args.scenario, args.set or [])[0].name.split("[", 1)[0]
-        out = _default_out(name) / "animation.gif"
+        out = _check_out(_default_out(name)) / "animation.gif"
     path = animate(
         args.scenario, out, fps=args.fps, max_frames=args.max_frames, overrides=args.set or []
     )
@@ -338,8 +524,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     if not args.param:
         raise UsageError("give at least one --param key.path=start:stop:count")
+    if args.scheduler is not None:
+        import re
+
+        if not re.fullmatch(r"([a-z][a-z0-9+.-]*://)?[^\s/:]+:\d{1,5}/?", args.scheduler):
+            raise UsageError(
+                f"--scheduler {args.scheduler[:60]!r}: expected a Dask scheduler address "
+                "HOST:PORT or tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786"
+            )
     base = args.scenario.replace("/", "-").removesuffix(".yaml")
-    out = Path(args.out) if args.out else _default_out(f"sweep-{Path(base).name}")
+    out = _check_out(Path(args.out) if args.out else _default_out(f"sweep-{Path(base).name}"))
     quiet = args.quiet or not sys.stderr.isatty()
 
     def run(progress: Any = None) -> Path:
@@ -358,11 +552,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     else:
         with _progress_bar("sweeping") as update:
             csv_path = run(lambda done, total: update(done, total, "sweeping"))
-    if not args.quiet:
+    if args.json or not args.quiet:
         import csv
 
         with csv_path.open() as fh:
             rows = list(csv.DictReader(fh))
+    if args.json:
+        sys.stdout.write(strict_json([{k: _typed(v) for k, v in r.items()} for r in rows]))
+    elif not args.quiet:
         reached = sum(r.get("reached_goal") == "true" for r in rows)
         collided = sum(r.get("collided") == "true" for r in rows)
         print(f"{len(rows)} runs: {reached} reached the goal, {collided} collided")
@@ -397,15 +594,67 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _typed(text: str | None) -> Any:
+    """A CSV cell as JSON wants it: true/false, a number, null for empty, else the text."""
+    if text is None or text == "":
+        return None
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="diffdrive",
         description="Simulate, analyse and reproduce differential-drive robot control.",
+        epilog=EXIT_CODES_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"diffdrive {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    examples = {
+        "run": [
+            "diffdrive run go-to-point",
+            "diffdrive run my.yaml --set controller.k_s=0.3 --out out/try --no-plot",
+            "diffdrive run thesis/fig4.16 --json | jq '.[].status'",
+        ],
+        "scenarios": ["diffdrive scenarios", "diffdrive scenarios --out list.tsv"],
+        "analyze": ["diffdrive analyze", "diffdrive analyze --json --out analysis.json"],
+        "reproduce": ["diffdrive reproduce", "diffdrive reproduce --only fig4.16 --out out/r"],
+        "compare": ["diffdrive compare", "diffdrive compare --json --quiet > compare.json"],
+        "hil": ["diffdrive hil go_to_point", "diffdrive hil go_to_pose --duration 30"],
+        "animate": [
+            "diffdrive animate go-to-point",
+            "diffdrive animate worlds/maze --out maze.mp4 --fps 30",
+        ],
+        "sweep": [
+            "diffdrive sweep go-to-point --param controller.k_s=0.1:0.7:7",
+            "diffdrive sweep go-to-point --param controller.k_s=0.1,0.3 --param "
+            "controller.k_theta=0.5:1:3 --json",
+        ],
+        "check": ["diffdrive check my.yaml", "diffdrive check my.yaml --json"],
+    }
 
-    p = sub.add_parser("run", help="run a scenario and write trajectory.csv, summary.json, .png")
+    def add(name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        lines = "\n".join(f"  {e}" for e in examples[name])
+        return sub.add_parser(
+            name,
+            epilog=f"examples:\n{lines}\n\n{EXIT_CODES_HELP}",
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+            **kwargs,
+        )
+
+    def json_flag(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
+
+    p = add("run", help="run a scenario and write trajectory.csv, summary.json, .png")
     p.add_argument("scenario", help="scenario file or packaged scenario name")
     p.add_argument("--out", help="output folder (default out/<scenario name>/)")
     p.add_argument(
@@ -416,18 +665,19 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--no-plot", action="store_true", help="do not draw trajectory.png")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    json_flag(p)
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("scenarios", help="list the packaged scenarios")
+    p = add("scenarios", help="list the packaged scenarios")
     p.add_argument("--out", help="write the list to this file")
     p.set_defaults(func=cmd_scenarios)
 
-    p = sub.add_parser("analyze", help="Chapter 4 analysis: plants, Table 4.1, margins, stability")
+    p = add("analyze", help="Chapter 4 analysis: plants, Table 4.1, margins, stability")
     p.add_argument("--json", action="store_true", help="write JSON instead of text tables")
     p.add_argument("--out", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_analyze)
 
-    p = sub.add_parser("reproduce", help="regenerate the thesis's figures and tables as a report")
+    p = add("reproduce", help="regenerate the thesis's figures and tables as a report")
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--only", nargs="+", metavar="FIG", help="figure ids to run, e.g. fig4.16")
     p.add_argument(
@@ -439,14 +689,13 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     p.set_defaults(func=cmd_reproduce)
 
-    p = sub.add_parser("compare", help="every behaviour on every world: compare.csv, compare.md")
+    p = add("compare", help="every behaviour on every world: compare.csv, compare.md")
     p.add_argument("--out", default="out/compare", help="output folder (default out/compare/)")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    json_flag(p)
     p.set_defaults(func=cmd_compare)
 
-    p = sub.add_parser(
-        "hil", help="a firmware example on an emulated ATmega328P against the simulated robot"
-    )
+    p = add("hil", help="a firmware example on an emulated ATmega328P against the simulated robot")
     p.add_argument("example", help="go_to_point, go_to_pose or avoid_obstacles")
     p.add_argument("scenario", nargs="?", help="scenario for the robot and world (optional)")
     p.add_argument("--out", help="output folder (default out/hil-<example>/)")
@@ -455,7 +704,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_hil)
 
-    p = sub.add_parser("animate", help="animate a scenario's run (GIF, or MP4 with ffmpeg)")
+    p = add("animate", help="animate a scenario's run (GIF, or MP4 with ffmpeg)")
     p.add_argument("scenario")
     p.add_argument("--out", help="FILE.gif or FILE.mp4 (default out/<name>/animation.gif)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
@@ -464,7 +713,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_animate)
 
-    p = sub.add_parser("sweep", help="a grid of parameter values as one batch: sweep.csv, .png")
+    p = add("sweep", help="a grid of parameter values as one batch: sweep.csv, .png")
     p.add_argument("scenario")
     p.add_argument(
         "--param",
@@ -481,11 +730,10 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--chunk-size", type=int, help="grid points per batch (default: all)")
     p.add_argument("--quiet", action="store_true")
+    json_flag(p)
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser(
-        "calibrate", help="UMBmark odometry calibration from recorded cw and ccw square runs"
-    )
+    p = add("calibrate", help="UMBmark odometry calibration from recorded cw and ccw square runs")
     p.add_argument("runs", nargs="+", help="trajectory CSVs (as diffdrive run writes them)")
     p.add_argument("--side", type=float, help="side of the square [m] (default: from the runs)")
     p.add_argument(
@@ -498,18 +746,35 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_calibrate)
 
-    p = sub.add_parser("check", help="validate a scenario file")
+    p = add("check", help="validate a scenario file")
     p.add_argument("scenario")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.add_argument("--out", help="write the verdict to this file")
+    json_flag(p)
     p.set_defaults(func=cmd_check)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``diffdrive`` console script; returns the exit status."""
+    """Entry point of the ``diffdrive`` console script; returns the exit status.
+
+    With ``argv`` None (the console script, reading ``sys.argv``) the process is about to
+    end: the collector's final pass over the compiled code's many objects (about 1 s) is
+    skipped, so that Ctrl-C ends the command within half a second.
+    """
+    try:
+        return _main(argv)
+    finally:
+        if argv is None:
+            import gc
+
+            gc.freeze()
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = _build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
     if func is None:
         parser.print_help(sys.stderr)
@@ -552,7 +817,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAIL
     except KeyboardInterrupt:
         print("diffdrive: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

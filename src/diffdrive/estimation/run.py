@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
 from ..law import Observation, as_controller, goal_vector
-from ..observation import OBS_HEADER, OBS_SIZE
+from ..observation import OBS_HEADER, obs_size
 from ..params import ParameterError
 from ..sim import kernel as K
 from ..sim.scenario import Scenario
@@ -167,7 +167,7 @@ def run_estimated(
     rows = n_steps // re + 2
     rec = np.zeros((rows, width))
     events = np.zeros((K.MAX_EVENTS, 3))
-    obs = np.zeros(OBS_SIZE)
+    obs = np.zeros(obs_size(sensors.shape[0]))
     st = np.zeros(K.STATE_SIZE)
     goal = goal_vector(scenario.goal)
     g_user = np.array(scenario.goal)

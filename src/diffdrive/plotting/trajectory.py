@@ -28,8 +28,12 @@ def save_figure(fig: Any, path: Any, **kwargs: Any) -> Path:
     target = Path(path)
     kwargs.setdefault("dpi", 120)
     kwargs.setdefault("format", target.suffix.lstrip(".") or "png")
-    with atomic_target(target) as tmp:
-        fig.savefig(tmp, **kwargs)
+    if kwargs["format"] in ("svg", "pdf", "png"):  # no date stamp: the same figure, same bytes
+        kwargs.setdefault("metadata", {"Date": None} if kwargs["format"] != "png" else {})
+    import matplotlib
+
+    with atomic_target(target) as tmp, matplotlib.rc_context({"svg.hashsalt": "diffdrive"}):
+        fig.savefig(tmp, **kwargs)  # fixed element ids above
     return target
 
 

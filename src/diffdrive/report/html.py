@@ -55,6 +55,7 @@ table.rows tr.case th { background: #eef1f4; color: #1d2327; font-weight: 600; }
 caption { text-align: left; font-weight: 600; padding-bottom: 0.2em; }
 ol.toc, ul.errata { padding-left: 1.4em; }
 ol.toc li, ul.errata li { margin: 0.15em 0; }
+.interrupted { background: #616161; }
 pre { background: #f6f6f6; padding: 0.6em; white-space: pre-wrap; word-break: break-word;
       font-size: 13px; }
 dt { font-weight: 600; } dd { margin: 0 0 0.6em 1.2em; }

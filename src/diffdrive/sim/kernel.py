@@ -22,7 +22,7 @@ import hashlib
 import inspect
 import math
 import types
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -508,6 +508,24 @@ def finish(
     return row
 
 
+@njit(cache=True, error_model="numpy")
+def start_run(
+    st: NDArray[np.float64],
+    start: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    key: np.uint64,
+) -> None:  # pragma: no cover - compiled
+    """Put a robot at rest at ``start`` with a fresh law state (and filter)."""
+    init_state(st, start)
+    obs[OBS_HEADER] = 0.0
+    cstate[:] = 0.0
+    if ep.shape[0] > 0:
+        estimator_init(est, ep, key)
+
+
 @njit(**_LOOP_OPTIONS)
 def run_one(
     st: NDArray[np.float64],
@@ -534,11 +552,7 @@ def run_one(
 
     The final row of ``erec`` (with a filter) is the caller's to write (``finish`` adds it).
     """
-    init_state(st, start)
-    obs[OBS_HEADER] = 0.0
-    cstate[:] = 0.0
-    if ep.shape[0] > 0:
-        estimator_init(est, ep, key)
+    start_run(st, start, obs, cstate, est, ep, key)
     k, row = advance(
         st,
         p,
@@ -611,12 +625,83 @@ def run_batch(
         )
 
 
+@njit(parallel=True, **_LOOP_OPTIONS)
+def advance_batch(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    k0: int,
+    k1: int,
+    control_every: int,
+    record_every: int,
+    keys: NDArray[np.uint64],
+    rec: NDArray[np.float64],
+    ks: NDArray[np.int64],
+    rows: NDArray[np.int64],
+    events: NDArray[np.float64],
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
+) -> int:  # pragma: no cover - compiled
+    """Advance every robot still running through steps ``k0 .. k1 - 1``; return how many run.
+
+    A batch in slices (``sim/slices.py``) calls this once per slice; ``ks`` and ``rows`` keep
+    each robot's next step and record row between slices.
+    """
+    for i in prange(st.shape[0]):
+        if st[i, S_STATUS] == STATUS_RUNNING:
+            k, r = advance(
+                st[i],
+                p[i],
+                1,
+                cparams[i],
+                cstate[i],
+                goals[i],
+                k0,
+                k1,
+                control_every,
+                record_every,
+                keys[i],
+                rec[i],
+                rows[i],
+                events[i],
+                w,
+                sensors,
+                obs[i],
+                est[i],
+                ep[i],
+                erec[i],
+            )
+            ks[i] = k
+            rows[i] = r
+    running = 0
+    for i in range(st.shape[0]):
+        if st[i, S_STATUS] == STATUS_RUNNING:
+            running += 1
+    return running
+
+
+class Loop(NamedTuple):
+    """The loop functions compiled for one law (and one set of features)."""
+
+    advance: Any
+    run_one: Any
+    run_batch: Any
+    advance_batch: Any
+
+
 _LOOP_NAMES: dict[str, dict[str, Any]] = {
     "advance": _LOOP_OPTIONS,
     "run_one": _LOOP_OPTIONS,
     "run_batch": {"parallel": True, **_LOOP_OPTIONS},
+    "advance_batch": {"parallel": True, **_LOOP_OPTIONS},
 }
-_COPIES: dict[tuple[Any, ...], tuple[Any, Any, Any]] = {}
+_COPIES: dict[tuple[Any, ...], Loop] = {}
 
 
 def _source_tag(func: Any) -> str:
@@ -628,8 +713,8 @@ def _source_tag(func: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
-def specialised(step: Any, sensing: bool, world: bool) -> tuple[Any, Any, Any]:
-    """``(advance, run_one, run_batch)`` compiled for ``step``, with or without sensing/world.
+def specialised(step: Any, sensing: bool, world: bool) -> Loop:
+    """The loop functions compiled for ``step``, with or without sensing and world query.
 
     Each copy is the same Python code with its own globals (``law_step``, ``law_sense``,
     ``law_clearance`` and the copies of the loop functions it calls), compiled with the loop's
@@ -659,6 +744,6 @@ def specialised(step: Any, sensing: bool, world: bool) -> tuple[Any, Any, Any]:
         dispatcher = njit(**options)(fn)
         g[name] = dispatcher
         made.append(dispatcher)
-    out = (made[0], made[1], made[2])
+    out = Loop(*made)
     _COPIES[key] = out
     return out

@@ -22,6 +22,7 @@ from ..robot import PLANT_MODELS
 from . import kernel as K
 from .scenario import Scenario
 from .sensing import pack_sensors, sense_all
+from .slices import run_batch_sliced, run_one_sliced
 from .trajectory import Trajectory
 
 __all__ = ["pack_params", "run_key", "simulate", "simulate_batch"]
@@ -149,7 +150,7 @@ def _has_world(w: Any) -> bool:
     return bool(w.segments.shape[0] + w.circles.shape[0] > 0 or math.isfinite(w.bounds[0]))
 
 
-def _loop_for(law: Any, w: Any, sensors: NDArray[np.float64]) -> tuple[Any, Any, Any]:
+def _loop_for(law: Any, w: Any, sensors: NDArray[np.float64]) -> K.Loop:
     """The compiled loop copy for ``law`` and the features the scenario has."""
     return K.specialised(law.step, sensors.shape[0] > 0, _has_world(w))
 
@@ -227,11 +228,10 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     ctrl = scenario.controller
     if isinstance(ctrl, CompiledController):
         ctrl.reset()
-        _, run_one, _ = _loop_for(ctrl.law, w, sensors)
-        rows = run_one(
+        rows = run_one_sliced(  # in slices: Ctrl-C is honoured between two
+            _loop_for(ctrl.law, w, sensors),
             st,
             p,
-            1,
             ctrl.params,
             ctrl.state,
             goal,
@@ -486,17 +486,17 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     for i, sc in enumerate(items):
         groups.setdefault(sc.controller.law, []).append(i)  # type: ignore[union-attr]
     for law, idx in groups.items():
-        _, run_one, run_batch = _loop_for(law, w, sensors)
+        loop = _loop_for(law, w, sensors)
         if len(idx) < SMALL_BATCH:
             # a few robots: one after another (the parallel loop's compile and thread start
             # cost more than they save); the same code per robot, so the same bits
             for i in idx:
                 c = items[i].controller
                 cstate1 = np.zeros(state_size(law))
-                rows[i] = run_one(
+                rows[i] = run_one_sliced(
+                    loop,
                     st[i],
                     p[i],
-                    1,
                     c.params,  # type: ignore[union-attr]
                     cstate1,
                     goals[i],
@@ -529,7 +529,8 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
             else (st[sel], rec[sel], events[sel], rows[sel], obs[sel])
         )
         g_est, g_erec = (est, erec) if whole else (est[sel], erec[sel])
-        run_batch(
+        run_batch_sliced(  # in slices: Ctrl-C is honoured between two
+            loop,
             g_st,
             p if whole else p[sel],
             cparams,
