@@ -124,23 +124,3 @@ float ddc_avoid_goal_distance(const ddc_pose_t *pose, const ddc_point_t *goal)
 {
     return distance_to(pose, goal);
 }
-
-uint16_t ddc_avoid_struct_size(uint8_t id)
-{
-    switch (id) {
-    case DDC_AVOID_ABI_READING:
-        return (uint16_t)sizeof(ddc_reading_t);
-    case DDC_AVOID_ABI_LIMITS:
-        return (uint16_t)sizeof(ddc_avoid_limits_t);
-    case DDC_AVOID_ABI_SWITCHING_CONFIG:
-        return (uint16_t)sizeof(ddc_switching_config_t);
-    case DDC_AVOID_ABI_SWITCHING:
-        return (uint16_t)sizeof(ddc_switching_t);
-    case DDC_AVOID_ABI_BOUNDARY_CONFIG:
-        return (uint16_t)sizeof(ddc_boundary_config_t);
-    case DDC_AVOID_ABI_BOUNDARY:
-        return (uint16_t)sizeof(ddc_boundary_t);
-    default:
-        return 0;
-    }
-}

@@ -85,17 +85,6 @@ void ddc_avoid_finish(const ddc_avoid_limits_t *limits, const ddc_reading_t *rea
 /* Distance [m] from pose to goal. */
 float ddc_avoid_goal_distance(const ddc_pose_t *pose, const ddc_point_t *goal);
 
-/* Struct ids for ddc_avoid_struct_size(), for a foreign-function loader's layout check. */
-#define DDC_AVOID_ABI_READING 0
-#define DDC_AVOID_ABI_LIMITS 1
-#define DDC_AVOID_ABI_SWITCHING_CONFIG 2
-#define DDC_AVOID_ABI_SWITCHING 3
-#define DDC_AVOID_ABI_BOUNDARY_CONFIG 4
-#define DDC_AVOID_ABI_BOUNDARY 5
-
-/* sizeof the behaviour struct with that id, 0 for an unknown id. */
-uint16_t ddc_avoid_struct_size(uint8_t id);
-
 #ifdef __cplusplus
 }
 #endif
