@@ -2,7 +2,8 @@
 
 The parity tests run the thesis's switching world (Fig 5.4) and its boundary-following world
 (Fig 5.9) twice, with the compiled Python behaviour and with the C one (single precision,
-through ctypes), on the same plant and sensor, and compare the true positions row by row.
+through the cffi extension), on the same plant and sensor, and compare the true positions row
+by row.
 They stay within 1 mm over the whole run (in practice about 4e-8 m).
 """
 
@@ -39,11 +40,8 @@ def test_registered_with_the_python_keys_and_modes():
 
 
 @pytest.mark.parametrize("name", list(BEHAVIOURS))
-def test_missing_library_names_the_fix(tmp_path, monkeypatch, name):
-    from diffdrive.embedded import binding as firmware
-
-    monkeypatch.setenv(firmware.ENV_VAR, str(tmp_path / "missing.so"))
-    with pytest.raises(firmware.FirmwareError, match=r"make -C firmware shared"):
+def test_missing_extension_names_the_fix(no_extension, name):
+    with pytest.raises(no_extension.FirmwareError, match=r"not built.*pip install -e \."):
         make_controller(name)
 
 

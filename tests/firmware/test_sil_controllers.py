@@ -45,30 +45,23 @@ def test_import_does_not_load_the_library():
 
 
 @pytest.mark.parametrize("name", SIL)
-def test_missing_library_fails_when_built_and_names_the_fix(tmp_path, monkeypatch, name):
-    from diffdrive.embedded import binding as firmware
-
-    monkeypatch.setenv(firmware.ENV_VAR, str(tmp_path / "missing.so"))
-    with pytest.raises(firmware.FirmwareError, match=r"make -C firmware shared"):
+def test_missing_extension_fails_when_built_and_names_the_fix(no_extension, name):
+    with pytest.raises(no_extension.FirmwareError, match=r"not built.*pip install -e \."):
         make_controller(name, **PARAMS[name])
 
 
-def test_missing_library_is_a_scenario_error_naming_the_fix(tmp_path, monkeypatch):
-    from diffdrive.embedded import binding as firmware
-
-    monkeypatch.setenv(firmware.ENV_VAR, str(tmp_path / "missing.so"))
+def test_missing_extension_is_a_scenario_error_naming_the_fix(no_extension):
     data = {"goal": [1.0, 1.0], "controller": {"type": "firmware.cartesian", "k_s": 0.3}}
-    with pytest.raises(ScenarioError, match=r"sil\.yaml.*controller.*make -C firmware shared"):
+    with pytest.raises(ScenarioError, match=r"sil\.yaml.*controller.*pip install -e \."):
         parse_scenario(data, "sil.yaml")
 
 
-def test_a_wrong_build_is_reported_too(tmp_path, monkeypatch):
+def test_a_wrong_build_is_reported_too(monkeypatch):
     from diffdrive.embedded import binding as firmware
 
-    bogus = tmp_path / "libddc.so"
-    bogus.write_text("not a shared library")
-    monkeypatch.setenv(firmware.ENV_VAR, str(bogus))
-    with pytest.raises(firmware.FirmwareError, match=r"cannot load.*make -C firmware shared"):
+    # an importable module that is not the firmware's extension
+    monkeypatch.setattr(firmware, "EXTENSION", "json")
+    with pytest.raises(firmware.FirmwareError, match=r"json is not the diffdrive firmware"):
         make_controller("firmware.posture")
 
 

@@ -1,11 +1,11 @@
 """Software in the loop: the thesis scenarios closed with the C controllers and the Python ones.
 
 Each scenario runs twice, once with its built-in (compiled, double precision) controller and
-once with the matching ``firmware.*`` controller (the C core in single precision, through
-ctypes), on the same plant, and the recorded true poses are compared row by row. The positions
-stay within 1 mm over the whole run (in practice below 0.11 mm). The headings agree to 1e-4 rad
-while the robot is more than 1 cm from the goal; on the goal itself the pointing angle is
-undefined and float and double rounding steer a parked robot differently, which moves it by
+once with the matching ``firmware.*`` controller (the C core in single precision, through the
+cffi extension), on the same plant, and the recorded true poses are compared row by row. The
+positions stay within 1 mm over the whole run (in practice below 0.11 mm). The headings agree to
+1e-4 rad while the robot is more than 1 cm from the goal; on the goal itself the pointing angle
+is undefined and float and double rounding steer a parked robot differently, which moves it by
 micrometres but turns it by up to a tenth of a radian.
 """
 

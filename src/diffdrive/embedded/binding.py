@@ -1,14 +1,17 @@
-"""The firmware's C core, loaded from the host shared library through ctypes.
+"""The firmware's C core in Python: a cffi extension compiled from the firmware's own headers.
 
-``make -C firmware shared`` builds ``firmware/build/libddc.so`` from the same C99 sources
-that run on the robot; this module finds it (or the file named by the environment variable
-``DIFFDRIVE_LIBDDC``), checks that its interface version and struct layouts match what is
-declared here, and exposes thin wrappers with the signatures of the Python kernels they
-mirror, so the two can be compared on the same inputs and the C controllers run inside the
-simulator.
+``diffdrive.embedded._ddc`` is built when the package is installed (``pip install .`` or
+``pip install -e .``; ``setup.py`` runs ``_build_ffi.py`` through cffi's ``cffi_modules``): its
+declarations are read out of ``firmware/src/ddc.h`` and the headers it includes, and it
+compiles the same C99 sources that run on the robot. This module loads it, checks its interface
+version, checks that it was built from the sources now in the tree (in a source checkout),
+checks every config and state struct field by field against the Python declarations
+(:mod:`diffdrive.embedded.layout`), and exposes thin wrappers with the signatures of the
+Python kernels they mirror, so the two can be compared on the same inputs and the C
+controllers run inside the simulator.
 
-The library is never built implicitly: a missing or mismatched one raises
-:class:`FirmwareError` naming the command that fixes it.
+The extension is loaded on first use, never at import; a missing, stale or mismatched one
+raises :class:`FirmwareError` naming the command that fixes it.
 
 The C core computes in single precision (``float``), as it does on the ATmega328P; expect
 agreement with the double-precision Python kernels to about 1e-5 relative.
@@ -16,21 +19,24 @@ agreement with the double-precision Python kernels to about 1e-5 relative.
 
 from __future__ import annotations
 
-import ctypes
 import functools
+import importlib
 import math
-import os
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .layout import LayoutError, Slot, check_layouts
+
 __all__ = [
     "ABI_VERSION",
-    "ENV_VAR",
+    "EXTENSION",
     "BoundaryC",
     "CartesianC",
+    "Core",
     "FirmwareError",
     "LimiterC",
     "PathC",
@@ -44,394 +50,159 @@ __all__ = [
     "c_posture_command",
     "c_twist_to_wheels",
     "c_wrap_to_pi",
-    "default_library_path",
-    "library_path",
     "load",
+    "source_dir",
 ]
 
 #: The interface version this module speaks (``DDC_ABI_VERSION`` in ``ddc_abi.h``).
-ABI_VERSION = 1
-#: Environment variable that overrides the library's location.
-ENV_VAR = "DIFFDRIVE_LIBDDC"
-_BUILD_HINT = "build it with `make -C firmware shared` from the repository root"
+ABI_VERSION = 2
+#: The compiled extension's module name.
+EXTENSION = "diffdrive.embedded._ddc"
+_BUILD_HINT = (
+    "install the package to compile it (`pip install -e .` in the repository, or "
+    "`make .venv/.installed`; it needs a C compiler, see firmware/install-deps.sh)"
+)
+_REBUILD_HINT = "rebuild it with `make ffi` (or `python src/diffdrive/embedded/_build_ffi.py`)"
+_CONFIGS = {
+    "cartesian": "diffdrive.controllers.cartesian:CartesianConfig",
+    "posture": "diffdrive.controllers.posture:PostureConfig",
+    "path": "diffdrive.controllers.path:PathConfig",
+    "switching": "diffdrive.behaviours.switching:SwitchingConfig",
+    "boundary": "diffdrive.behaviours.boundary:BoundaryFollowingConfig",
+}
 
 
 class FirmwareError(RuntimeError, OSError):
-    """The firmware library is missing, cannot be loaded, or does not match this module.
+    """The firmware extension is missing, stale, or does not match this module.
 
     It is an :class:`OSError` too, so that the scenario loader reports it as a scenario error
     (naming the file and the fix) when a scenario asks for a ``firmware.*`` controller.
     """
 
 
-class Pose(ctypes.Structure):
-    """``ddc_pose_t``: x [m], y [m], theta [rad]."""
+@dataclass(frozen=True)
+class Core:
+    """The loaded extension: its ``ffi`` and ``lib`` and the checked fill plan of each config.
 
-    _fields_ = (("x", ctypes.c_float), ("y", ctypes.c_float), ("theta", ctypes.c_float))
+    ``plans[name]`` (``name`` in ``cartesian``, ``posture``, ``path``, ``switching``,
+    ``boundary``) lists, for each field of the C config struct, the slot of the Python config's
+    ``pack()`` it is filled from.
+    """
 
+    ffi: Any
+    lib: Any
+    plans: dict[str, list[Slot]]
+    module: str
 
-class Twist(ctypes.Structure):
-    """``ddc_twist_t``: v [m/s], omega [rad/s]."""
 
-    _fields_ = (("v", ctypes.c_float), ("omega", ctypes.c_float))
+def source_dir() -> Path | None:
+    """``firmware/src`` of the source checkout this module lives in, or None when installed."""
+    root = Path(__file__).resolve().parents[3]
+    src = root / "firmware" / "src"
+    return src if (src / "ddc.h").is_file() and (root / "src" / "diffdrive").is_dir() else None
 
 
-class Point(ctypes.Structure):
-    """``ddc_point_t``: x [m], y [m]."""
-
-    _fields_ = (("x", ctypes.c_float), ("y", ctypes.c_float))
-
-
-class OdometryConfig(ctypes.Structure):
-    """``ddc_odometry_config_t``."""
-
-    _fields_ = (
-        ("metres_per_tick", ctypes.c_float),
-        ("wheel_separation", ctypes.c_float),
-        ("method", ctypes.c_uint8),
-    )
-
-
-class WheelPIConfig(ctypes.Structure):
-    """``ddc_wheel_pi_config_t``."""
-
-    _fields_ = (
-        ("kp", ctypes.c_float),
-        ("ki", ctypes.c_float),
-        ("out_min", ctypes.c_float),
-        ("out_max", ctypes.c_float),
-    )
-
-
-class WheelPIState(ctypes.Structure):
-    """``ddc_wheel_pi_t``."""
-
-    _fields_ = (("output", ctypes.c_float), ("last_error", ctypes.c_float))
-
-
-class LimiterConfig(ctypes.Structure):
-    """``ddc_limiter_config_t``."""
-
-    _fields_ = (("max_value", ctypes.c_float), ("max_rate", ctypes.c_float))
-
-
-class LimiterState(ctypes.Structure):
-    """``ddc_limiter_t``."""
-
-    _fields_ = (("value", ctypes.c_float),)
-
-
-class CartesianConfigC(ctypes.Structure):
-    """``ddc_cartesian_config_t``, fields in ``CartesianConfig.pack()`` order."""
-
-    _fields_ = (
-        ("k_s", ctypes.c_float),
-        ("k_theta", ctypes.c_float),
-        ("v_max", ctypes.c_float),
-        ("omega_max", ctypes.c_float),
-        ("stop_radius", ctypes.c_float),
-        ("singular_radius", ctypes.c_float),
-    )
-
-
-class DriveConfig(ctypes.Structure):
-    """``ddc_drive_config_t``."""
-
-    _fields_ = (
-        ("wheel_radius", ctypes.c_float),
-        ("wheel_separation", ctypes.c_float),
-        ("ticks_per_rev", ctypes.c_uint16),
-        ("pi", WheelPIConfig),
-    )
-
-
-class DriveState(ctypes.Structure):
-    """``ddc_drive_t``."""
-
-    _fields_ = (("wheel", WheelPIState * 2),)
-
-
-class PostureConfigC(ctypes.Structure):
-    """``ddc_posture_config_t``, fields in ``PostureConfig.pack()`` order."""
-
-    _fields_ = (
-        ("k_s", ctypes.c_float),
-        ("k_theta", ctypes.c_float),
-        ("v_max", ctypes.c_float),
-        ("omega_max", ctypes.c_float),
-        ("stop_radius", ctypes.c_float),
-        ("singular_radius", ctypes.c_float),
-        ("allow_reverse", ctypes.c_uint8),
-    )
-
-
-class PostureState(ctypes.Structure):
-    """``ddc_posture_t``: driving direction (0, +1, -1) and mode code."""
-
-    _fields_ = (("direction", ctypes.c_int8), ("mode", ctypes.c_uint8))
-
-
-class PathConfigC(ctypes.Structure):
-    """``ddc_path_config_t``; ``waypoints`` points at memory the caller keeps alive."""
-
-    _fields_ = (
-        ("law", CartesianConfigC),
-        ("lookahead", ctypes.c_float),
-        ("waypoints", ctypes.POINTER(Point)),
-        ("count", ctypes.c_uint8),
-    )
-
-
-class PathState(ctypes.Structure):
-    """``ddc_path_t``: index of the current waypoint."""
-
-    _fields_ = (("index", ctypes.c_uint8),)
-
-
-class Reading(ctypes.Structure):
-    """``ddc_reading_t``: one range reading, as a row of an observation array."""
-
-    _fields_ = (
-        ("range", ctypes.c_float),
-        ("angle", ctypes.c_float),
-        ("mount_x", ctypes.c_float),
-        ("mount_y", ctypes.c_float),
-        ("flag", ctypes.c_uint8),
-    )
-
-
-class AvoidLimits(ctypes.Structure):
-    """``ddc_avoid_limits_t``: the five shared behaviour parameters, in ``pack()`` order."""
-
-    _fields_ = (
-        ("v_max", ctypes.c_float),
-        ("omega_max", ctypes.c_float),
-        ("stop_radius", ctypes.c_float),
-        ("guard_distance", ctypes.c_float),
-        ("guard_gain", ctypes.c_float),
-    )
-
-
-class SwitchingConfigC(ctypes.Structure):
-    """``ddc_switching_config_t``, fields in ``SwitchingConfig.pack()`` order."""
-
-    _fields_ = (
-        ("limits", AvoidLimits),
-        ("goal_law", CartesianConfigC),
-        ("k_o", ctypes.c_float),
-        ("k_theta_o", ctypes.c_float),
-        ("d_avoid", ctypes.c_float),
-        ("d_clear", ctypes.c_float),
-        ("hold_band", ctypes.c_float),
-    )
-
-
-class SwitchingState(ctypes.Structure):
-    """``ddc_switching_t``: the mode code and the held sense of the avoid turn."""
-
-    _fields_ = (("mode", ctypes.c_uint8), ("turn", ctypes.c_int8))
-
-
-class BoundaryConfigC(ctypes.Structure):
-    """``ddc_boundary_config_t``; ``BoundaryFollowingConfig.pack()`` with the direction last."""
-
-    _fields_ = (
-        ("limits", AvoidLimits),
-        ("goal_law", CartesianConfigC),
-        ("k_o", ctypes.c_float),
-        ("k_theta_o", ctypes.c_float),
-        ("d_avoid", ctypes.c_float),
-        ("d_follow", ctypes.c_float),
-        ("k_d", ctypes.c_float),
-        ("progress", ctypes.c_float),
-        ("mline_tolerance", ctypes.c_float),
-        ("hold_band", ctypes.c_float),
-        ("direction", ctypes.c_uint8),
-    )
-
-
-class BoundaryState(ctypes.Structure):
-    """``ddc_boundary_t``: mode, direction ``s``, Bug2's start, avoid's held turn, ``d_tau``."""
-
-    _fields_ = (
-        ("mode", ctypes.c_uint8),
-        ("direction", ctypes.c_int8),
-        ("has_start", ctypes.c_uint8),
-        ("turn", ctypes.c_int8),
-        ("d_tau", ctypes.c_float),
-        ("start", Point),
-    )
-
-
-# struct id in ddc_avoid_common.h -> the mirror declared here
-_AVOID_STRUCTS: dict[int, type[ctypes.Structure]] = {
-    0: Reading,
-    1: AvoidLimits,
-    2: SwitchingConfigC,
-    3: SwitchingState,
-    4: BoundaryConfigC,
-    5: BoundaryState,
-}
-
-# struct id in ddc_abi.h -> the mirror declared here
-_STRUCTS: dict[int, type[ctypes.Structure]] = {
-    0: Pose,
-    1: Twist,
-    2: Point,
-    3: OdometryConfig,
-    4: WheelPIConfig,
-    5: WheelPIState,
-    6: LimiterConfig,
-    7: LimiterState,
-    8: CartesianConfigC,
-    9: DriveConfig,
-    10: DriveState,
-    11: PostureConfigC,
-    12: PostureState,
-    13: PathConfigC,
-    14: PathState,
-}
-
-_P = ctypes.POINTER
-_F = ctypes.c_float
-_SIGNATURES: dict[str, tuple[object, list[object]]] = {
-    "ddc_abi_version": (ctypes.c_uint16, []),
-    "ddc_abi_struct_size": (ctypes.c_uint16, [ctypes.c_uint8]),
-    "ddc_wrap_to_pi": (_F, [_F]),
-    "ddc_angle_diff": (_F, [_F, _F]),
-    "ddc_sinc": (_F, [_F]),
-    "ddc_arc_increment": (None, [_F, _F, _F, _P(_F), _P(_F)]),
-    "ddc_odometry_step": (None, [_P(OdometryConfig), _P(Pose), _F, _F]),
-    "ddc_cartesian_step": (ctypes.c_uint8, [_P(CartesianConfigC), _P(Pose), _P(Point), _P(Twist)]),
-    "ddc_wheel_pi_reset": (None, [_P(WheelPIState)]),
-    "ddc_wheel_pi_step": (_F, [_P(WheelPIConfig), _P(WheelPIState), _F, _F]),
-    "ddc_wheel_ticks_per_sample": (_F, [_F, ctypes.c_uint16, _F]),
-    "ddc_limiter_reset": (None, [_P(LimiterState), _F]),
-    "ddc_limiter_step": (_F, [_P(LimiterConfig), _P(LimiterState), _F, _F]),
-    "ddc_twist_to_wheels": (None, [_P(Twist), _F, _F, _P(_F)]),
-    "ddc_posture_reset": (None, [_P(PostureState)]),
-    "ddc_posture_step": (
-        ctypes.c_uint8,
-        [_P(PostureConfigC), _P(PostureState), _P(Pose), _P(Pose), ctypes.c_uint8, _P(Twist)],
-    ),
-    "ddc_path_reset": (None, [_P(PathState)]),
-    "ddc_path_step": (ctypes.c_uint8, [_P(PathConfigC), _P(PathState), _P(Pose), _P(Twist)]),
-    "ddc_avoid_struct_size": (ctypes.c_uint16, [ctypes.c_uint8]),
-    "ddc_switching_reset": (None, [_P(SwitchingState)]),
-    "ddc_switching_step": (
-        ctypes.c_uint8,
-        [
-            _P(SwitchingConfigC),
-            _P(SwitchingState),
-            _P(Pose),
-            _P(Point),
-            _P(Reading),
-            ctypes.c_uint8,
-            _P(Twist),
-        ],
-    ),
-    "ddc_boundary_reset": (None, [_P(BoundaryState)]),
-    "ddc_boundary_step": (
-        ctypes.c_uint8,
-        [
-            _P(BoundaryConfigC),
-            _P(BoundaryState),
-            _P(Pose),
-            _P(Point),
-            _P(Reading),
-            ctypes.c_uint8,
-            _P(Twist),
-        ],
-    ),
-    "ddc_drive_reset": (None, [_P(DriveState)]),
-    "ddc_drive_step": (None, [_P(DriveConfig), _P(DriveState), _P(Twist), _P(_F), _F, _P(_F)]),
-}
-
-
-def default_library_path() -> Path:
-    """Return ``firmware/build/libddc.so`` of the source tree this module lives in."""
-    return Path(__file__).resolve().parents[3] / "firmware" / "build" / "libddc.so"
-
-
-def library_path() -> Path:
-    """Return the library's path: ``$DIFFDRIVE_LIBDDC`` if set, else the build folder's."""
-    env = os.environ.get(ENV_VAR)
-    return Path(env) if env else default_library_path()
-
-
-def load(path: str | os.PathLike[str] | None = None) -> ctypes.CDLL:
-    """Load and check the firmware library (cached per path).
+def load(module: str | None = None) -> Core:
+    """Load and check the firmware extension (cached per module name).
 
     Parameters
     ----------
-    path : path-like, optional
-        The shared library; default :func:`library_path`.
+    module : str, optional
+        The extension's module name; default :data:`EXTENSION` (the tests load variants).
 
     Returns
     -------
-    ctypes.CDLL
-        The library with argument and result types declared.
+    Core
+        The checked extension.
 
     Raises
     ------
     FirmwareError
-        If the file is missing, cannot be loaded, lacks a function, or its interface
-        version or struct sizes differ from this module's; the message names the fix.
+        If the extension is missing or cannot be imported, is not the firmware's, speaks
+        another interface version, was built from other sources than the checkout's
+        ``firmware/src`` holds, or a struct differs from its Python declaration; the message
+        names the fix.
     """
-    return _load(str(Path(path) if path is not None else library_path()))
+    return _load(module or EXTENSION)
 
 
 @functools.lru_cache(maxsize=8)
-def _load(path: str) -> ctypes.CDLL:
-    where = f"{path}" + (f" (from ${ENV_VAR})" if os.environ.get(ENV_VAR) else "")
-    if not Path(path).is_file():
-        raise FirmwareError(f"firmware library not found at {where}: {_BUILD_HINT}")
+def _load(module: str) -> Core:
     try:
-        lib = ctypes.CDLL(path)
-    except OSError as exc:
-        raise FirmwareError(f"cannot load firmware library {where}: {exc}; {_BUILD_HINT}") from exc
-    for name, (restype, argtypes) in _SIGNATURES.items():
-        try:
-            fn = getattr(lib, name)
-        except AttributeError:
-            raise FirmwareError(
-                f"{where} is not the diffdrive firmware library (no {name}); {_BUILD_HINT}"
-            ) from None
-        fn.restype = restype
-        fn.argtypes = argtypes
-    version = lib.ddc_abi_version()
+        ext = importlib.import_module(module)
+    except ImportError as exc:
+        raise FirmwareError(
+            f"the firmware extension {module} is not built ({exc}): {_BUILD_HINT}"
+        ) from exc
+    if not (hasattr(ext, "ffi") and hasattr(getattr(ext, "lib", None), "ddc_abi_version")):
+        raise FirmwareError(f"{module} is not the diffdrive firmware extension: {_BUILD_HINT}")
+    ffi, lib = ext.ffi, ext.lib
+    version = int(lib.ddc_abi_version())
     if version != ABI_VERSION:
         raise FirmwareError(
-            f"{where} has interface version {version}, this module expects {ABI_VERSION}: "
-            f"rebuild it (`make -C firmware clean shared`)"
+            f"{module} has interface version {version}, this module expects {ABI_VERSION}: "
+            f"{_REBUILD_HINT}"
         )
-    for sid, struct in _STRUCTS.items():
-        size = lib.ddc_abi_struct_size(sid)
-        if size != ctypes.sizeof(struct):
+    src = source_dir()
+    if module == EXTENSION and src is not None:
+        from ._build_ffi import source_hash
+
+        built = ffi.string(lib.ddc_ffi_source_hash()).decode()
+        if built != source_hash(src):
             raise FirmwareError(
-                f"{where}: struct {struct.__name__} is {size} bytes in C but "
-                f"{ctypes.sizeof(struct)} here; rebuild it (`make -C firmware clean shared`)"
+                f"{module} was built from other firmware sources than {src} now holds: "
+                f"{_REBUILD_HINT}"
             )
-    for sid, struct in _AVOID_STRUCTS.items():
-        size = lib.ddc_avoid_struct_size(sid)
-        if size != ctypes.sizeof(struct):
-            raise FirmwareError(
-                f"{where}: struct {struct.__name__} is {size} bytes in C but "
-                f"{ctypes.sizeof(struct)} here; rebuild it (`make -C firmware clean shared`)"
-            )
-    return lib
+    try:
+        plans = check_layouts(ffi)
+    except LayoutError as exc:
+        raise FirmwareError(
+            f"{module}: the C structs differ from the Python declarations:\n{exc}"
+        ) from exc
+    return Core(ffi, lib, {k: plans[v] for k, v in _CONFIGS.items()}, module)
+
+
+def _fill(target: Any, plan: list[Slot], params: Sequence[float]) -> None:
+    """Write each C field of ``target`` from its ``pack()`` slot (integers for code fields)."""
+    for slot in plan:
+        obj = target
+        for part in slot.path[:-1]:
+            obj = getattr(obj, part)
+        value = params[slot.index]
+        setattr(obj, slot.path[-1], int(value) if slot.integer else float(value))
+
+
+def _floats(params: Iterable[float], count: int, what: str) -> list[float]:
+    p = [float(v) for v in params]
+    if len(p) != count:
+        raise ValueError(f"params must be {what}.pack() ({count} values), got {len(p)}")
+    return p
+
+
+def _config(core: Core, kind: str, params: Sequence[float]) -> Any:
+    c_type = {
+        "cartesian": "ddc_cartesian_config_t *",
+        "posture": "ddc_posture_config_t *",
+        "path": "ddc_path_config_t *",
+        "switching": "ddc_switching_config_t *",
+        "boundary": "ddc_boundary_config_t *",
+    }[kind]
+    cfg = core.ffi.new(c_type)
+    _fill(cfg, core.plans[kind], params)
+    return cfg
 
 
 def c_wrap_to_pi(angle: float) -> float:
     """C ``ddc_wrap_to_pi``: ``angle`` [rad] wrapped to (-pi, pi]."""
-    return float(load().ddc_wrap_to_pi(angle))
+    return float(load().lib.ddc_wrap_to_pi(angle))
 
 
 def c_arc_increment(theta: float, ds: float, dtheta: float) -> tuple[float, float]:
     """C ``ddc_arc_increment``: ``(dx, dy)`` of an arc, as ``kinematics.arc_increment``."""
-    dx, dy = _F(), _F()
-    load().ddc_arc_increment(theta, ds, dtheta, ctypes.byref(dx), ctypes.byref(dy))
-    return dx.value, dy.value
+    core = load()
+    dx, dy = core.ffi.new("float *"), core.ffi.new("float *")
+    core.lib.ddc_arc_increment(theta, ds, dtheta, dx, dy)
+    return float(dx[0]), float(dy[0])
 
 
 def c_odometry_increment(
@@ -448,10 +219,14 @@ def c_odometry_increment(
 
     The C heading is wrapped to (-pi, pi]; the Python one is not.
     """
-    cfg = OdometryConfig(metres_per_tick, wheel_separation, 0 if method == 0 else 1)
-    pose = Pose(x, y, theta)
-    load().ddc_odometry_step(ctypes.byref(cfg), ctypes.byref(pose), ticks_left, ticks_right)
-    return pose.x, pose.y, pose.theta
+    core = load()
+    cfg = core.ffi.new("ddc_odometry_config_t *")
+    cfg.metres_per_tick = metres_per_tick
+    cfg.wheel_separation = wheel_separation
+    cfg.method = 0 if method == 0 else 1
+    pose = core.ffi.new("ddc_pose_t *", {"x": x, "y": y, "theta": theta})
+    core.lib.ddc_odometry_step(cfg, pose, ticks_left, ticks_right)
+    return float(pose.x), float(pose.y), float(pose.theta)
 
 
 def c_cartesian_command(
@@ -461,26 +236,19 @@ def c_cartesian_command(
 
     ``params`` is ``CartesianConfig(...).pack()``.
     """
-    if len(params) != 6:
-        raise ValueError(f"params must be CartesianConfig.pack() (6 values), got {len(params)}")
-    cfg = CartesianConfigC(*(float(p) for p in params))
-    cmd = Twist()
-    load().ddc_cartesian_step(
-        ctypes.byref(cfg),
-        ctypes.byref(Pose(x, y, theta)),
-        ctypes.byref(Point(gx, gy)),
-        ctypes.byref(cmd),
-    )
-    return cmd.v, cmd.omega
+    c = CartesianC(params)
+    return c.step(x, y, theta, gx, gy)
 
 
 def c_twist_to_wheels(
     v: float, omega: float, wheel_radius: float, wheel_separation: float
 ) -> tuple[float, float]:
     """C ``ddc_twist_to_wheels``: wheel speeds ``(left, right)`` [rad/s] (eq 4.5)."""
-    out = (_F * 2)()
-    load().ddc_twist_to_wheels(ctypes.byref(Twist(v, omega)), wheel_radius, wheel_separation, out)
-    return out[0], out[1]
+    core = load()
+    out = core.ffi.new("float[2]")
+    twist = core.ffi.new("ddc_twist_t *", {"v": v, "omega": omega})
+    core.lib.ddc_twist_to_wheels(twist, wheel_radius, wheel_separation, out)
+    return float(out[0]), float(out[1])
 
 
 def c_posture_command(
@@ -509,42 +277,38 @@ def c_posture_command(
     tuple
         ``(v, omega, direction, mode)`` after the step.
     """
-    if len(params) != 7:
-        raise ValueError(f"params must be PostureConfig.pack() (7 values), got {len(params)}")
-    p = [float(v) for v in params]
-    cfg = PostureConfigC(*p[:6], 1 if p[6] != 0.0 else 0)
-    state = PostureState(int(direction), 0)
-    cmd = Twist()
-    mode = load().ddc_posture_step(
-        ctypes.byref(cfg),
-        ctypes.byref(state),
-        ctypes.byref(Pose(x, y, theta)),
-        ctypes.byref(Pose(goal[0], goal[1], goal[2])),
-        1 if goal[3] != 0.0 else 0,
-        ctypes.byref(cmd),
-    )
-    return cmd.v, cmd.omega, int(state.direction), int(mode)
+    c = PostureC(params)
+    c.state.direction = int(direction)
+    v, omega = c.step(x, y, theta, goal)
+    return v, omega, c.direction, c.mode
 
 
 def c_path_command(
     params: Sequence[float], index: int, x: float, y: float, theta: float
 ) -> tuple[float, float, int]:
     """C ``ddc_path_step`` for ``PathConfig(...).pack()``; returns ``(v, omega, index)``."""
-    p = [float(v) for v in params]
-    n = int(p[7])
-    if n < 1 or len(p) != 8 + 2 * n or n > 255:
-        raise ValueError("params must be PathConfig.pack() with 1 to 255 waypoints")
-    points = (Point * n)(*(Point(p[8 + 2 * i], p[9 + 2 * i]) for i in range(n)))
-    cfg = PathConfigC(CartesianConfigC(*p[:6]), p[6], points, n)
-    state = PathState(int(index))
-    cmd = Twist()
-    out = load().ddc_path_step(
-        ctypes.byref(cfg), ctypes.byref(state), ctypes.byref(Pose(x, y, theta)), ctypes.byref(cmd)
-    )
-    return cmd.v, cmd.omega, int(out)
+    c = PathC(params)
+    c.state.index = int(index)
+    v, omega = c.step(x, y, theta)
+    return v, omega, c.index
 
 
-class WheelPIC:
+class _Unit:
+    """What every wrapper holds: the loaded core and its pose, goal and command buffers."""
+
+    def __init__(self) -> None:
+        self._core = load()
+        ffi = self._core.ffi
+        self._lib = self._core.lib
+        self._pose = ffi.new("ddc_pose_t *")
+        self._point = ffi.new("ddc_point_t *")
+        self._cmd = ffi.new("ddc_twist_t *")
+
+    def _set_pose(self, x: float, y: float, theta: float) -> None:
+        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
+
+
+class WheelPIC(_Unit):
     """The C velocity-form wheel PI (``ddc_wheel_pi_step``) with its own state.
 
     Parameters
@@ -560,25 +324,26 @@ class WheelPIC:
     ) -> None:
         if not (math.isfinite(out_min) and math.isfinite(out_max) and out_min < out_max):
             raise ValueError(f"need finite out_min < out_max, got {out_min}, {out_max}")
-        self._lib = load()
-        self.config = WheelPIConfig(kp, ki, out_min, out_max)
-        self.state = WheelPIState()
+        super().__init__()
+        ffi = self._core.ffi
+        self.config = ffi.new(
+            "ddc_wheel_pi_config_t *", {"kp": kp, "ki": ki, "out_min": out_min, "out_max": out_max}
+        )
+        self.state = ffi.new("ddc_wheel_pi_t *")
         self.reset()
 
     def reset(self) -> None:
         """Zero the output and the error memory; gains are kept."""
-        self._lib.ddc_wheel_pi_reset(ctypes.byref(self.state))
+        self._lib.ddc_wheel_pi_reset(self.state)
 
     def step(self, target_ticks: float, measured_ticks: float) -> float:
         """One sample: return the new output [PWM counts]."""
         return float(
-            self._lib.ddc_wheel_pi_step(
-                ctypes.byref(self.config), ctypes.byref(self.state), target_ticks, measured_ticks
-            )
+            self._lib.ddc_wheel_pi_step(self.config, self.state, target_ticks, measured_ticks)
         )
 
 
-class LimiterC:
+class LimiterC(_Unit):
     """The C speed and acceleration limiter (``ddc_limiter_step``) for one channel.
 
     Parameters
@@ -590,32 +355,24 @@ class LimiterC:
     """
 
     def __init__(self, max_value: float = math.inf, max_rate: float = math.inf) -> None:
-        self._lib = load()
-        self.config = LimiterConfig(max_value, max_rate)
-        self.state = LimiterState()
+        super().__init__()
+        ffi = self._core.ffi
+        self.config = ffi.new(
+            "ddc_limiter_config_t *", {"max_value": max_value, "max_rate": max_rate}
+        )
+        self.state = ffi.new("ddc_limiter_t *")
         self.reset()
 
     def reset(self, value: float = 0.0) -> None:
         """Restart from ``value``."""
-        self._lib.ddc_limiter_reset(ctypes.byref(self.state), value)
+        self._lib.ddc_limiter_reset(self.state, value)
 
     def step(self, target: float, dt: float) -> float:
         """One step of ``dt`` [s] towards ``target``; return the limited output."""
-        return float(
-            self._lib.ddc_limiter_step(
-                ctypes.byref(self.config), ctypes.byref(self.state), target, dt
-            )
-        )
+        return float(self._lib.ddc_limiter_step(self.config, self.state, target, dt))
 
 
-def _floats(params: Iterable[float], count: int, what: str) -> list[float]:
-    p = [float(v) for v in params]
-    if len(p) != count:
-        raise ValueError(f"params must be {what}.pack() ({count} values), got {len(p)}")
-    return p
-
-
-class CartesianC:
+class CartesianC(_Unit):
     """The C cartesian law (``ddc_cartesian_step``) with its configuration held in C form.
 
     The law has no state; the object keeps the C structs so that a call in the simulator's
@@ -628,27 +385,22 @@ class CartesianC:
     """
 
     def __init__(self, params: Iterable[float]) -> None:
-        self._lib = load()
-        self.config = CartesianConfigC(*_floats(params, 6, "CartesianConfig"))
-        self._pose, self._goal, self._cmd = Pose(), Point(), Twist()
+        p = _floats(params, 6, "CartesianConfig")
+        super().__init__()
+        self.config = _config(self._core, "cartesian", p)
 
     def reset(self) -> None:
         """Nothing to clear: the cartesian law is memoryless."""
 
     def step(self, x: float, y: float, theta: float, gx: float, gy: float) -> tuple[float, float]:
         """Return ``(v [m/s], omega [rad/s])`` for pose ``(x, y, theta)`` and goal ``(gx, gy)``."""
-        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
-        self._goal.x, self._goal.y = gx, gy
-        self._lib.ddc_cartesian_step(
-            ctypes.byref(self.config),
-            ctypes.byref(self._pose),
-            ctypes.byref(self._goal),
-            ctypes.byref(self._cmd),
-        )
-        return self._cmd.v, self._cmd.omega
+        self._set_pose(x, y, theta)
+        self._point.x, self._point.y = gx, gy
+        self._lib.ddc_cartesian_step(self.config, self._pose, self._point, self._cmd)
+        return float(self._cmd.v), float(self._cmd.omega)
 
 
-class PostureC:
+class PostureC(_Unit):
     """The C running-reference posture law (``ddc_posture_step``) with its own state.
 
     Parameters
@@ -659,10 +411,11 @@ class PostureC:
 
     def __init__(self, params: Iterable[float]) -> None:
         p = _floats(params, 7, "PostureConfig")
-        self._lib = load()
-        self.config = PostureConfigC(*p[:6], 1 if p[6] != 0.0 else 0)
-        self.state = PostureState()
-        self._pose, self._goal, self._cmd = Pose(), Pose(), Twist()
+        p[6] = 1.0 if p[6] != 0.0 else 0.0
+        super().__init__()
+        self.config = _config(self._core, "posture", p)
+        self.state = self._core.ffi.new("ddc_posture_t *")
+        self._goal_pose = self._core.ffi.new("ddc_pose_t *")
         self.reset()
 
     @property
@@ -677,24 +430,19 @@ class PostureC:
 
     def reset(self) -> None:
         """Forget the driving direction; gains are kept."""
-        self._lib.ddc_posture_reset(ctypes.byref(self.state))
+        self._lib.ddc_posture_reset(self.state)
 
     def step(self, x: float, y: float, theta: float, goal: Sequence[float]) -> tuple[float, float]:
         """Return ``(v, omega)`` for the pose and a goal packed as ``[x, y, theta, has_theta]``."""
-        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
-        self._goal.x, self._goal.y, self._goal.theta = goal[0], goal[1], goal[2]
-        self._lib.ddc_posture_step(
-            ctypes.byref(self.config),
-            ctypes.byref(self.state),
-            ctypes.byref(self._pose),
-            ctypes.byref(self._goal),
-            1 if goal[3] != 0.0 else 0,
-            ctypes.byref(self._cmd),
-        )
-        return self._cmd.v, self._cmd.omega
+        self._set_pose(x, y, theta)
+        g = self._goal_pose
+        g.x, g.y, g.theta = float(goal[0]), float(goal[1]), float(goal[2])
+        has_theta = 1 if goal[3] != 0.0 else 0
+        self._lib.ddc_posture_step(self.config, self.state, self._pose, g, has_theta, self._cmd)
+        return float(self._cmd.v), float(self._cmd.omega)
 
 
-class PathC:
+class PathC(_Unit):
     """The C waypoint tracker (``ddc_path_step``) with its waypoints and state.
 
     Parameters
@@ -709,12 +457,16 @@ class PathC:
         n = int(p[7]) if len(p) > 7 else 0
         if n < 1 or n > 255 or len(p) != 8 + 2 * n:
             raise ValueError("params must be PathConfig.pack() with 1 to 255 waypoints")
-        self._lib = load()
+        super().__init__()
+        ffi = self._core.ffi
+        self.config = _config(self._core, "path", p)
         # the C config points into this array: it lives as long as the object
-        self._points = (Point * n)(*(Point(p[8 + 2 * i], p[9 + 2 * i]) for i in range(n)))
-        self.config = PathConfigC(CartesianConfigC(*p[:6]), p[6], self._points, n)
-        self.state = PathState()
-        self._pose, self._cmd = Pose(), Twist()
+        self._points = ffi.new(
+            "ddc_point_t[]", [{"x": p[8 + 2 * i], "y": p[9 + 2 * i]} for i in range(n)]
+        )
+        self.config.waypoints = self._points
+        self.config.count = n
+        self.state = ffi.new("ddc_path_t *")
         self.reset()
 
     @property
@@ -724,38 +476,39 @@ class PathC:
 
     def reset(self) -> None:
         """Start again from the first waypoint."""
-        self._lib.ddc_path_reset(ctypes.byref(self.state))
+        self._lib.ddc_path_reset(self.state)
 
     def step(self, x: float, y: float, theta: float) -> tuple[float, float]:
         """Return ``(v, omega)`` towards the current waypoint, advancing it when within reach."""
-        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
-        self._lib.ddc_path_step(
-            ctypes.byref(self.config),
-            ctypes.byref(self.state),
-            ctypes.byref(self._pose),
-            ctypes.byref(self._cmd),
-        )
-        return self._cmd.v, self._cmd.omega
+        self._set_pose(x, y, theta)
+        self._lib.ddc_path_step(self.config, self.state, self._pose, self._cmd)
+        return float(self._cmd.v), float(self._cmd.omega)
 
 
-class _BehaviourC:
+class _BehaviourC(_Unit):
     """What the C behaviours share: the readings buffer, reset and step.
 
-    A subclass sets ``config`` and ``state`` (ctypes structures) and names its C functions
-    in ``_c_reset`` and ``_c_step``.
+    A subclass names its config kind and C types; ``config`` and ``state`` are cffi structs.
     """
 
-    _c_reset = ""
-    _c_step = ""
-    config: Any
-    state: Any
+    _kind = ""
+    _state_type = ""
+    _count = 0
 
-    def __init__(self) -> None:
+    def __init__(self, params: Iterable[float]) -> None:
         from ..observation import MAX_READINGS
 
-        self._lib = load()
-        self._readings = (Reading * MAX_READINGS)()
-        self._pose, self._goal, self._cmd = Pose(), Point(), Twist()
+        p = _floats(params, self._count, self._what)
+        super().__init__()
+        ffi = self._core.ffi
+        self.config = _config(self._core, self._kind, p)
+        self.state = ffi.new(f"{self._state_type} *")
+        self._readings = ffi.new("ddc_reading_t[]", MAX_READINGS)
+        self._c_reset = getattr(self._lib, f"ddc_{self._kind}_reset")
+        self._c_step = getattr(self._lib, f"ddc_{self._kind}_step")
+        self.reset()
+
+    _what = ""
 
     @property
     def mode(self) -> int:
@@ -764,30 +517,22 @@ class _BehaviourC:
 
     def reset(self) -> None:
         """Back to the behaviour's first mode, with everything it remembered forgotten."""
-        getattr(self._lib, self._c_reset)(ctypes.byref(self.state))
+        self._c_reset(self.state)
 
     def step(
         self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any = None
     ) -> tuple[float, float]:
         """Return ``(v, omega)`` for the pose, the goal and an observation array (or none)."""
         n = self._fill(x, y, theta, gx, gy, obs)
-        getattr(self._lib, self._c_step)(
-            ctypes.byref(self.config),
-            ctypes.byref(self.state),
-            ctypes.byref(self._pose),
-            ctypes.byref(self._goal),
-            self._readings,
-            n,
-            ctypes.byref(self._cmd),
-        )
-        return self._cmd.v, self._cmd.omega
+        self._c_step(self.config, self.state, self._pose, self._point, self._readings, n, self._cmd)
+        return float(self._cmd.v), float(self._cmd.omega)
 
     def _fill(self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any) -> int:
         """Copy pose, goal and the readings of ``obs`` (or none) into the C buffers."""
         from ..observation import MAX_READINGS, OBS_SIZE, READING_FIELDS
 
-        self._pose.x, self._pose.y, self._pose.theta = x, y, theta
-        self._goal.x, self._goal.y = gx, gy
+        self._set_pose(x, y, theta)
+        self._point.x, self._point.y = gx, gy
         if obs is None:
             return 0
         o = np.asarray(obs, dtype=float)
@@ -799,7 +544,8 @@ class _BehaviourC:
         for i in range(n):
             r = self._readings[i]
             rng, ang, mx, my, flag = o[1 + READING_FIELDS * i : 1 + READING_FIELDS * (i + 1)]
-            r.range, r.angle, r.mount_x, r.mount_y, r.flag = rng, ang, mx, my, int(flag)
+            r.range, r.angle, r.mount_x, r.mount_y = float(rng), float(ang), float(mx), float(my)
+            r.flag = int(flag)
         return n
 
 
@@ -812,15 +558,10 @@ class SwitchingC(_BehaviourC):
         ``SwitchingConfig(...).pack()`` (16 values).
     """
 
-    _c_reset = "ddc_switching_reset"
-    _c_step = "ddc_switching_step"
-
-    def __init__(self, params: Iterable[float]) -> None:
-        p = _floats(params, 16, "SwitchingConfig")
-        super().__init__()
-        self.config = SwitchingConfigC(AvoidLimits(*p[:5]), CartesianConfigC(*p[5:11]), *p[11:])
-        self.state = SwitchingState()
-        self.reset()
+    _kind = "switching"
+    _state_type = "ddc_switching_t"
+    _count = 16
+    _what = "SwitchingConfig"
 
 
 class BoundaryC(_BehaviourC):
@@ -832,25 +573,7 @@ class BoundaryC(_BehaviourC):
         ``BoundaryFollowingConfig(...).pack()`` or ``Bug2Config(...).pack()`` (20 values).
     """
 
-    _c_reset = "ddc_boundary_reset"
-    _c_step = "ddc_boundary_step"
-
-    def __init__(self, params: Iterable[float]) -> None:
-        p = _floats(params, 20, "BoundaryFollowingConfig")
-        super().__init__()
-        k_o, k_theta_o, d_avoid, d_follow, k_d, direction, progress, mline, hold_band = p[11:]
-        self.config = BoundaryConfigC(
-            AvoidLimits(*p[:5]),
-            CartesianConfigC(*p[5:11]),
-            k_o,
-            k_theta_o,
-            d_avoid,
-            d_follow,
-            k_d,
-            progress,
-            mline,
-            hold_band,
-            int(direction),
-        )
-        self.state = BoundaryState()
-        self.reset()
+    _kind = "boundary"
+    _state_type = "ddc_boundary_t"
+    _count = 20
+    _what = "BoundaryFollowingConfig"
