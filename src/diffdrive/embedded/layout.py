@@ -14,15 +14,16 @@ How a config struct is compared (:class:`ConfigLayout`)
     float fields hold distinct marker values (and whose flags and choices are flipped one at a
     time). The C side is the struct's fields in declaration order, nested structs flattened
     (``limits.v_max``). Field ``k`` of the C struct must then hold slot ``k`` of ``pack()``,
-    with two documented allowances: a code field (a ``bool`` or a choice of strings, a
-    ``uint8_t`` in C) may sit at the end of the struct, where it packs without padding; and
-    the C names may differ from the Python ones where the layout's name map says so:
+    except where the layout's name map says otherwise:
 
     - ``rename``: C field -> Python field, where the names differ;
     - ``unnamed``: C fields that hold a packed value no Python field names (the go-to-goal
       block's open limits, a value derived from other fields);
     - ``external``: C fields that are not in ``pack()`` at all (the waypoint pointer and
-      count), with the C type the binding expects.
+      count), with the C type the binding expects; they come last, in the map's order;
+    - ``last``: code fields (a ``bool`` or a choice of strings, ``uint8_t`` in C) that the C
+      struct keeps after its floats, where a byte packs without padding (boundary following's
+      ``direction``).
 
     Types: a ``float`` field is C ``float``, a ``bool`` or a choice is ``uint8_t``, an ``int``
     any fixed-width integer. Offsets: each field's byte offset must be where natural
@@ -93,7 +94,11 @@ class ConfigLayout:
     unnamed : tuple of str
         C field paths that hold a packed value no Python field names.
     external : mapping of str to str
-        C field paths outside ``pack()`` -> the C type the binding fills them with.
+        C field paths outside ``pack()`` -> the C type the binding fills them with; they
+        follow the packed fields, in this order.
+    last : tuple of str
+        Python code fields (``bool`` or a choice) that the C struct keeps after all the others
+        (where a byte packs without padding), wherever ``pack()`` puts them.
     """
 
     c_type: str
@@ -101,6 +106,7 @@ class ConfigLayout:
     rename: Mapping[str, str] = field(default_factory=dict)
     unnamed: tuple[str, ...] = ()
     external: Mapping[str, str] = field(default_factory=dict)
+    last: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -175,11 +181,13 @@ CONFIG_LAYOUTS: tuple[ConfigLayout, ...] = (
         f"{_BEHAVIOURS}.boundary:BoundaryFollowingConfig",
         # boundary following packs 0 where Bug2 packs its m-line tolerance
         unnamed=(*_GOAL_LAW_OPEN, "mline_tolerance"),
+        last=("direction",),
     ),
     ConfigLayout(
         "ddc_boundary_config_t",
         f"{_BEHAVIOURS}.boundary:Bug2Config",
         unnamed=_GOAL_LAW_OPEN,
+        last=("direction",),
     ),
 )
 
@@ -391,8 +399,8 @@ def check_config(ffi: Any, layout: ConfigLayout) -> list[Slot]:
         errors.append(f"{cls.__name__}.pack() has {len(slots)} values, the C struct {len(packed)}")
         raise LayoutError(f"{who}: " + "; ".join(errors))
     head = slots[: len(packed)]
-    code = [s is not None and _is_code(hints[s]) for s in head]
-    order = [i for i in range(len(head)) if not code[i]] + [i for i in range(len(head)) if code[i]]
+    last = [s in layout.last for s in head]
+    order = [i for i in range(len(head)) if not last[i]] + [i for i in range(len(head)) if last[i]]
     types: dict[str, str] = dict(layout.external)
     out: list[Slot] = []
     for leaf, index in zip(packed, order, strict=True):
@@ -408,6 +416,9 @@ def check_config(ffi: Any, layout: ConfigLayout) -> list[Slot]:
         if leaf.cname not in allowed:
             errors.append(f"{leaf.path}: C type {leaf.cname}, the Python side needs {allowed[0]}")
         out.append(Slot(tuple(leaf.path.split(".")), index, leaf.cname in _INTEGERS))
+    tail = [leaf.path for leaf in all_leaves[len(packed) :]]
+    if tail != list(layout.external):
+        errors.append(f"fields outside pack() must come last, as {list(layout.external)}")
     for leaf in all_leaves:
         if leaf.path in layout.external and leaf.cname != layout.external[leaf.path]:
             errors.append(
