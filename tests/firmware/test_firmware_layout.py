@@ -265,17 +265,16 @@ def test_avr_offsets_of_the_mode_bytes_the_hil_reads(real_ffi):
 
 def test_a_documented_rename_maps_a_c_name_to_its_python_field(tmp_path):
     ffi = _mutated(tmp_path, "ddc_switching.h", "float d_clear;", "float d_exit;")
+    # the goal block's open limits are unnamed, as in the package's own layout
+    goal_open = next(x for x in layout.CONFIG_LAYOUTS if x.c_type == "ddc_switching_config_t")
     plain = layout.ConfigLayout(
-        "ddc_switching_config_t", "diffdrive.behaviours.switching:SwitchingConfig"
+        "ddc_switching_config_t",
+        "diffdrive.behaviours.switching:SwitchingConfig",
+        unnamed=goal_open.unnamed,
     )
-    renamed = dataclasses.replace(
-        plain,
-        unnamed=layout.CONFIG_LAYOUTS[
-            3
-        ].unnamed,  # the goal block's open limits rename={"d_exit": "d_clear"}
-    )
+    renamed = dataclasses.replace(plain, rename={"d_exit": "d_clear"})
     with pytest.raises(LayoutError, match="d_exit"):
-        layout.check_config(ffi, dataclasses.replace(plain, unnamed=renamed.unnamed))
+        layout.check_config(ffi, plain)
     plan = layout.check_config(ffi, renamed)
     assert [s.index for s in plan if s.path == ("d_exit",)] == [14]  # SwitchingConfig.pack()[14]
 
