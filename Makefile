@@ -5,15 +5,17 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test lint typecheck native pytest bench firmware clean
+.PHONY: demo test lint typecheck native ffi pytest bench firmware clean
 
-$(STAMP): pyproject.toml
+# installing the package compiles the firmware's C core into diffdrive.embedded._ddc (setup.py)
+$(STAMP): pyproject.toml setup.py
+	sh tools/install-build-deps.sh $(PYTHON)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	@touch $(STAMP)
 
-demo: $(STAMP)
+demo: ffi
 	$(BIN)/diffdrive reproduce --out $(OUT)
 
 test: lint typecheck pytest firmware
@@ -25,14 +27,18 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
+# the firmware extension again, if firmware/src changed since the install compiled it
+ffi: $(STAMP)
+	$(BIN)/python src/diffdrive/embedded/_build_ffi.py --if-stale
+
 # what the tests need besides Python: the system packages (installed with apt-get as root,
-# otherwise each script says what to install and fails), the firmware's host library
-# (software in the loop), its AVR programs and the simavr harness (hardware in the loop)
-native: $(STAMP)
+# otherwise each script says what to install and fails), the firmware extension (software in
+# the loop), the firmware's AVR programs and the simavr harness (hardware in the loop)
+native: ffi
 	sh firmware/install-deps.sh
 	sh hil/install-deps.sh
 	sh tools/install-report-deps.sh
-	$(MAKE) -C firmware shared avr
+	$(MAKE) -C firmware avr
 	$(MAKE) -C hil all selftest
 
 pytest: native
@@ -47,4 +53,4 @@ bench: $(STAMP)
 	$(BIN)/python bench/run.py
 
 clean:
-	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build
+	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build src/diffdrive/embedded/_ddc.*

@@ -1,8 +1,8 @@
-# diffdrive firmware: host tests, the host shared library, AVR builds and their size budget.
+# diffdrive firmware: host tests, AVR builds and their size budget. (Python compiles the same
+# core into its extension diffdrive.embedded._ddc when the package is installed.)
 #
 #   make host-test   core + tests with gcc -std=c99 -Wall -Wextra -Werror -pedantic,
 #                    once plain and once with -fsanitize=address,undefined
-#   make shared      build/libddc.so for the Python ctypes loader (diffdrive.firmware)
 #   make avr         every example for the ATmega328P at 16 MHz, Arduino core included
 #   make budget      flash and SRAM per example; fails above 16384 B flash or 1024 B SRAM
 #   make check       host-test + avr + budget
@@ -52,7 +52,7 @@ ELFS          := $(foreach e,$(EXAMPLES),$(AVR_DIR)/$(e)/$(e).elf)
 
 .SECONDARY:
 
-.PHONY: all host-test host-plain host-san shared avr budget check vectors clean
+.PHONY: all host-test host-plain host-san avr budget check vectors clean
 
 all: check
 
@@ -74,13 +74,6 @@ $(BUILD)/host/test_ddc: $(CORE_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
 $(BUILD)/host-san/test_ddc: $(CORE_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN_FLAGS) -o $@ $(CORE_SRC) $(TEST_SRC) -lm
-
-# ---- shared library for ctypes -----------------------------------------------------------
-shared: $(BUILD)/libddc.so
-
-$(BUILD)/libddc.so: $(CORE_SRC) $(CORE_HDR)
-	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) -fPIC -shared -o $@ $(CORE_SRC) -lm
 
 # Regenerate the golden vectors from the Python implementations (needs the package).
 vectors:

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from .layout import LayoutError, Slot, check_layouts
+from .layout import avr_offset as _avr_offset
 
 __all__ = [
     "ABI_VERSION",
@@ -43,6 +44,7 @@ __all__ = [
     "PostureC",
     "SwitchingC",
     "WheelPIC",
+    "avr_offset",
     "c_arc_increment",
     "c_cartesian_command",
     "c_odometry_increment",
@@ -160,6 +162,17 @@ def _load(module: str) -> Core:
             f"{module}: the C structs differ from the Python declarations:\n{exc}"
         ) from exc
     return Core(ffi, lib, {k: plans[v] for k, v in _CONFIGS.items()}, module)
+
+
+def avr_offset(c_type: str, path: str) -> int:
+    """Byte offset of field ``path`` of ``c_type`` on the ATmega328P (1-byte alignment).
+
+    From the headers the extension was built from; see :func:`.layout.avr_offset`.
+    """
+    try:
+        return _avr_offset(load().ffi, c_type, path)
+    except LayoutError as exc:
+        raise FirmwareError(str(exc)) from exc
 
 
 def _fill(target: Any, plan: list[Slot], params: Sequence[float]) -> None:

@@ -78,6 +78,7 @@ VCC_MV = 5000
 BURST_MIN = 200
 CYCLES_PER_MS = F_CPU // 1000
 LIB_ENV = "DIFFDRIVE_LIBHIL"
+SOURCE_ENV = "DIFFDRIVE_SOURCE"
 ELF_ENV = "DIFFDRIVE_HIL_ELF_DIR"
 _BUILD_HINT = "build it with `make -C hil` (simavr: `hil/install-deps.sh`)"
 _ELF_HINT = "build the examples with `make -C firmware avr`"
@@ -90,16 +91,46 @@ _MODE_NAMES = {
     "go_to_pose": ("forward", "reverse", "final-turn", "stopped"),
     "avoid_obstacles": ("go-to-goal", "follow", "avoid"),
 }
-# where each sketch keeps its mode: (symbol, byte offset)
-_MODE_SYMBOL = {"go_to_pose": ("posture", 1), "avoid_obstacles": ("boundary", 0)}
+# where each sketch keeps its mode: (symbol, its C type); the byte offset of ``mode`` in it
+# comes from the headers (binding.mode_offset)
+_MODE_SYMBOL = {
+    "go_to_pose": ("posture", "ddc_posture_t"),
+    "avoid_obstacles": ("boundary", "ddc_boundary_t"),
+}
 
 
 class HILError(RuntimeError):
     """The harness, an ELF or a sketch is missing or unusable; the message names the fix."""
 
 
+def _mode_symbol(example: str) -> tuple[str, int] | None:
+    """The sketch's variable holding its mode and the mode's byte offset in it on the AVR."""
+    entry = _MODE_SYMBOL.get(example)
+    if entry is None:
+        return None
+    from .binding import avr_offset
+
+    symbol, c_type = entry
+    return symbol, avr_offset(c_type, "mode")
+
+
 def _repo_root() -> Path:
-    return Path(__file__).resolve().parents[3]
+    """The source tree the harness, the sketches and their builds live in.
+
+    ``$DIFFDRIVE_SOURCE`` if set, else the checkout this module lives in (an editable
+    install). An installed package carries no ``firmware/`` or ``hil/``: the HIL then needs
+    the variable.
+    """
+    env = os.environ.get(SOURCE_ENV)
+    root = Path(env) if env else Path(__file__).resolve().parents[3]
+    if not (root / "firmware" / "examples").is_dir() or not (root / "hil").is_dir():
+        where = f"${SOURCE_ENV}={env}" if env else f"{root} (the installed package)"
+        raise HILError(
+            f"hardware in the loop needs the diffdrive source tree (firmware/, hil/), not "
+            f"found at {where}: set ${SOURCE_ENV} to a checkout where `make -C firmware avr` "
+            "and `make -C hil` have been run"
+        )
+    return root
 
 
 def library_path() -> Path:
@@ -557,7 +588,7 @@ def simulate_hil(
     rng = np.random.default_rng(sc.sim.seed)
     record_every = max(1, round((sc.sim.record_dt or 0.01) / 0.001))
     heading_tol = sc.sim.heading_tolerance
-    mode_sym = _MODE_SYMBOL.get(example)
+    mode_sym = _mode_symbol(example)
 
     plant = PlantStepper(sc.robot, list(start), dt=0.001, faults=sc.faults, seed=sc.sim.seed)
     emu = Emulator(elf_path(example), library=library)
@@ -861,8 +892,8 @@ def sil_reference(
 ) -> tuple[Trajectory, str]:
     """The same run in software: the sketch's law and limiter on the simulator's plant.
 
-    The law is the firmware's C code through the host library (``firmware.cartesian`` /
-    ``firmware.posture``) when ``make -C firmware shared`` has built it, else the Python
+    The law is the firmware's C code through the package's extension (``firmware.cartesian``
+    / ``firmware.posture``) when it is built (the package install builds it), else the Python
     ``cartesian`` / ``posture`` law; the wheel loop is the simulator's firmware PI on ticks per
     sample, the control period the sketch's tick, the feedback its arc odometry from
     single-channel encoders. Only ``go_to_point`` and ``go_to_pose`` have one.

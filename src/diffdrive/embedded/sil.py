@@ -1,16 +1,18 @@
 """Software in the loop: the firmware's C controllers as registered controllers.
 
-``firmware.cartesian``, ``firmware.posture`` and ``firmware.path`` take exactly the keys of
-``cartesian``, ``posture`` and ``path`` (they share the config classes) and compute each command
-with the C core of ``firmware/`` loaded from the host shared library
-(:mod:`diffdrive.embedded.binding`), in single precision as on the robot. The simulator runs them
-through its Python path, one call per
-control sample, so a scenario can swap ``type: cartesian`` for ``type: firmware.cartesian``
+``firmware.cartesian``, ``firmware.posture``, ``firmware.path``, ``firmware.switching`` and
+``firmware.boundary_following`` take exactly the keys of ``cartesian``, ``posture``, ``path``,
+``switching`` and ``boundary_following`` (they share the config classes) and compute each
+command with the C core of ``firmware/``, compiled into the package's extension when it was
+installed (:mod:`diffdrive.embedded.binding`), in single precision as on the robot. The C
+config structs are filled from the config's ``pack()`` through the field-by-field plan the
+binding checked against the headers. The simulator runs them through its Python path, one call
+per control sample, so a scenario can swap ``type: cartesian`` for ``type: firmware.cartesian``
 and compare the two closed loops.
 
-The library is loaded when a controller is built, never when this module is imported; a
-missing or mismatched library raises :class:`~diffdrive.embedded.binding.FirmwareError` then, whose
-message names the fix (``make -C firmware shared``).
+The extension is loaded when a controller is built, never when this module is imported; a
+missing, stale or mismatched one raises :class:`~diffdrive.embedded.binding.FirmwareError`
+then, whose message names the fix.
 
 The heading is wrapped to (-pi, pi] in double precision before it reaches the C code, as the
 firmware's odometry keeps it: the simulator's heading is continuous and, in float, would lose
