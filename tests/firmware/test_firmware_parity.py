@@ -1,4 +1,4 @@
-"""The C core (through ctypes) against the Python kernels on random inputs.
+"""The C core (through the cffi extension) against the Python kernels on random inputs.
 
 The C core computes in float, Python in double: values agree to
 |c - py| <= ATOL + RTOL * |py|. Headings are compared through their wrapped difference.
@@ -205,3 +205,81 @@ def test_path_matches_python(fw, rng):
         assert cindex == int(state[0])
         assert close(cv, v)
         assert close(comega, omega)
+
+
+def _f32(x: float) -> float:
+    return float(np.float32(x))
+
+
+def test_c_configs_hold_each_python_field_by_name(fw):
+    # every value distinct, so a field filled from the wrong slot shows; the expected C field
+    # for each Python field is written out here, from the headers' documentation
+    from diffdrive.behaviours.boundary import Bug2Config
+    from diffdrive.behaviours.switching import SwitchingConfig
+    from diffdrive.controllers.path import PathConfig
+    from diffdrive.controllers.posture import PostureConfig
+
+    cart = CartesianConfig(
+        k_s=0.31, k_theta=0.92, v_max=0.13, omega_max=1.7, stop_radius=0.041, singular_radius=0.006
+    )
+    c = fw.CartesianC(cart.pack()).config
+    for name in ("k_s", "k_theta", "v_max", "omega_max", "stop_radius", "singular_radius"):
+        assert getattr(c, name) == _f32(getattr(cart, name)), name
+
+    post = PostureConfig(k_s=0.21, k_theta=0.83, allow_reverse=False, v_max=0.14, stop_radius=0.03)
+    p = fw.PostureC(post.pack()).config
+    assert (p.k_s, p.k_theta, p.v_max) == (_f32(0.21), _f32(0.83), _f32(0.14))
+    assert (p.stop_radius, p.singular_radius) == (_f32(0.03), _f32(1e-3))
+    assert p.omega_max == math.inf
+    assert p.allow_reverse == 0
+
+    path = PathConfig(waypoints=[[1.0, 2.0], [3.0, 4.0]], lookahead=0.07, k_s=0.22, k_theta=1.1)
+    pc = fw.PathC(path.pack())
+    assert (pc.config.law.k_s, pc.config.law.k_theta) == (_f32(0.22), _f32(1.1))
+    assert pc.config.lookahead == _f32(0.07)
+    assert pc.config.count == 2
+    assert (pc.config.waypoints[1].x, pc.config.waypoints[1].y) == (3.0, 4.0)
+
+    sw = SwitchingConfig(
+        k_s=0.25,
+        k_theta=1.2,
+        k_o=0.55,
+        k_theta_o=1.3,
+        d_avoid=0.11,
+        d_clear=0.16,
+        hold_band=0.3,
+        guard_distance=0.05,
+        guard_gain=1.4,
+        v_max=0.12,
+        omega_max=2.1,
+        stop_radius=0.02,
+    )
+    s = fw.SwitchingC(sw.pack()).config
+    assert (s.limits.v_max, s.limits.omega_max, s.limits.stop_radius) == tuple(
+        map(_f32, (0.12, 2.1, 0.02))
+    )
+    assert (s.limits.guard_distance, s.limits.guard_gain) == (_f32(0.05), _f32(1.4))
+    # the go-to-goal block: the gains, its own limits left open (thesis 5.1-5.2)
+    assert (s.goal_law.k_s, s.goal_law.k_theta) == (_f32(0.25), _f32(1.2))
+    assert (s.goal_law.v_max, s.goal_law.omega_max) == (math.inf, math.inf)
+    assert (s.k_o, s.k_theta_o, s.d_avoid, s.d_clear, s.hold_band) == tuple(
+        map(_f32, (0.55, 1.3, 0.11, 0.16, 0.3))
+    )
+
+    bug = Bug2Config(
+        k_o=0.45,
+        k_theta_o=2.5,
+        d_avoid=0.08,
+        d_follow=0.14,
+        k_d=9.0,
+        direction="cw",
+        progress=0.02,
+        hold_band=0.25,
+        mline_tolerance=0.03,
+    )
+    b = fw.BoundaryC(bug.pack()).config
+    assert (b.k_o, b.k_theta_o, b.d_avoid, b.d_follow, b.k_d) == tuple(
+        map(_f32, (0.45, 2.5, 0.08, 0.14, 9.0))
+    )
+    assert (b.progress, b.mline_tolerance, b.hold_band) == tuple(map(_f32, (0.02, 0.03, 0.25)))
+    assert b.direction == fw.load().lib.DDC_BOUNDARY_CW
