@@ -23,6 +23,7 @@ import sys
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
+import cffi
 import numpy as np
 
 from diffdrive.angles import wrap_angle, wrap_to_pi
@@ -32,6 +33,7 @@ from diffdrive.controllers.cartesian import CartesianConfig, cartesian_command
 from diffdrive.controllers.path import PathConfig, path_command
 from diffdrive.controllers.posture import REVERSE_HYSTERESIS, PostureConfig, posture_command
 from diffdrive.controllers.wheel_pi import FirmwarePIConfig, wheel_pi_step
+from diffdrive.embedded import _build_ffi, layout
 from diffdrive.odometry import odometry_increment
 from diffdrive.sensors import sharp
 from diffdrive.world import World, nearest_point, raycast
@@ -623,6 +625,45 @@ SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[li
 ]
 
 
+#: Tables whose rows start with a config's ``pack()``: table -> (C struct, config class). The
+#: C tests fill the struct with the generated ``ddc_vec_<table>_fill``, whose field-to-column
+#: lines come from the layout the binding checks (``diffdrive.embedded.layout``), so no test
+#: reads a config column by a hand-written index.
+CONFIG_TABLES = {
+    "cartesian": ("ddc_cartesian_config_t", "diffdrive.controllers.cartesian:CartesianConfig"),
+    "posture": ("ddc_posture_config_t", "diffdrive.controllers.posture:PostureConfig"),
+    "switching_config": (
+        "ddc_switching_config_t",
+        "diffdrive.behaviours.switching:SwitchingConfig",
+    ),
+    "boundary_config": (
+        "ddc_boundary_config_t",
+        "diffdrive.behaviours.boundary:BoundaryFollowingConfig",
+    ),
+}
+
+
+def render_fills() -> str:
+    """The C fill functions of :data:`CONFIG_TABLES`, from the checked C-Python layout."""
+    ffi = cffi.FFI()
+    ffi.cdef(_build_ffi.cdef_source())
+    plans = layout.check_layouts(ffi)
+    out: list[str] = []
+    for table, (c_type, config) in CONFIG_TABLES.items():
+        cls = config.rsplit(":", 1)[1]
+        out += [
+            f"/* {c_type} from a row of {table} (columns: {cls}.pack()) */",
+            f"static inline void ddc_vec_{table}_fill(const double *p, {c_type} *c)",
+            "{",
+        ]
+        ctypes = {leaf.path: leaf.cname for leaf in layout.leaves(ffi, c_type)}
+        for slot in plans[config]:
+            path = ".".join(slot.path)
+            out.append(f"    c->{path} = ({ctypes[path]})p[{slot.index}];")
+        out += ["}", ""]
+    return "\n".join(out)
+
+
 def render() -> str:
     """Return the text of the vectors header."""
     rng = np.random.default_rng(SEED)
@@ -650,6 +691,7 @@ def render() -> str:
     ]
     for name, columns, make in SECTIONS:
         parts.append(_table(name, columns, make(rng)))
+    parts.append(render_fills())
     parts.append("#endif /* DDC_VECTORS_H */")
     return "\n".join(parts) + "\n"
 

@@ -385,29 +385,6 @@ void test_boundary_held_turn(void)
     CHECK(st.turn == 0);
 }
 
-static ddc_avoid_limits_t limits_from(const double *p)
-{
-    ddc_avoid_limits_t l;
-    l.v_max = (float)p[0];
-    l.omega_max = (float)p[1];
-    l.stop_radius = (float)p[2];
-    l.guard_distance = (float)p[3];
-    l.guard_gain = (float)p[4];
-    return l;
-}
-
-static ddc_cartesian_config_t law_from(const double *p)
-{
-    ddc_cartesian_config_t c;
-    c.k_s = (float)p[0];
-    c.k_theta = (float)p[1];
-    c.v_max = (float)p[2];
-    c.omega_max = (float)p[3];
-    c.stop_radius = (float)p[4];
-    c.singular_radius = (float)p[5];
-    return c;
-}
-
 /* The sample's inputs of a vector row: pose, goal, readings (columns from `first`). */
 static uint8_t row_inputs(const double *r, int first, ddc_pose_t *pose, ddc_point_t *goal,
                           ddc_reading_t *readings)
@@ -431,14 +408,8 @@ void test_switching_vectors(void)
     int i;
     ddc_switching_config_t cfg[DDC_VEC_SWITCHING_CONFIG_N];
     for (i = 0; i < DDC_VEC_SWITCHING_CONFIG_N; ++i) {
-        const double *p = ddc_vec_switching_config[i];
-        cfg[i].limits = limits_from(p);
-        cfg[i].goal_law = law_from(p + 5);
-        cfg[i].k_o = (float)p[11];
-        cfg[i].k_theta_o = (float)p[12];
-        cfg[i].d_avoid = (float)p[13];
-        cfg[i].d_clear = (float)p[14];
-        cfg[i].hold_band = (float)p[15];
+        /* field <- column lines generated from the layout the Python binding checks */
+        ddc_vec_switching_config_fill(ddc_vec_switching_config[i], &cfg[i]);
     }
     for (i = 0; i < DDC_VEC_SWITCHING_N; ++i) {
         const double *r = ddc_vec_switching[i];
@@ -468,18 +439,7 @@ void test_boundary_vectors(void)
     int i;
     ddc_boundary_config_t cfg[DDC_VEC_BOUNDARY_CONFIG_N];
     for (i = 0; i < DDC_VEC_BOUNDARY_CONFIG_N; ++i) {
-        const double *p = ddc_vec_boundary_config[i];
-        cfg[i].limits = limits_from(p);
-        cfg[i].goal_law = law_from(p + 5);
-        cfg[i].k_o = (float)p[11];
-        cfg[i].k_theta_o = (float)p[12];
-        cfg[i].d_avoid = (float)p[13];
-        cfg[i].d_follow = (float)p[14];
-        cfg[i].k_d = (float)p[15];
-        cfg[i].direction = (uint8_t)p[16];
-        cfg[i].progress = (float)p[17];
-        cfg[i].mline_tolerance = (float)p[18];
-        cfg[i].hold_band = (float)p[19];
+        ddc_vec_boundary_config_fill(ddc_vec_boundary_config[i], &cfg[i]);
     }
     for (i = 0; i < DDC_VEC_BOUNDARY_N; ++i) {
         const double *r = ddc_vec_boundary[i];

@@ -46,12 +46,8 @@ void test_cartesian_vectors(void)
         ddc_pose_t pose;
         ddc_point_t goal;
         ddc_twist_t cmd;
-        cfg.k_s = (float)r[0];
-        cfg.k_theta = (float)r[1];
-        cfg.v_max = (float)r[2];
-        cfg.omega_max = (float)r[3];
-        cfg.stop_radius = (float)r[4];
-        cfg.singular_radius = (float)r[5];
+        /* the config columns are CartesianConfig.pack(), filled by the generated function */
+        ddc_vec_cartesian_fill(r, &cfg);
         pose.x = (float)r[6];
         pose.y = (float)r[7];
         pose.theta = (float)r[8];
@@ -96,13 +92,7 @@ void test_posture_vectors(void)
         ddc_pose_t goal;
         ddc_twist_t cmd;
         uint8_t mode;
-        cfg.k_s = (float)r[0];
-        cfg.k_theta = (float)r[1];
-        cfg.v_max = (float)r[2];
-        cfg.omega_max = (float)r[3];
-        cfg.stop_radius = (float)r[4];
-        cfg.singular_radius = (float)r[5];
-        cfg.allow_reverse = (uint8_t)(r[6] != 0.0);
+        ddc_vec_posture_fill(r, &cfg);
         st.direction = (int8_t)r[7];
         st.mode = 0;
         pose.x = (float)r[8];

@@ -5506,4 +5506,73 @@ static const double ddc_vec_boundary[DDC_VEC_BOUNDARY_N][DDC_VEC_BOUNDARY_COLS] 
     {4.0, 0.6486413693037609, 0.9450185287697143, -0.0870372064637278, 1.0, 1.0, 1.0, 0.2, 0.0, 0.03, 0.0, 1.0, INFINITY, 0.0, 0.0, 0.0, 2.0, INFINITY, 0.0, 0.0, 0.0, 2.0, INFINITY, 0.0, 0.0, 0.0, 2.0, INFINITY, 0.0, 0.0, 0.0, 2.0, 2.0, 1.0, 0.35563443244908505, 1.0, 0.1, 0.9, -1.0, 2.0, 1.0, 0.35563443244908505, 1.0, 0.1, 0.9, -1.0, 0.0, -9.42477796076938},
 };
 
+/* ddc_cartesian_config_t from a row of cartesian (columns: CartesianConfig.pack()) */
+static inline void ddc_vec_cartesian_fill(const double *p, ddc_cartesian_config_t *c)
+{
+    c->k_s = (float)p[0];
+    c->k_theta = (float)p[1];
+    c->v_max = (float)p[2];
+    c->omega_max = (float)p[3];
+    c->stop_radius = (float)p[4];
+    c->singular_radius = (float)p[5];
+}
+
+/* ddc_posture_config_t from a row of posture (columns: PostureConfig.pack()) */
+static inline void ddc_vec_posture_fill(const double *p, ddc_posture_config_t *c)
+{
+    c->k_s = (float)p[0];
+    c->k_theta = (float)p[1];
+    c->v_max = (float)p[2];
+    c->omega_max = (float)p[3];
+    c->stop_radius = (float)p[4];
+    c->singular_radius = (float)p[5];
+    c->allow_reverse = (uint8_t)p[6];
+}
+
+/* ddc_switching_config_t from a row of switching_config (columns: SwitchingConfig.pack()) */
+static inline void ddc_vec_switching_config_fill(const double *p, ddc_switching_config_t *c)
+{
+    c->limits.v_max = (float)p[0];
+    c->limits.omega_max = (float)p[1];
+    c->limits.stop_radius = (float)p[2];
+    c->limits.guard_distance = (float)p[3];
+    c->limits.guard_gain = (float)p[4];
+    c->goal_law.k_s = (float)p[5];
+    c->goal_law.k_theta = (float)p[6];
+    c->goal_law.v_max = (float)p[7];
+    c->goal_law.omega_max = (float)p[8];
+    c->goal_law.stop_radius = (float)p[9];
+    c->goal_law.singular_radius = (float)p[10];
+    c->k_o = (float)p[11];
+    c->k_theta_o = (float)p[12];
+    c->d_avoid = (float)p[13];
+    c->d_clear = (float)p[14];
+    c->hold_band = (float)p[15];
+}
+
+/* ddc_boundary_config_t from a row of boundary_config (columns: BoundaryFollowingConfig.pack()) */
+static inline void ddc_vec_boundary_config_fill(const double *p, ddc_boundary_config_t *c)
+{
+    c->limits.v_max = (float)p[0];
+    c->limits.omega_max = (float)p[1];
+    c->limits.stop_radius = (float)p[2];
+    c->limits.guard_distance = (float)p[3];
+    c->limits.guard_gain = (float)p[4];
+    c->goal_law.k_s = (float)p[5];
+    c->goal_law.k_theta = (float)p[6];
+    c->goal_law.v_max = (float)p[7];
+    c->goal_law.omega_max = (float)p[8];
+    c->goal_law.stop_radius = (float)p[9];
+    c->goal_law.singular_radius = (float)p[10];
+    c->k_o = (float)p[11];
+    c->k_theta_o = (float)p[12];
+    c->d_avoid = (float)p[13];
+    c->d_follow = (float)p[14];
+    c->k_d = (float)p[15];
+    c->progress = (float)p[17];
+    c->mline_tolerance = (float)p[18];
+    c->hold_band = (float)p[19];
+    c->direction = (uint8_t)p[16];
+}
+
 #endif /* DDC_VECTORS_H */
