@@ -283,3 +283,18 @@ def test_c_configs_hold_each_python_field_by_name(fw):
     )
     assert (b.progress, b.mline_tolerance, b.hold_band) == tuple(map(_f32, (0.02, 0.03, 0.25)))
     assert b.direction == fw.load().lib.DDC_BOUNDARY_CW
+
+
+def test_the_python_limiter_of_the_sil_loop_matches_the_c_one(fw, rng):
+    from diffdrive.embedded.hil import _PyLimiter
+
+    # worked by hand: cap 0.1, 0.5 per second at dt 0.1 -> steps of 0.05 towards the target
+    py = _PyLimiter(0.1, 0.5)
+    assert [py.step(1.0, 0.1) for _ in range(3)] == pytest.approx([0.05, 0.1, 0.1])
+    assert [py.step(-1.0, 0.1) for _ in range(5)] == pytest.approx([0.05, 0.0, -0.05, -0.1, -0.1])
+    # the same as the firmware's limiter on random targets, steps and limits
+    for _ in range(20):
+        top, rate = float(rng.uniform(0.05, 1.0)), float(rng.uniform(0.1, 5.0))
+        py, c = _PyLimiter(top, rate), fw.LimiterC(top, rate)
+        for target, dt in zip(rng.uniform(-2.0, 2.0, 50), rng.uniform(0.005, 0.1, 50), strict=True):
+            assert close(c.step(float(target), float(dt)), py.step(float(target), float(dt)))
