@@ -287,3 +287,12 @@ def test_a_name_map_entry_for_a_field_c_lacks_fails(real_ffi):
     )
     with pytest.raises(LayoutError, match=r"the name map names 'k_gain'"):
         layout.check_config(real_ffi, spec)
+
+
+def test_an_offset_that_natural_alignment_does_not_give_fails():
+    # the same names, order and types, packed without padding: the pointer of the path
+    # config moves from 32 (aligned to 8 after 7 floats) to 28
+    ffi = cffi.FFI()
+    ffi.cdef(_build_ffi.cdef_source(SRC), packed=True)
+    with pytest.raises(LayoutError, match=r"ddc_path_config_t vs PathConfig: waypoints: at offset"):
+        check_layouts(ffi)

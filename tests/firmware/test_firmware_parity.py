@@ -298,3 +298,36 @@ def test_the_python_limiter_of_the_sil_loop_matches_the_c_one(fw, rng):
         py, c = _PyLimiter(top, rate), fw.LimiterC(top, rate)
         for target, dt in zip(rng.uniform(-2.0, 2.0, 50), rng.uniform(0.005, 0.1, 50), strict=True):
             assert close(c.step(float(target), float(dt)), py.step(float(target), float(dt)))
+
+
+@pytest.mark.parametrize("name", ["switching", "boundary_following"])
+def test_behaviours_read_each_reading_field_as_python_does(fw, rng, name):
+    # readings from sensors mounted off the centre (x and y offsets differ), some too close:
+    # each field of the observation row must reach the C reading of the same name
+    from diffdrive.observation import FLAG_TOO_CLOSE, FLAG_VALID, make_observation
+    from diffdrive.registry import make_controller
+
+    n = 0
+    for _ in range(200):
+        py, c = make_controller(name), make_controller(f"firmware.{name}")
+        readings = [
+            (
+                float(rng.uniform(0.04, 0.3)),
+                float(rng.uniform(-math.pi, math.pi)),
+                float(rng.uniform(-0.06, 0.06)),
+                float(rng.uniform(-0.03, 0.03)),
+                FLAG_TOO_CLOSE if rng.random() < 0.2 else FLAG_VALID,
+            )
+            for _ in range(int(rng.integers(1, 4)))
+        ]
+        obs = make_observation(readings)
+        pose = [*(float(v) for v in rng.uniform(-0.5, 0.5, 2)), float(rng.uniform(-3.0, 3.0))]
+        goal = [1.0, 1.0]
+        v, omega = py(0.0, pose, goal, 0.01, obs)
+        cv, comega = c(0.0, pose, goal, 0.01, obs)
+        if py.state[-1] != c.state[-1]:
+            continue  # a mode boundary that float and double see on different sides
+        assert close(cv, v, 1e-4), (readings, pose)
+        assert close(comega, omega, 1e-4), (readings, pose)
+        n += 1
+    assert n > 150
