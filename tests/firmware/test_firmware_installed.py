@@ -21,12 +21,13 @@ SCRIPT = """
 import math
 import diffdrive
 from diffdrive.embedded import binding, hil
+from diffdrive.law import command
 from diffdrive.registry import make_controller
 
 assert diffdrive.__file__.startswith({site!r}), diffdrive.__file__
 assert binding.source_dir() is None
 c = make_controller("firmware.cartesian", k_s=0.3, k_theta=0.8)
-v, omega = c(0.0, [0.0, 0.0, 0.0], [1.0, 1.0])
+v, omega, _ = command(c, 0.0, [0.0, 0.0, 0.0], [1.0, 1.0], 0.01)
 print(v, omega)
 try:
     hil.read_sketch("go_to_point")

@@ -304,6 +304,7 @@ def test_the_python_limiter_of_the_sil_loop_matches_the_c_one(fw, rng):
 def test_behaviours_read_each_reading_field_as_python_does(fw, rng, name):
     # readings from sensors mounted off the centre (x and y offsets differ), some too close:
     # each field of the observation row must reach the C reading of the same name
+    from diffdrive.law import command
     from diffdrive.observation import FLAG_TOO_CLOSE, FLAG_VALID, make_observation
     from diffdrive.registry import make_controller
 
@@ -323,8 +324,8 @@ def test_behaviours_read_each_reading_field_as_python_does(fw, rng, name):
         obs = make_observation(readings)
         pose = [*(float(v) for v in rng.uniform(-0.5, 0.5, 2)), float(rng.uniform(-3.0, 3.0))]
         goal = [1.0, 1.0]
-        v, omega = py(0.0, pose, goal, 0.01, obs)
-        cv, comega = c(0.0, pose, goal, 0.01, obs)
+        v, omega, _ = command(py, 0.0, pose, goal, 0.01, obs)
+        cv, comega, _ = command(c, 0.0, pose, goal, 0.01, obs)
         if py.state[-1] != c.state[-1]:
             continue  # a mode boundary that float and double see on different sides
         assert close(cv, v, 1e-4), (readings, pose)
