@@ -9,6 +9,7 @@ swap in the law's declaration would.
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import shutil
 import sys
@@ -24,6 +25,7 @@ from diffdrive.behaviours.switching import SwitchingConfig
 from diffdrive.controllers.cartesian import CartesianConfig
 from diffdrive.controllers.path import PathConfig
 from diffdrive.controllers.posture import PostureConfig
+from diffdrive.controllers.tracking import TrackingConfig
 from diffdrive.embedded import _build_ffi, layout
 from diffdrive.embedded.layout import LayoutError, check_layouts
 
@@ -103,6 +105,8 @@ def test_the_real_headers_match_the_python_declarations(real_ffi):
         ("ddc_avoid_common.h", "guard_distance", "guard_gain", "ddc_switching_config_t"),
         ("ddc_wheel_pi.h", "kp", "ki", "ddc_wheel_pi_config_t"),
         ("ddc_limiter.h", "max_value", "max_rate", "ddc_limiter_config_t"),
+        ("ddc_tracking.h", "k_x", "k_y", "ddc_tracking_config_t"),
+        ("ddc_tracking.h", "reference", "speed", "ddc_tracking_config_t"),
     ],
 )
 def test_two_c_fields_swapped_fail_the_check(tmp_path, header, a, b, struct):
@@ -183,6 +187,7 @@ def _swap_pack(monkeypatch, cls, i: int, j: int) -> None:
         (SwitchingConfig, 3, 4, "ddc_switching_config_t"),
         (BoundaryFollowingConfig, 11, 12, "ddc_boundary_config_t"),
         (BoundaryFollowingConfig, 14, 15, "ddc_boundary_config_t"),
+        (TrackingConfig, 0, 1, "ddc_tracking_config_t"),
     ],
 )
 def test_two_python_fields_swapped_fail_the_check(monkeypatch, real_ffi, cls, i, j, struct):
@@ -191,38 +196,38 @@ def test_two_python_fields_swapped_fail_the_check(monkeypatch, real_ffi, cls, i,
         check_layouts(real_ffi)
 
 
-def test_a_declaration_whose_packing_follows_its_fields_is_held_to_them(real_ffi):
-    # the shape the law declarations derive: pack() in field order. Declared in C order it
-    # passes; two fields swapped in the declaration fail.
-    def declare(order):
-        cls = dataclasses.make_dataclass(
-            "CartesianConfig",
-            [(n, float, dataclasses.field(default=v)) for n, v in order],
-            frozen=True,
-            namespace={"pack": lambda self: np.array([getattr(self, n) for n, _ in order])},
-        )
-        return cls
+def _declare_tracking(gains: tuple[str, str, str]) -> type:
+    """TrackingConfig declared again, its three gains in the order given."""
+    from diffdrive.law import declare, param
 
-    c_order = [
-        ("k_s", 0.4),
-        ("k_theta", 0.5),
-        ("v_max", 1.0),
-        ("omega_max", 2.0),
-        ("stop_radius", 0.0),
-        ("singular_radius", 1e-3),
-    ]
-    spec = layout.ConfigLayout("ddc_cartesian_config_t", "declared:CartesianConfig")
+    ns: dict[str, object] = {
+        "reference": param("circle", kind="choice", choices=("line", "circle", "eight"), doc="r"),
+        "speed": param(0.1, gt=0, doc="v_r"),
+        "size": param(0.5, gt=0, doc="size"),
+        "center_x": param(0.0, doc="x"),
+        "center_y": param(0.0, doc="y"),
+        **{g: param(1.0 + i, gt=0, doc=g) for i, g in enumerate(gains)},
+        "v_max": param(math.inf, gt=0, inf=True, doc="v_max"),
+        "omega_max": param(math.inf, gt=0, inf=True, doc="omega_max"),
+    }
+    names = ["reference", "speed", "size", "center_x", "center_y", *gains, "v_max", "omega_max"]
+    ns["__annotations__"] = {n: (str if n == "reference" else float) for n in names}
+    return declare(type("TrackingConfig", (), ns))
+
+
+def test_a_declaration_is_held_to_its_c_twin_and_a_swap_in_it_fails(real_ffi, monkeypatch):
+    # the law declarations pack their parameters in field order: declared in the C order the
+    # tracking config passes; with two gains swapped in the declaration it fails
     module = types.ModuleType("declared")
-    sys.modules["declared"] = module
-    try:
-        module.CartesianConfig = declare(c_order)
-        assert len(layout.check_config(real_ffi, spec)) == 6
-        swapped = [c_order[1], c_order[0], *c_order[2:]]
-        module.CartesianConfig = declare(swapped)
-        with pytest.raises(LayoutError, match=r"k_s: pack\(\) slot 0 holds field 'k_theta'"):
-            layout.check_config(real_ffi, spec)
-    finally:
-        del sys.modules["declared"]
+    monkeypatch.setitem(sys.modules, "declared", module)
+    spec = layout.ConfigLayout(
+        "ddc_tracking_config_t", "declared:TrackingConfig", c_types={"reference": "float"}
+    )
+    module.TrackingConfig = _declare_tracking(("k_x", "k_y", "k_theta"))  # type: ignore[attr-defined]
+    assert [s.index for s in layout.check_config(real_ffi, spec)] == list(range(10))
+    module.TrackingConfig = _declare_tracking(("k_y", "k_x", "k_theta"))  # type: ignore[attr-defined]
+    with pytest.raises(LayoutError, match=r"k_x: pack\(\) slot 5 holds field 'k_y'"):
+        layout.check_config(real_ffi, spec)
 
 
 def test_packed_fields_names_every_slot_of_the_real_configs():

@@ -23,7 +23,9 @@ How a config struct is compared (:class:`ConfigLayout`)
       count), with the C type the binding expects; they come last, in the map's order;
     - ``last``: code fields (a ``bool`` or a choice of strings, ``uint8_t`` in C) that the C
       struct keeps after its floats, where a byte packs without padding (boundary following's
-      ``direction``).
+      ``direction``);
+    - ``c_types``: C fields stored otherwise than the type rule below says (the tracking
+      law's ``reference``, a choice the C twin keeps as the float it is packed as).
 
     Types: a ``float`` field is C ``float``, a ``bool`` or a choice is ``uint8_t``, an ``int``
     any fixed-width integer. Offsets: each field's byte offset must be where natural
@@ -99,6 +101,9 @@ class ConfigLayout:
     last : tuple of str
         Python code fields (``bool`` or a choice) that the C struct keeps after all the others
         (where a byte packs without padding), wherever ``pack()`` puts them.
+    c_types : mapping of str to str
+        C field path -> its C type, where the C twin stores a field otherwise than the
+        type rule says (a choice kept as the float it is packed as).
     """
 
     c_type: str
@@ -107,6 +112,7 @@ class ConfigLayout:
     unnamed: tuple[str, ...] = ()
     external: Mapping[str, str] = field(default_factory=dict)
     last: tuple[str, ...] = ()
+    c_types: Mapping[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -162,7 +168,8 @@ _GOAL_LAW_OPEN = (
 )
 _BEHAVIOURS = "diffdrive.behaviours"
 
-#: Every config struct the ``firmware.*`` controllers fill from a Python config.
+#: Every config struct with a Python config twin (the ``firmware.*`` controllers fill the
+#: first five from it).
 CONFIG_LAYOUTS: tuple[ConfigLayout, ...] = (
     ConfigLayout("ddc_cartesian_config_t", "diffdrive.controllers.cartesian:CartesianConfig"),
     ConfigLayout("ddc_posture_config_t", "diffdrive.controllers.posture:PostureConfig"),
@@ -188,6 +195,11 @@ CONFIG_LAYOUTS: tuple[ConfigLayout, ...] = (
         f"{_BEHAVIOURS}.boundary:Bug2Config",
         unnamed=_GOAL_LAW_OPEN,
         last=("direction",),
+    ),
+    ConfigLayout(
+        "ddc_tracking_config_t",
+        "diffdrive.controllers.tracking:TrackingConfig",
+        c_types={"reference": "float"},
     ),
 )
 
@@ -279,11 +291,14 @@ def _example(cls: type) -> Any:
         return cls(**params)
 
 
-def _alternatives(annotation: Any, value: Any) -> list[Any]:
+def _alternatives(f: dataclasses.Field[Any], annotation: Any, value: Any) -> list[Any]:
     if annotation is bool:
         return [not value]
     if get_origin(annotation) is Literal:
         return [a for a in get_args(annotation) if a != value]
+    if annotation is str:  # a choice declared with param(kind="choice", choices=...)
+        choices = f.metadata.get("diffdrive", {}).get("choices", ())
+        return [a for a in choices if a != value]
     return []
 
 
@@ -318,7 +333,7 @@ def packed_fields(cls: type) -> list[str | None]:
     ref = np.asarray(probe.pack(), dtype=float)
     slots: list[str | None] = [markers.get(float(v)) for v in ref]
     for f in dataclasses.fields(cls):
-        for alt in _alternatives(hints[f.name], getattr(base, f.name)):
+        for alt in _alternatives(f, hints[f.name], getattr(base, f.name)):
             other = copy.copy(probe)
             object.__setattr__(other, f.name, alt)
             moved = np.asarray(other.pack(), dtype=float)
@@ -411,7 +426,10 @@ def check_config(ffi: Any, layout: ConfigLayout) -> list[Slot]:
             held = f"field {have!r}" if have else "a value no field names"
             wanted = f"{want!r}" if want else "an unnamed value"
             errors.append(f"{leaf.path}: pack() slot {index} holds {held}, C expects {wanted}")
-        allowed = _c_type_for(hints[have]) if have is not None else ("float",)
+        if leaf.path in layout.c_types:
+            allowed: tuple[str, ...] = (layout.c_types[leaf.path],)
+        else:
+            allowed = _c_type_for(hints[have]) if have is not None else ("float",)
         types[leaf.path] = leaf.cname if leaf.cname in allowed else allowed[0]
         if leaf.cname not in allowed:
             errors.append(f"{leaf.path}: C type {leaf.cname}, the Python side needs {allowed[0]}")
