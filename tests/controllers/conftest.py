@@ -8,7 +8,7 @@ from numba import njit
 
 from diffdrive.kinematics import step_pose
 from diffdrive.law import goal_vector, state_size
-from diffdrive.observation import OBS_SIZE
+from diffdrive.observation import obs_size
 
 
 # Not cached: the law's step is an argument here (a first-class function), which numba
@@ -16,7 +16,7 @@ from diffdrive.observation import OBS_SIZE
 @njit
 def _loop(step, params, state, x, y, theta, goal, dt, n_steps):
     out = np.empty((n_steps + 1, 5))
-    obs = np.zeros(OBS_SIZE)
+    obs = np.zeros(obs_size(0))
     obs[4:8] = goal
     out[0, 0], out[0, 1], out[0, 2] = x, y, theta
     for k in range(n_steps):

@@ -47,6 +47,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
+from ..observation import N_READINGS_AT
 from ..params import LimitsMixin, ParameterError, check_nonnegative, check_positive
 from .common import P_FIRST, check_guard, finish_command, obstacle_point, pack_common
 from .laws import GOAL_BLOCK, goal_block
@@ -172,7 +173,7 @@ def vfh_command(
     goal_bearing = math.atan2(gy - y, gx - x)
 
     density = np.zeros(n)
-    for i in range(int(obs[0])):
+    for i in range(int(obs[N_READINGS_AT])):
         px, py, ok = obstacle_point(obs, i, x, y, theta)
         if not ok:
             continue

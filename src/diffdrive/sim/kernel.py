@@ -44,6 +44,7 @@ from ..observation import (
     O_Y,
     OBS_HEADER,
     READING_FIELDS,
+    READINGS_AT,
 )
 from ..odometry import odometry_increment
 from ..world.queries import world_distance_kernel
@@ -307,7 +308,7 @@ def record_row(
     rec[row, 12] = st[S_PWR]
     rec[row, 13] = st[S_MODE]
     for i in range(rec.shape[1] - N_REC):
-        rec[row, N_REC + i] = obs[OBS_HEADER + 1 + READING_FIELDS * i]
+        rec[row, N_REC + i] = obs[OBS_HEADER + READINGS_AT + READING_FIELDS * i]
 
 
 @njit(cache=True, error_model="numpy")
