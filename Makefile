@@ -7,15 +7,17 @@ OUT    ?= out
 
 FUZZ_SECONDS ?= 600
 
-.PHONY: demo test lint typecheck native pytest bench firmware docs fuzz clean
+.PHONY: demo test lint typecheck native ffi pytest bench firmware docs fuzz clean
 
-$(STAMP): pyproject.toml
+# installing the package compiles the firmware's C core into diffdrive.embedded._ddc (setup.py)
+$(STAMP): pyproject.toml setup.py
+	sh tools/install-build-deps.sh $(PYTHON)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	@touch $(STAMP)
 
-demo: $(STAMP)
+demo: ffi
 	$(BIN)/diffdrive reproduce --out $(OUT)
 
 # the documentation site (Sphinx, furo, numpydoc, myst-nb) into docs/_build/html; warnings are
@@ -26,8 +28,7 @@ $(DOCS_STAMP): pyproject.toml $(STAMP)
 	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
 	@touch $(DOCS_STAMP)
 
-docs: $(DOCS_STAMP)
-	$(MAKE) -C firmware shared
+docs: $(DOCS_STAMP) ffi
 	@if command -v simavr >/dev/null 2>&1 && command -v avr-gcc >/dev/null 2>&1; then \
 		$(MAKE) -C firmware avr && $(MAKE) -C hil all; \
 	else echo "docs: no simavr/gcc-avr here: the HIL part of the firmware tutorial says so"; fi
@@ -42,14 +43,18 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
+# the firmware extension again, if firmware/src changed since the install compiled it
+ffi: $(STAMP)
+	$(BIN)/python src/diffdrive/embedded/_build_ffi.py --if-stale
+
 # what the tests need besides Python: the system packages (installed with apt-get as root,
-# otherwise each script says what to install and fails), the firmware's host library
-# (software in the loop), its AVR programs and the simavr harness (hardware in the loop)
-native: $(STAMP)
+# otherwise each script says what to install and fails), the firmware extension (software in
+# the loop), the firmware's AVR programs and the simavr harness (hardware in the loop)
+native: ffi
 	sh firmware/install-deps.sh
 	sh hil/install-deps.sh
 	sh tools/install-report-deps.sh
-	$(MAKE) -C firmware shared avr
+	$(MAKE) -C firmware avr
 	$(MAKE) -C hil all selftest
 
 pytest: native
@@ -73,4 +78,5 @@ bench: $(STAMP)
 	$(BIN)/python bench/run.py
 
 clean:
-	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build docs/_build docs/_generated
+	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build docs/_build docs/_generated \
+		src/diffdrive/embedded/_ddc.*
