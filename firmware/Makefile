@@ -5,7 +5,16 @@
 #   make shared      build/libddc.so for the Python ctypes loader (diffdrive.firmware)
 #   make avr         every example for the ATmega328P at 16 MHz, Arduino core included
 #   make budget      flash and SRAM per example; fails above 16384 B flash or 1024 B SRAM
-#   make check       host-test + avr + budget
+#   make arduino     every example with Debian's arduino-builder for the Uno and the Nano,
+#                    as the IDE builds them from the installed library (the dist folder);
+#                    fails on any warning from the library's or a sketch's own files, and
+#                    checks that an unsupported board stops at the library's #error
+#   make hex         build/hex/<board>/<example>.hex for each example (from `make arduino`)
+#   make dist        build/diffdrive-<version>.zip: the library at the zip's root, for the
+#                    IDE's Sketch > Include Library > Add .ZIP Library
+#   make upload EXAMPLE=go_to_point PORT=/dev/ttyACM0 [BOARD=uno|nano]
+#                    flash an example's hex with avrdude over the bootloader (not in CI)
+#   make check       host-test + avr + budget + arduino
 
 BUILD     ?= build
 CC        ?= gcc
@@ -34,7 +43,7 @@ EXAMPLES := $(notdir $(patsubst %/,%,$(dir $(wildcard examples/*/*.ino))))
 
 AVR_COMMON := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_UNO -DARDUINO_ARCH_AVR \
               -Os -g -ffunction-sections -fdata-sections -flto -Wall -Wextra \
-              -I$(ARDUINO_CORE) -I$(ARDUINO_VARIANT) -Isrc -Isrc/port
+              -I$(ARDUINO_CORE) -I$(ARDUINO_VARIANT) -Isrc
 # gcc-avr 5.4 does not define DECIMAL_DIG, which the Arduino core's C++ headers use
 AVR_CFLAGS   := $(AVR_COMMON) -std=gnu11 -Werror
 AVR_CXXFLAGS := $(AVR_COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-statics \
@@ -52,11 +61,12 @@ ELFS          := $(foreach e,$(EXAMPLES),$(AVR_DIR)/$(e)/$(e).elf)
 
 .SECONDARY:
 
-.PHONY: all host-test host-plain host-san shared avr budget check vectors clean
+.PHONY: all host-test host-plain host-san shared avr budget check vectors clean dist arduino \
+        hex upload
 
 all: check
 
-check: host-test avr budget
+check: host-test avr budget arduino
 
 # ---- host tests ------------------------------------------------------------------------
 host-test: host-plain host-san
@@ -121,6 +131,70 @@ $(AVR_DIR)/%.elf: $(AVR_DIR)/%.ino.o $(LIB_OBJ) $(AVR_DIR)/core.a
 
 budget: avr
 	$(PYTHON) ../tools/avr_size.py --flash-max 16384 --sram-max 1024 $(ELFS)
+
+# ---- the library as a user installs it -------------------------------------------------
+VERSION   := $(shell sed -n 's/^version=//p' library.properties)
+DIST_DIR  := $(BUILD)/dist/diffdrive
+DIST_ZIP  := $(BUILD)/diffdrive-$(VERSION).zip
+DIST_FILES := library.properties README.md $(wildcard src/*.h src/*.c src/port/*.c) \
+              $(wildcard examples/*/*.ino)
+
+# The folder that "Add .ZIP Library" unpacks into libraries/: library.properties, src/,
+# examples/ and the README; no build files, host tests or scripts.
+$(DIST_DIR)/.stamp: $(DIST_FILES)
+	rm -rf $(DIST_DIR)
+	mkdir -p $(DIST_DIR)
+	for f in $(DIST_FILES); do mkdir -p $(DIST_DIR)/$$(dirname $$f) && cp $$f $(DIST_DIR)/$$f; done
+	touch $@
+
+dist: $(DIST_ZIP)
+
+$(DIST_ZIP): $(DIST_DIR)/.stamp
+	rm -f $@
+	cd $(BUILD)/dist && $(PYTHON) -c "import sys, zipfile, pathlib; \
+	z = zipfile.ZipFile(sys.argv[1], 'w', zipfile.ZIP_DEFLATED); \
+	[z.write(p) for p in sorted(pathlib.Path('diffdrive').rglob('*')) if p.name != '.stamp']" \
+	$(abspath $@)
+	@echo "wrote $@"
+
+ARDUINO_BOARDS := uno nano
+FQBN_uno  := arduino:avr:uno
+FQBN_nano := arduino:avr:nano:cpu=atmega328
+# an ATmega2560 board: the library must refuse it with its own #error
+FQBN_unsupported := arduino:avr:mega:cpu=atmega2560
+ARDUINO_DIR := $(BUILD)/arduino
+HEX_DIR     := $(BUILD)/hex
+
+arduino: $(DIST_DIR)/.stamp
+	@for b in $(ARDUINO_BOARDS); do \
+	    case $$b in uno) fqbn='$(FQBN_uno)';; nano) fqbn='$(FQBN_nano)';; esac; \
+	    for e in $(EXAMPLES); do \
+	        sh scripts/arduino-compile.sh $(DIST_DIR) $$e $$fqbn $(ARDUINO_DIR)/$$b/$$e || exit 1; \
+	        mkdir -p $(HEX_DIR)/$$b && cp $(ARDUINO_DIR)/$$b/$$e/$$e.ino.hex $(HEX_DIR)/$$b/$$e.hex; \
+	    done; \
+	done
+	@if sh scripts/arduino-compile.sh $(DIST_DIR) go_to_point '$(FQBN_unsupported)' \
+	        $(ARDUINO_DIR)/unsupported >/dev/null 2>&1; then \
+	    echo "the library built for $(FQBN_unsupported): the board check is missing" >&2; exit 1; \
+	elif ! grep -q 'error: #error "diffdrive: the port supports only ATmega328P' \
+	        $(ARDUINO_DIR)/unsupported/build.log; then \
+	    cat $(ARDUINO_DIR)/unsupported/build.log >&2; \
+	    echo "$(FQBN_unsupported) failed without the library's #error" >&2; exit 1; \
+	else echo "$(FQBN_unsupported): refused by the library's #error, as it should be"; fi
+
+hex: arduino
+
+# Upload over the Arduino bootloader (optiboot on the Uno at 115200 Bd; the Nano's at 57600
+# on the old bootloader, 115200 on the new one: BAUD=115200). Not run in CI.
+BOARD ?= uno
+BAUD_uno  := 115200
+BAUD_nano := 57600
+BAUD ?= $(BAUD_$(BOARD))
+upload: hex
+	@test -n "$(EXAMPLE)" || { echo "say which: make upload EXAMPLE=go_to_point PORT=/dev/ttyACM0" >&2; exit 2; }
+	@test -n "$(PORT)" || { echo "say where: make upload EXAMPLE=$(EXAMPLE) PORT=/dev/ttyACM0" >&2; exit 2; }
+	@test -f $(HEX_DIR)/$(BOARD)/$(EXAMPLE).hex || { echo "no example $(EXAMPLE) for $(BOARD) (examples: $(EXAMPLES); boards: $(ARDUINO_BOARDS))" >&2; exit 2; }
+	avrdude -p atmega328p -c arduino -P $(PORT) -b $(BAUD) -D -U flash:w:$(HEX_DIR)/$(BOARD)/$(EXAMPLE).hex:i
 
 clean:
 	rm -rf $(BUILD)

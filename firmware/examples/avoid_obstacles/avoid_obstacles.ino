@@ -16,8 +16,7 @@
  * the obstacle at the sensor, out of range sees nothing); the distances use (y_t - y) where
  * the sketch has (y_t - x); headings are wrapped; the loop runs on a Timer2 tick.
  */
-#include <ddc.h>
-#include <ddc_port.h>
+#include <diffdrive.h>
 
 /* ---- goal and gains ------------------------------------------------------------------- */
 static const float GOAL_X = 1.0f;         /* [m] */

@@ -8,8 +8,7 @@
  * pose is advanced along the arc with the heading before the step, the counters are read
  * and cleared atomically, each PI output only drives its own wheel, and units are SI.
  */
-#include <ddc.h>
-#include <ddc_port.h>
+#include <diffdrive.h>
 
 /* ---- goal and gains ------------------------------------------------------------------- */
 static const float GOAL_X = 1.0f;        /* [m] (thesis: 100 cm) */

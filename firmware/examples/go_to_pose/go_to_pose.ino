@@ -8,8 +8,7 @@
  * This robot's encoders cannot sense direction, so it only rolls forwards (allow_reverse
  * off): from in front of the goal it loops round to approach along the goal heading.
  */
-#include <ddc.h>
-#include <ddc_port.h>
+#include <diffdrive.h>
 
 /* ---- goal and gains ------------------------------------------------------------------- */
 static const float GOAL_X = 1.0f;                /* [m] (thesis: 100 cm) */

@@ -1,7 +1,7 @@
 /* ATmega328P implementation of ddc_port.h; see there for the pin map. */
 #if defined(__AVR_ATmega328P__)
 
-#include "ddc_port.h"
+#include "../ddc_port.h"
 
 #include <avr/interrupt.h>
 #include <avr/io.h>

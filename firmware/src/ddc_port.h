@@ -16,6 +16,12 @@
 #ifndef DDC_PORT_H
 #define DDC_PORT_H
 
+/* The port is written for the ATmega328P's timers, pins and interrupt vectors (Uno, Nano,
+ * Pro Mini 328); say so at compile time on anything else rather than fail at link time. */
+#if defined(ARDUINO) && !defined(__AVR_ATmega328P__)
+#error "diffdrive: the port supports only ATmega328P boards (Arduino Uno, Nano with ATmega328P, Pro Mini 328); select one in Tools > Board"
+#endif
+
 #include <stdint.h>
 
 #ifdef __cplusplus
