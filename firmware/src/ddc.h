@@ -9,6 +9,7 @@
 
 #include "ddc_abi.h"
 #include "ddc_angles.h"
+#include "ddc_arrival.h"
 #include "ddc_avoid_common.h"
 #include "ddc_boundary.h"
 #include "ddc_cartesian.h"
@@ -18,6 +19,7 @@
 #include "ddc_odometry.h"
 #include "ddc_path.h"
 #include "ddc_posture.h"
+#include "ddc_supervisor.h"
 #include "ddc_switching.h"
 #include "ddc_types.h"
 #include "ddc_wheel_pi.h"

@@ -1,6 +1,9 @@
 /* From a (v, omega) command to the two wheels' PWM: the inverse wheel map (thesis eq 4.5)
  * followed by one velocity-form PI per wheel on ticks per sample.
  *
+ * A wheel asked for exactly zero speed gets zero PWM and its PI starts afresh: the velocity
+ * form would otherwise bounce back to (kp - ki) times the last count and creep for ever.
+ *
  * If the PI's out_min is >= 0 (single-channel encoders, which cannot sense direction),
  * negative wheel-speed requests are clamped to zero before the PI, as the thesis firmware
  * does: that robot can neither reverse nor spin in place.
@@ -35,6 +38,12 @@ void ddc_wheels_to_twist(const float wheel_speeds[2], float wheel_radius, float 
                          ddc_twist_t *twist);
 
 void ddc_drive_reset(ddc_drive_t *state);
+
+/* Scale a twist down (v and omega by one factor, so the path's curvature is kept) until
+ * neither wheel is asked for more than wheel_speed_max [rad/s] (> 0): what the wheels can
+ * really do, before the obstacle guard looks at it. Returns the factor (<= 1). */
+float ddc_drive_reachable(ddc_twist_t *twist, float wheel_radius, float wheel_separation,
+                          float wheel_speed_max);
 
 /* One sample of dt [s]: measured_ticks are this sample's counts (left, right); writes the
  * PWM commands (left, right) [counts, within the PI's output range]. */

@@ -34,3 +34,14 @@ uint8_t ddc_ir_distance(const ddc_ir_config_t *config, uint16_t adc, float *dist
     *distance = ds[k - 1] + f * (ds[k] - ds[k - 1]);
     return DDC_IR_OK;
 }
+
+void ddc_ir_forward_reading(const ddc_ir_config_t *config, uint16_t adc, float mount_x,
+                            ddc_reading_t *reading)
+{
+    uint8_t flag = ddc_ir_distance(config, adc, &reading->range);
+    reading->angle = 0.0f;
+    reading->mount_x = mount_x;
+    reading->mount_y = 0.0f;
+    /* too close: ddc_ir_distance gave the table's nearest distance, the minimum range */
+    reading->flag = flag == DDC_IR_OUT_OF_RANGE ? DDC_READING_NONE : DDC_READING_VALID;
+}

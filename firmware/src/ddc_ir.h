@@ -14,6 +14,7 @@
 #ifndef DDC_IR_H
 #define DDC_IR_H
 
+#include "ddc_avoid_common.h"
 #include "ddc_types.h"
 
 #ifdef __cplusplus
@@ -37,6 +38,14 @@ void ddc_ir_config_sharp(ddc_ir_config_t *config);
 
 /* Distance [m] for an ADC count; returns DDC_IR_OK, DDC_IR_TOO_CLOSE or DDC_IR_OUT_OF_RANGE. */
 uint8_t ddc_ir_distance(const ddc_ir_config_t *config, uint16_t adc, float *distance);
+
+/* The reading of a forward-looking sensor at (mount_x, 0) in the robot's frame, beam along
+ * the heading, for the avoidance behaviours (ddc_avoid_common.h): in range, the distance;
+ * too close, an obstacle at the sensor's minimum range straight ahead (never a point at the
+ * sensor or the robot's centre, where no heading away from it exists); out of range,
+ * nothing seen. */
+void ddc_ir_forward_reading(const ddc_ir_config_t *config, uint16_t adc, float mount_x,
+                            ddc_reading_t *reading);
 
 #ifdef __cplusplus
 }

@@ -34,7 +34,17 @@
     X(test_boundary_follow_and_leave)                                                      \
     X(test_boundary_direction_fixed_and_bug2)                                              \
     X(test_boundary_held_turn)                                                             \
-    X(test_boundary_vectors)
+    X(test_boundary_vectors)                                                               \
+    X(test_drive_zero_command_no_creep)                                                    \
+    X(test_drive_turn_in_place_reverses)                                                   \
+    X(test_drive_reachable)                                                                \
+    X(test_ir_forward_reading)                                                             \
+    X(test_arrival_latch_and_release)                                                      \
+    X(test_arrival_final_turn)                                                             \
+    X(test_supervisor_signs_counts)                                                        \
+    X(test_supervisor_encoder_glitch)                                                      \
+    X(test_supervisor_stall_stops_motors)                                                  \
+    X(test_supervisor_range_faults)
 
 #define DDC_DECLARE_TEST(name) void name(void);
 DDC_TEST_CASES(DDC_DECLARE_TEST)

@@ -1,0 +1,88 @@
+#include "ddc_supervisor.h"
+
+#include <math.h>
+
+void ddc_supervisor_config_default(ddc_supervisor_config_t *config)
+{
+    config->max_tick_rate = 40.0f;
+    config->stall_pwm = 150.0f;
+    config->stall_samples = 3;
+    config->ir_adc_min = 20;  /* 0.1 V of 5 V in 1024 counts */
+    config->ir_adc_max = 655; /* 3.2 V */
+    config->ir_stuck_travel = 0.15f;
+    config->ir_adc_far = 82; /* 0.4 V: the 1.5 m end of the rated branch */
+}
+
+void ddc_supervisor_reset(ddc_supervisor_t *state, uint8_t initial_faults)
+{
+    state->faults = initial_faults;
+    state->stall_count[DDC_LEFT] = 0;
+    state->stall_count[DDC_RIGHT] = 0;
+    state->last_pwm[DDC_LEFT] = 0;
+    state->last_pwm[DDC_RIGHT] = 0;
+    state->last_request[DDC_LEFT] = 0;
+    state->last_request[DDC_RIGHT] = 0;
+    state->ir_last_adc = 0;
+    state->ir_travel = 0.0f;
+}
+
+uint8_t ddc_supervisor_encoders(const ddc_supervisor_config_t *config, ddc_supervisor_t *state,
+                                const uint16_t counts[2], float dt, float ticks[2])
+{
+    float most = config->max_tick_rate * dt;
+    int i;
+    for (i = 0; i < 2; ++i) {
+        int16_t pwm = state->last_pwm[i];
+        float n = (float)counts[i];
+        if (n > most) {
+            state->faults |= (uint8_t)(DDC_FAULT_ENCODER_LEFT << i);
+            n = 0.0f;
+        }
+        if (pwm < 0 || (pwm == 0 && state->last_request[i] < 0)) {
+            n = -n;
+        }
+        ticks[i] = n;
+        if (counts[i] == 0 && (float)(pwm < 0 ? -pwm : pwm) >= config->stall_pwm) {
+            if (state->stall_count[i] < 255u) {
+                ++state->stall_count[i];
+            }
+            if (state->stall_count[i] >= config->stall_samples) {
+                state->faults |= (uint8_t)(DDC_FAULT_STALL_LEFT << i);
+            }
+        } else {
+            state->stall_count[i] = 0;
+        }
+    }
+    return state->faults;
+}
+
+uint8_t ddc_supervisor_range(const ddc_supervisor_config_t *config, ddc_supervisor_t *state,
+                             uint16_t adc, float travel)
+{
+    if (adc < config->ir_adc_min) {
+        state->faults |= DDC_FAULT_RANGE_OPEN;
+    } else if (adc > config->ir_adc_max) {
+        state->faults |= DDC_FAULT_RANGE_HIGH;
+    } else if (adc != state->ir_last_adc || adc < config->ir_adc_far) {
+        state->ir_travel = 0.0f; /* changed, or nothing in range (a steady reading is right) */
+    } else if (config->ir_stuck_travel > 0.0f) {
+        state->ir_travel += fabsf(travel);
+        if (state->ir_travel >= config->ir_stuck_travel) {
+            state->faults |= DDC_FAULT_RANGE_STUCK;
+        }
+    }
+    state->ir_last_adc = adc;
+    return state->faults;
+}
+
+uint8_t ddc_supervisor_drive(ddc_supervisor_t *state, const int16_t pwm[2],
+                             const float requests[2], int16_t out[2])
+{
+    int i;
+    for (i = 0; i < 2; ++i) {
+        out[i] = state->faults != DDC_FAULT_NONE ? 0 : pwm[i];
+        state->last_pwm[i] = out[i];
+        state->last_request[i] = (int8_t)(requests[i] < 0.0f ? -1 : (requests[i] > 0.0f ? 1 : 0));
+    }
+    return state->faults;
+}
