@@ -58,6 +58,10 @@ void ddc_drive_step(const ddc_drive_config_t *config, ddc_drive_t *state,
             pwm[i] = 0.0f;
             continue;
         }
+        if ((speeds[i] > 0.0f && state->wheel[i].output < 0.0f)
+            || (speeds[i] < 0.0f && state->wheel[i].output > 0.0f)) {
+            ddc_wheel_pi_reset(&state->wheel[i]);
+        }
         target = ddc_wheel_ticks_per_sample(speeds[i], config->ticks_per_rev, dt);
         pwm[i] = ddc_wheel_pi_step(&config->pi, &state->wheel[i], target, measured_ticks[i]);
     }

@@ -3,6 +3,9 @@
  *
  * A wheel asked for exactly zero speed gets zero PWM and its PI starts afresh: the velocity
  * form would otherwise bounce back to (kp - ki) times the last count and creep for ever.
+ * With a signed output, a wheel asked to turn the other way than its PI's last output
+ * also starts afresh (from zero duty), so it reverses at once instead of unwinding its
+ * old output over many samples (and is never driven against its request meanwhile).
  *
  * If the PI's out_min is >= 0 (single-channel encoders, which cannot sense direction),
  * negative wheel-speed requests are clamped to zero before the PI, as the thesis firmware

@@ -32,13 +32,20 @@ extern "C" {
 #define DDC_PORT_TICK_MS_MAX 100
 #define DDC_PORT_PWM_MAX 255
 
+#define DDC_PORT_WATCHDOG_MS 500
+
 /* Set up pins, encoder interrupts, PWM, the ADC and the control tick of tick_ms
  * milliseconds (clamped to 10..100); returns the period actually used [ms]. Enables
- * interrupts. */
+ * interrupts and the hardware watchdog (DDC_PORT_WATCHDOG_MS): a loop that stops calling
+ * ddc_port_tick_wait() for that long resets the board, which starts with the motors off. */
 uint8_t ddc_port_init(uint8_t tick_ms);
 
+/* Whether the last reset was the watchdog's (read once at ddc_port_init, from MCUSR; a
+ * bootloader that clears MCUSR first hides it). */
+uint8_t ddc_port_watchdog_reset(void);
+
 /* Sleep until the next control tick; returns the ticks elapsed since the last call
- * (more than 1 means the loop overran its period). */
+ * (more than 1 means the loop overran its period). Feeds the watchdog. */
 uint8_t ddc_port_tick_wait(void);
 
 /* Encoder edges (left, right) counted since the previous call; the counters are read and

@@ -5,8 +5,9 @@
 void ddc_supervisor_config_default(ddc_supervisor_config_t *config)
 {
     config->max_tick_rate = 40.0f;
-    config->stall_pwm = 150.0f;
+    config->stall_pwm = 120.0f;
     config->stall_samples = 3;
+    config->rest_samples = 5;
     config->ir_adc_min = 20;  /* 0.1 V of 5 V in 1024 counts */
     config->ir_adc_max = 655; /* 3.2 V */
     config->ir_stuck_travel = 0.15f;
@@ -20,8 +21,14 @@ void ddc_supervisor_reset(ddc_supervisor_t *state, uint8_t initial_faults)
     state->stall_count[DDC_RIGHT] = 0;
     state->last_pwm[DDC_LEFT] = 0;
     state->last_pwm[DDC_RIGHT] = 0;
-    state->last_request[DDC_LEFT] = 0;
-    state->last_request[DDC_RIGHT] = 0;
+    state->direction[DDC_LEFT] = 1;
+    state->direction[DDC_RIGHT] = 1;
+    state->drive_dir[DDC_LEFT] = 1;
+    state->drive_dir[DDC_RIGHT] = 1;
+    state->grace[DDC_LEFT] = 0;
+    state->grace[DDC_RIGHT] = 0;
+    state->quiet[DDC_LEFT] = 0;
+    state->quiet[DDC_RIGHT] = 0;
     state->ir_last_adc = 0;
     state->ir_travel = 0.0f;
 }
@@ -38,10 +45,29 @@ uint8_t ddc_supervisor_encoders(const ddc_supervisor_config_t *config, ddc_super
             state->faults |= (uint8_t)(DDC_FAULT_ENCODER_LEFT << i);
             n = 0.0f;
         }
-        if (pwm < 0 || (pwm == 0 && state->last_request[i] < 0)) {
+        if (state->direction[i] < 0) {
             n = -n;
         }
         ticks[i] = n;
+        if (counts[i] != 0) {
+            state->quiet[i] = 0;
+        } else if (state->quiet[i] < 255u) {
+            ++state->quiet[i];
+        }
+        if (state->drive_dir[i] != state->direction[i]) {
+            /* waiting to reverse: unpowered, rolling on the old way until at rest */
+            state->stall_count[i] = 0;
+            if (state->quiet[i] >= config->rest_samples) {
+                state->direction[i] = state->drive_dir[i];
+                state->grace[i] = (uint8_t)(2u * config->stall_samples);
+            }
+            continue;
+        }
+        if (state->grace[i] > 0) {
+            --state->grace[i];
+            state->stall_count[i] = 0;
+            continue;
+        }
         if (counts[i] == 0 && (float)(pwm < 0 ? -pwm : pwm) >= config->stall_pwm) {
             if (state->stall_count[i] < 255u) {
                 ++state->stall_count[i];
@@ -80,9 +106,17 @@ uint8_t ddc_supervisor_drive(ddc_supervisor_t *state, const int16_t pwm[2],
 {
     int i;
     for (i = 0; i < 2; ++i) {
-        out[i] = state->faults != DDC_FAULT_NONE ? 0 : pwm[i];
-        state->last_pwm[i] = out[i];
-        state->last_request[i] = (int8_t)(requests[i] < 0.0f ? -1 : (requests[i] > 0.0f ? 1 : 0));
+        int8_t request = (int8_t)(requests[i] < 0.0f ? -1 : (requests[i] > 0.0f ? 1 : 0));
+        int16_t duty = pwm[i];
+        if (request != 0) {
+            state->drive_dir[i] = request;
+        }
+        if (state->faults != DDC_FAULT_NONE || state->drive_dir[i] != state->direction[i]
+            || (duty > 0 && request < 0) || (duty < 0 && request > 0)) {
+            duty = 0; /* faulted, waiting to reverse, or braking against the request */
+        }
+        out[i] = duty;
+        state->last_pwm[i] = duty;
     }
     return state->faults;
 }

@@ -4,12 +4,19 @@
  * bits. The sketch stops both motors while any fault is latched.
  *
  *   sign        a single-channel encoder sees edges, not their direction; the counts of a
- *               sample take the sign of the duty the wheel was driven with over it, or of
- *               its speed request when that duty was 0 (what diffdrive's simulator does)
+ *               sample take the direction the wheel turns in. A wheel asked to reverse is
+ *               first left unpowered until it is at rest (rest_samples samples in a row
+ *               without a count; its counts meanwhile keep the old sign, as it rolls on),
+ *               and only then driven the other way: a wheel with inertia would otherwise
+ *               roll on against a reversed duty and its counts take the wrong sign. A wheel
+ *               is never driven against its request either: a PI output of the other sign
+ *               (braking by reversing) becomes 0.
  *   encoder     more counts in one sample than max_tick_rate * dt: a glitch or a noisy line
  *               (at the thesis robot's top speed a wheel makes about 1.7 counts per 100 ms)
  *   stall       |duty| >= stall_pwm over stall_samples samples in a row without one count:
- *               the wheel is blocked (stall current in the L293D) or its encoder is lost
+ *               the wheel is blocked (stall current in the L293D) or its encoder is lost;
+ *               not counted while a wheel waits to reverse, nor for 2 stall_samples samples
+ *               after it did (it starts from rest)
  *   range       ADC count < ir_adc_min: the sensor's output is open or dead (0 V), which
  *               must not read as "nothing in range"; > ir_adc_max: above anything the sensor
  *               can output, i.e. shorted to its supply; an in-range reading that stays the
@@ -40,6 +47,7 @@ typedef struct {
     float max_tick_rate;    /* [counts/s] per wheel, above which a sample's count is rejected */
     float stall_pwm;        /* [PWM counts] duty at or above which a free wheel turns */
     uint8_t stall_samples;  /* samples at that duty without a count before a stall, >= 1 */
+    uint8_t rest_samples;   /* samples without a count before a wheel counts as at rest */
     uint16_t ir_adc_min;    /* ADC counts below which the range sensor is open */
     uint16_t ir_adc_max;    /* ADC counts above which it is shorted high */
     float ir_stuck_travel;  /* [m] of travel with one unchanged in-range count: stuck; 0 off */
@@ -50,13 +58,16 @@ typedef struct {
     uint8_t faults;          /* latched DDC_FAULT_* bits */
     uint8_t stall_count[2];  /* samples in a row at stall duty without a count (left, right) */
     int16_t last_pwm[2];     /* duty driven over the current sample (left, right) */
-    int8_t last_request[2];  /* sign of each wheel's speed request over it */
+    int8_t direction[2];     /* the way each wheel turns, the sign of its counts */
+    int8_t drive_dir[2];     /* the way each is asked to turn (differs: waiting to reverse) */
+    uint8_t quiet[2];        /* samples in a row without a count */
+    uint8_t grace[2];        /* samples left without stall counting after a reversal */
     uint16_t ir_last_adc;    /* last range count */
     float ir_travel;         /* [m] travelled since that count last changed */
 } ddc_supervisor_t;
 
 /* Limits for the thesis robot: 40 counts/s (about 2.4 times its top wheel speed), stall at
- * >= 150 PWM for 3 samples, range sensor open below 0.1 V and shorted above 3.2 V (the
+ * >= 120 PWM for 3 samples, at rest after 5 quiet samples, range sensor open below 0.1 V and shorted above 3.2 V (the
  * GP2Y0A02 peaks at about 2.8 V) on a 5 V 10-bit ADC, stuck after 0.15 m in range. */
 void ddc_supervisor_config_default(ddc_supervisor_config_t *config);
 
@@ -74,8 +85,9 @@ uint8_t ddc_supervisor_range(const ddc_supervisor_config_t *config, ddc_supervis
                              uint16_t adc, float travel);
 
 /* What the wheels are driven with from now on: duty (left, right) [-255..255] and the wheel
- * speed requests (left, right) [rad/s] (for the sign of counts at zero duty). Returns the
- * duty to apply: zero on both wheels while any fault is latched. */
+ * speed requests (left, right) [rad/s]. Writes the duty to apply: zero on both wheels while
+ * any fault is latched, zero on a wheel whose duty opposes its request; returns the
+ * latched faults. */
 uint8_t ddc_supervisor_drive(ddc_supervisor_t *state, const int16_t pwm[2],
                              const float requests[2], int16_t out[2]);
 

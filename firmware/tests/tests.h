@@ -41,7 +41,9 @@
     X(test_ir_forward_reading)                                                             \
     X(test_arrival_latch_and_release)                                                      \
     X(test_arrival_final_turn)                                                             \
+    X(test_arrival_gives_up_after_max_turns)                                                             \
     X(test_supervisor_signs_counts)                                                        \
+    X(test_supervisor_no_stall_while_reversing)                                                        \
     X(test_supervisor_encoder_glitch)                                                      \
     X(test_supervisor_stall_stops_motors)                                                  \
     X(test_supervisor_range_faults)

@@ -64,18 +64,19 @@ def test_no_phantom_ticks_standing_still():
 
 
 def test_every_edge_counted_once():
-    # 1 count every 10 ms on both wheels for 2 s: a straight line of 200 ticks
+    # 1 count every 40 ms on both wheels for 2 s (2 or 3 a control step, inside the
+    # supervisor's 4 a step): a straight line of 50 ticks
     counts = 0
     with hil.Emulator(hil.elf_path("go_to_point")) as emu:
         for ms in range(2000):
-            c = 1 if ms % 10 == 5 else 0
+            c = 1 if ms % 40 == 5 else 0
             counts += c
             emu.step(c, c)
         for _ in range(200):  # two more control steps read the last counts
             emu.step(0, 0)
         st = emu.stats()
         x, y, theta = emu.read_floats("pose", 3)
-    assert st["edges_left"] == st["edges_right"] == counts == 200
+    assert st["edges_left"] == st["edges_right"] == counts == 50
     assert st["isr_entries"][hil.VEC_INT1] == counts
     assert st["isr_entries"][hil.VEC_INT0] == counts
     metres_per_tick = 2.0 * math.pi * 0.019 / 20
@@ -95,7 +96,9 @@ def test_control_tick_every_period_and_cycles_repeatable():
     assert a == b  # exact, cycle for cycle
     starts = [s for s, _, _ in a[1:]]  # after start-up
     assert len(starts) == 9
-    assert set(np.diff(starts)) == {hil.F_CPU // 10}  # 100 ms apart exactly
+    # 100 ms apart: the tick is exact; the wake-up may wait for a handler under way (Timer0's
+    # millis(), about 70 cycles), never for a whole one more
+    assert all(abs(d - hil.F_CPU // 10) <= 100 for d in np.diff(starts))
 
 
 def test_elf_symbols_and_sketch():
@@ -128,8 +131,11 @@ def test_reaches_goal_and_matches_sil(name, fixture, request):
     res = request.getfixturevalue(fixture)
     traj = res.trajectory
     k = hil.read_sketch(name)
-    stopped = res.stats["firmware_stopped_at"]
-    assert stopped is not None  # the firmware decided it had arrived and cut the motors
+    assert res.stats["firmware_stopped_at"] is not None  # it cut the motors for good
+    assert res.stats["firmware_faults"] == 0
+    # the law's stop: arrival latched (go_to_pose then turns in place to the goal heading)
+    stopped = res.stats["firmware_arrived_at"]
+    assert stopped is not None
     assert traj.status == "goal"
     # the firmware stops by its own odometry inside the stop radius ...
     fx, fy = res.firmware_odometry[-1, 1:3]
@@ -147,6 +153,13 @@ def test_reaches_goal_and_matches_sil(name, fixture, request):
     assert dev < 0.02, f"HIL path {dev * 100:.2f} cm from the SIL path ({law})"
     # one control tick later than the simulator's first sample at t = 0, then in step
     assert abs(stopped - sil_stop - 0.1) <= 0.2
+    # nothing moved before the start delay
+    start = k.values["START_DELAY_MS"] / 1000.0
+    assert np.all(traj.pwm[traj.time < start - 0.1] == 0.0)
+    assert np.any(traj.pwm[traj.time < start + 0.3] != 0.0)
+    if len(k.goal) > 2:  # then the final turn: within 5 degrees of the goal heading, truly
+        err = math.remainder(traj.final_pose[2] - k.goal[2], 2.0 * math.pi)
+        assert abs(err) < math.radians(5.0)
 
 
 def test_cycle_budget(point_run, pose_run):

@@ -11,10 +11,22 @@
  * follow heading is +-pi/2 from it, a turn with a steady sign, and in avoid the held turn
  * (HOLD_BAND) keeps the robot turning left, the way that leaves the wall on its right.
  *
+ * Safety: nothing moves for START_DELAY_MS after reset; the obstacle guard (no approach
+ * inside GUARD_DISTANCE, the sensor's 20 cm minimum range, where it can still measure) is
+ * applied to the twist the wheels will really make: after the limiter and after the twist
+ * is scaled to what the wheels can reach, and the wheels may reverse, so a turn in place
+ * stays a turn. Once inside STOP_RADIUS it stays stopped until pushed beyond
+ * RELEASE_RADIUS. The supervisor latches a fault and holds both motors off on an encoder
+ * glitch, a stalled wheel or lost encoder, and on an implausible range sensor: 0 V (open,
+ * which must not read as a clear path), above what it can output (shorted to 5 V), or a
+ * reading frozen while the robot moves. The hardware watchdog resets a hung loop, and
+ * after a watchdog reset the robot stays stopped.
+ *
  * Differences from listing A.3, on purpose: the IR count is converted to a distance by the
- * sensor's characteristic, with "too close" and "out of range" told apart (too close puts
- * the obstacle at the sensor, out of range sees nothing); the distances use (y_t - y) where
- * the sketch has (y_t - x); headings are wrapped; the loop runs on a Timer2 tick.
+ * sensor's characteristic, with "too close" and "out of range" told apart (too close is an
+ * obstacle at the sensor's minimum range straight ahead, out of range sees nothing); the
+ * distances use (y_t - y) where the sketch has (y_t - x); headings are wrapped; the loop
+ * runs on a Timer2 tick.
  */
 #include <diffdrive.h>
 
@@ -30,32 +42,42 @@ static const float D_FOLLOW = 0.60f;      /* follow a blocking obstacle below th
 static const float K_D = 20.0f;           /* distance-keeping gain [rad/m] */
 static const float PROGRESS = 0.01f;      /* leave when this much closer than on arrival [m] */
 static const float HOLD_BAND = 0.35f;     /* avoid keeps its turn within this of head-on [rad] */
-static const float GUARD_DISTANCE = 0.07f; /* no approach inside this [m] */
+static const float GUARD_DISTANCE = 0.20f; /* no approach inside this [m]: the IR minimum */
 static const float GUARD_GAIN = 1.0f;     /* approach rate beyond it [1/s] */
 static const float V_MAX = 0.10f;         /* [m/s] */
 static const float OMEGA_MAX = 2.0f;      /* [rad/s] */
 static const float ACCEL_MAX = 0.25f;     /* [m/s^2] */
 static const float ALPHA_MAX = 5.0f;      /* [rad/s^2] */
 static const float STOP_RADIUS = 0.04f;   /* [m] */
+static const float RELEASE_RADIUS = 0.08f; /* [m] drive again only when pushed this far */
 static const uint8_t TICK_MS = 100;       /* control period [ms], 10..100 */
+static const uint16_t START_DELAY_MS = 2000; /* nothing moves before this [ms] */
+static const float IR_MOUNT_X = 0.0f;     /* [m] the sensor ahead of the wheel axle */
 
 /* ---- the robot ------------------------------------------------------------------------ */
 static const float WHEEL_RADIUS = 0.019f;
 static const float WHEEL_SEPARATION = 0.099f;
 static const uint16_t TICKS_PER_REV = 20;
+static const float WHEEL_SPEED_MAX = 4.5f;    /* [rad/s] a wheel reaches under load */
+static const uint8_t SIGNED_PWM = 1;          /* counts take the sign of the drive */
 
 static ddc_odometry_config_t odometry;
 static ddc_boundary_config_t behaviour;
 static ddc_ir_config_t ir;
 static ddc_twist_limiter_config_t limits;
 static ddc_drive_config_t drive;
+static ddc_arrival_config_t arrive;
+static ddc_supervisor_config_t safety;
 
 static ddc_pose_t pose;
 static ddc_boundary_t boundary;
 static ddc_twist_limiter_t limiter;
 static ddc_drive_t wheels;
+static ddc_arrival_t arrival;
+static ddc_supervisor_t supervisor;
 static const ddc_point_t goal = {GOAL_X, GOAL_Y};
 static float tick_s;
+static uint16_t wait_ms; /* left of the start delay [ms] */
 
 void setup()
 {
@@ -89,7 +111,17 @@ void setup()
     drive.wheel_radius = WHEEL_RADIUS;
     drive.wheel_separation = WHEEL_SEPARATION;
     drive.ticks_per_rev = TICKS_PER_REV;
-    ddc_wheel_pi_config_thesis(&drive.pi, 0);
+    ddc_wheel_pi_config_thesis(&drive.pi, SIGNED_PWM);
+    arrive.radius = STOP_RADIUS;
+    arrive.release = RELEASE_RADIUS;
+    arrive.heading_tol = 0.0f; /* no goal heading */
+    arrive.k_theta = 0.0f;
+    arrive.omega_max = 0.0f;
+    arrive.omega_min = 0.0f;
+    arrive.coast = 0.0f;
+    arrive.rest_samples = 1;
+    arrive.max_turns = 1;
+    ddc_supervisor_config_default(&safety);
 
     pose.x = 0.0f;
     pose.y = 0.0f;
@@ -97,35 +129,64 @@ void setup()
     ddc_boundary_reset(&boundary);
     ddc_twist_limiter_reset(&limiter);
     ddc_drive_reset(&wheels);
+    ddc_arrival_reset(&arrival);
     tick_s = 0.001f * (float)ddc_port_init(TICK_MS);
+    ddc_supervisor_reset(&supervisor, ddc_port_watchdog_reset() ? DDC_FAULT_WATCHDOG : 0);
+    wait_ms = START_DELAY_MS;
 }
 
 void loop()
 {
     uint16_t counts[2];
+    uint16_t adc;
     float ticks[2];
     float pwm[2];
-    ddc_reading_t ahead; /* the forward sensor, at the robot's centre */
+    float speeds[2];
+    int16_t duty[2];
+    float x0 = pose.x;
+    float y0 = pose.y;
+    float heading;
+    ddc_reading_t ahead; /* the forward sensor */
     ddc_twist_t cmd;
-    float dt = tick_s * (float)ddc_port_tick_wait();
+    uint8_t elapsed = ddc_port_tick_wait();
+    float dt = tick_s * (float)elapsed;
 
     ddc_port_read_encoders(counts);
-    ticks[DDC_LEFT] = (float)counts[DDC_LEFT];
-    ticks[DDC_RIGHT] = (float)counts[DDC_RIGHT];
+    ddc_supervisor_encoders(&safety, &supervisor, counts, dt, ticks);
+    heading = pose.theta;
     ddc_odometry_step(&odometry, &pose, ticks[DDC_LEFT], ticks[DDC_RIGHT]);
 
-    ahead.angle = 0.0f;
-    ahead.mount_x = 0.0f;
-    ahead.mount_y = 0.0f;
-    ahead.flag = ddc_ir_distance(&ir, ddc_port_read_range_adc(), &ahead.range);
+    adc = ddc_port_read_range_adc();
+    ddc_supervisor_range(&safety, &supervisor, adc,
+                         sqrtf((pose.x - x0) * (pose.x - x0) + (pose.y - y0) * (pose.y - y0)));
+    ddc_ir_forward_reading(&ir, adc, IR_MOUNT_X, &ahead);
     ddc_boundary_step(&behaviour, &boundary, &pose, &goal, &ahead, 1, &cmd);
-    if (ddc_avoid_goal_distance(&pose, &goal) <= STOP_RADIUS) {
+    ddc_arrival_step(&arrive, &arrival, &pose, &goal, 0.0f, 0,
+                     ddc_wrap_to_pi(pose.theta - heading) / dt, 0, &cmd);
+    if (wait_ms > 0) {
+        uint16_t step = (uint16_t)(elapsed * (uint16_t)(tick_s * 1000.0f + 0.5f));
+        wait_ms = step >= wait_ms ? 0 : (uint16_t)(wait_ms - step);
+        cmd.v = 0.0f;
+        cmd.omega = 0.0f;
+    }
+    if (cmd.v == 0.0f && cmd.omega == 0.0f) {
+        ddc_twist_limiter_reset(&limiter);
+    } else {
+        ddc_twist_limiter_step(&limits, &limiter, &cmd, dt, &cmd);
+        ddc_drive_reachable(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, WHEEL_SPEED_MAX);
+        /* the guard on what the wheels will do; the limiter carries on from there */
+        cmd.v = ddc_avoid_guard_speed(&behaviour.limits, &ahead, 1, &pose, cmd.v);
+        if (cmd.v < limiter.v.value) {
+            limiter.v.value = cmd.v;
+        }
+    }
+    ddc_drive_step(&drive, &wheels, &cmd, ticks, dt, pwm);
+    ddc_twist_to_wheels(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, speeds);
+    duty[DDC_LEFT] = ddc_round_pwm(pwm[DDC_LEFT]);
+    duty[DDC_RIGHT] = ddc_round_pwm(pwm[DDC_RIGHT]);
+    if (ddc_supervisor_drive(&supervisor, duty, speeds, duty) != DDC_FAULT_NONE) {
         ddc_twist_limiter_reset(&limiter);
         ddc_drive_reset(&wheels);
-        ddc_port_set_pwm(0, 0);
-        return;
     }
-    ddc_twist_limiter_step(&limits, &limiter, &cmd, dt, &cmd);
-    ddc_drive_step(&drive, &wheels, &cmd, ticks, dt, pwm);
-    ddc_port_set_pwm(ddc_round_pwm(pwm[DDC_LEFT]), ddc_round_pwm(pwm[DDC_RIGHT]));
+    ddc_port_set_pwm(duty[DDC_LEFT], duty[DDC_RIGHT]);
 }

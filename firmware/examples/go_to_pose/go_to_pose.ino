@@ -1,12 +1,22 @@
 /* go_to_pose: drive the thesis robot to a point with a heading, by the running reference
- * of thesis 4.4 (listing A.2 done right).
+ * of thesis 4.4 (listing A.2 done right), then turn in place to the goal heading.
+ *
+ * Every control tick: signed, checked encoder counts (the supervisor), arc odometry, the
+ * posture law, arrival latched with hysteresis, the limiter, the twist scaled to what the
+ * wheels can reach, signed wheel PI loops. Inside STOP_RADIUS the law stops; the robot then
+ * turns in place (wheels in opposite directions) until its heading is within HEADING_TOL of
+ * GOAL_THETA (once its wheels are at rest), and stays stopped until pushed beyond RELEASE_RADIUS.
+ *
+ * Safety: nothing moves for START_DELAY_MS after reset; a stalled wheel, a lost encoder or
+ * an encoder glitch latches a fault and both motors stay off (reset to clear); the hardware
+ * watchdog resets a hung loop, and after a watchdog reset the robot stays stopped.
  *
  * Differences from listing A.2, on purpose: the running reference uses sin for its y
  * coordinate (the sketch has cos twice), every heading error is wrapped to (-pi, pi], the
  * stop test uses the distance of this sample, the pose is advanced along the exact arc,
  * the counters are read atomically on a Timer2 tick, and each PI drives its own wheel.
- * This robot's encoders cannot sense direction, so it only rolls forwards (allow_reverse
- * off): from in front of the goal it loops round to approach along the goal heading.
+ * The law runs forwards only (allow_reverse off): from in front of the goal it loops round
+ * to approach along the goal heading.
  */
 #include <diffdrive.h>
 
@@ -21,24 +31,40 @@ static const float OMEGA_MAX = 2.0f;             /* [rad/s] */
 static const float ACCEL_MAX = 0.25f;            /* [m/s^2] */
 static const float ALPHA_MAX = 5.0f;             /* [rad/s^2] */
 static const float STOP_RADIUS = 0.04f;          /* [m] */
+static const float RELEASE_RADIUS = 0.08f;       /* [m] drive again only when pushed this far */
+static const float HEADING_TOL = 0.035f;         /* [rad] final heading within 2 degrees */
+static const float TURN_GAIN = 1.0f;             /* final turn [1/s] */
+static const float TURN_RATE_MAX = 1.0f;         /* [rad/s] */
+static const float TURN_RATE_MIN = 0.4f;         /* [rad/s] */
+static const uint8_t REST_SAMPLES = 10;          /* turn after this long without a count */
+static const float COAST_S = 1.0f;               /* [s] coast-down time of the robot */
 static const uint8_t TICK_MS = 100;              /* control period [ms], 10..100 */
+static const uint16_t START_DELAY_MS = 2000;     /* nothing moves before this [ms] */
 
 /* ---- the robot ------------------------------------------------------------------------ */
-static const float WHEEL_RADIUS = 0.019f;
-static const float WHEEL_SEPARATION = 0.099f;
+static const float WHEEL_RADIUS = 0.019f;     /* [m] */
+static const float WHEEL_SEPARATION = 0.099f; /* [m] */
 static const uint16_t TICKS_PER_REV = 20;
+static const float WHEEL_SPEED_MAX = 4.5f;    /* [rad/s] a wheel reaches under load */
+static const uint8_t SIGNED_PWM = 1;          /* counts take the sign of the drive */
 
 static ddc_odometry_config_t odometry;
 static ddc_posture_config_t law;
 static ddc_twist_limiter_config_t limits;
 static ddc_drive_config_t drive;
+static ddc_arrival_config_t arrive;
+static ddc_supervisor_config_t safety;
 
 static ddc_pose_t pose;
 static ddc_posture_t posture;
 static ddc_twist_limiter_t limiter;
 static ddc_drive_t wheels;
-static const ddc_pose_t goal = {GOAL_X, GOAL_Y, GOAL_THETA};
+static ddc_arrival_t arrival;
+static ddc_supervisor_t supervisor;
+static const ddc_pose_t goal_pose = {GOAL_X, GOAL_Y, GOAL_THETA};
+static const ddc_point_t goal = {GOAL_X, GOAL_Y};
 static float tick_s;
+static uint16_t wait_ms; /* left of the start delay [ms] */
 
 void setup()
 {
@@ -58,7 +84,17 @@ void setup()
     drive.wheel_radius = WHEEL_RADIUS;
     drive.wheel_separation = WHEEL_SEPARATION;
     drive.ticks_per_rev = TICKS_PER_REV;
-    ddc_wheel_pi_config_thesis(&drive.pi, 0);
+    ddc_wheel_pi_config_thesis(&drive.pi, SIGNED_PWM);
+    arrive.radius = STOP_RADIUS;
+    arrive.release = RELEASE_RADIUS;
+    arrive.heading_tol = HEADING_TOL;
+    arrive.k_theta = TURN_GAIN;
+    arrive.omega_max = TURN_RATE_MAX;
+    arrive.omega_min = TURN_RATE_MIN;
+    arrive.coast = COAST_S;
+    arrive.rest_samples = REST_SAMPLES;
+    arrive.max_turns = 10;
+    ddc_supervisor_config_default(&safety);
 
     pose.x = 0.0f;
     pose.y = 0.0f;
@@ -66,7 +102,10 @@ void setup()
     ddc_posture_reset(&posture);
     ddc_twist_limiter_reset(&limiter);
     ddc_drive_reset(&wheels);
+    ddc_arrival_reset(&arrival);
     tick_s = 0.001f * (float)ddc_port_init(TICK_MS);
+    ddc_supervisor_reset(&supervisor, ddc_port_watchdog_reset() ? DDC_FAULT_WATCHDOG : 0);
+    wait_ms = START_DELAY_MS;
 }
 
 void loop()
@@ -74,21 +113,45 @@ void loop()
     uint16_t counts[2];
     float ticks[2];
     float pwm[2];
+    float speeds[2];
+    int16_t duty[2];
     ddc_twist_t cmd;
-    float dt = tick_s * (float)ddc_port_tick_wait();
+    float heading;
+    uint8_t elapsed = ddc_port_tick_wait(); /* > 1 only after an overrun */
+    float dt = tick_s * (float)elapsed;
 
     ddc_port_read_encoders(counts);
-    ticks[DDC_LEFT] = (float)counts[DDC_LEFT];
-    ticks[DDC_RIGHT] = (float)counts[DDC_RIGHT];
+    ddc_supervisor_encoders(&safety, &supervisor, counts, dt, ticks);
+    heading = pose.theta;
     ddc_odometry_step(&odometry, &pose, ticks[DDC_LEFT], ticks[DDC_RIGHT]);
 
-    if (ddc_posture_step(&law, &posture, &pose, &goal, 1, &cmd) == DDC_POSTURE_STOPPED) {
+    ddc_posture_step(&law, &posture, &pose, &goal_pose, 1, &cmd);
+    ddc_arrival_step(&arrive, &arrival, &pose, &goal, GOAL_THETA, 1,
+                     ddc_wrap_to_pi(pose.theta - heading) / dt,
+                     counts[DDC_LEFT] == 0 && counts[DDC_RIGHT] == 0, &cmd);
+    if (arrival.state == DDC_ARRIVAL_TURNING) {
+        ddc_limiter_reset(&limiter.v, 0.0f); /* turn in place, no roll */
+    }
+    if (wait_ms > 0) {
+        uint16_t step = (uint16_t)(elapsed * (uint16_t)(tick_s * 1000.0f + 0.5f));
+        wait_ms = step >= wait_ms ? 0 : (uint16_t)(wait_ms - step);
+        cmd.v = 0.0f;
+        cmd.omega = 0.0f;
+    }
+    if (cmd.v == 0.0f && cmd.omega == 0.0f) {
+        /* waiting, arrived: stop at once, and keep the loops from winding up */
+        ddc_twist_limiter_reset(&limiter);
+    } else {
+        ddc_twist_limiter_step(&limits, &limiter, &cmd, dt, &cmd);
+        ddc_drive_reachable(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, WHEEL_SPEED_MAX);
+    }
+    ddc_drive_step(&drive, &wheels, &cmd, ticks, dt, pwm);
+    ddc_twist_to_wheels(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, speeds);
+    duty[DDC_LEFT] = ddc_round_pwm(pwm[DDC_LEFT]);
+    duty[DDC_RIGHT] = ddc_round_pwm(pwm[DDC_RIGHT]);
+    if (ddc_supervisor_drive(&supervisor, duty, speeds, duty) != DDC_FAULT_NONE) {
         ddc_twist_limiter_reset(&limiter);
         ddc_drive_reset(&wheels);
-        ddc_port_set_pwm(0, 0);
-        return;
     }
-    ddc_twist_limiter_step(&limits, &limiter, &cmd, dt, &cmd);
-    ddc_drive_step(&drive, &wheels, &cmd, ticks, dt, pwm);
-    ddc_port_set_pwm(ddc_round_pwm(pwm[DDC_LEFT]), ddc_round_pwm(pwm[DDC_RIGHT]));
+    ddc_port_set_pwm(duty[DDC_LEFT], duty[DDC_RIGHT]);
 }

@@ -6,6 +6,7 @@
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
+#include <avr/wdt.h>
 #include <util/atomic.h>
 
 /* Timer2: 16 MHz / 128 = 125 kHz; 125 counts per compare match = 1 ms. */
@@ -16,6 +17,7 @@ static volatile uint16_t encoder_right;
 static volatile uint8_t tick_pending;
 static volatile uint8_t tick_ms_count;
 static uint8_t tick_ms_period = DDC_PORT_TICK_MS_MAX;
+static uint8_t reset_by_watchdog;
 
 ISR(INT0_vect)
 {
@@ -46,6 +48,10 @@ uint8_t ddc_port_init(uint8_t tick_ms)
     }
 
     cli();
+    /* a watchdog reset leaves the watchdog running: stop it before anything slow */
+    reset_by_watchdog = (MCUSR & _BV(WDRF)) != 0;
+    MCUSR = 0;
+    wdt_disable();
     /* motor pins: outputs, low (D5 PD5, D6 PD6, D9 PB1, D10 PB2) */
     PORTD &= (uint8_t) ~(_BV(PD5) | _BV(PD6));
     DDRD |= _BV(PD5) | _BV(PD6);
@@ -83,8 +89,14 @@ uint8_t ddc_port_init(uint8_t tick_ms)
     OCR2A = DDC_T2_TOP;
     TIFR2 = _BV(OCF2A);
     TIMSK2 = _BV(OCIE2A);
+    wdt_enable(WDTO_500MS);
     sei();
     return tick_ms;
+}
+
+uint8_t ddc_port_watchdog_reset(void)
+{
+    return reset_by_watchdog;
 }
 
 uint8_t ddc_port_tick_wait(void)
@@ -97,6 +109,7 @@ uint8_t ddc_port_tick_wait(void)
         if (n != 0) {
             tick_pending = 0;
             sei();
+            wdt_reset();
             return n;
         }
         /* sei() takes effect after the next instruction, so no wake-up is lost between the

@@ -52,14 +52,18 @@ from ..sim.trajectory import Trajectory, atomic_write_text
 
 __all__ = [
     "EXAMPLES",
+    "FAULT_BITS",
     "F_CPU",
     "HILError",
+    "HILFault",
+    "HILPlant",
     "HILResult",
     "SketchConstants",
     "default_scenario",
     "elf_path",
     "elf_symbols",
     "encoder_interrupt_load",
+    "fault_names",
     "library_path",
     "path_deviation",
     "read_sketch",
@@ -92,6 +96,24 @@ _MODE_NAMES = {
 }
 # where each sketch keeps its mode: (symbol, byte offset)
 _MODE_SYMBOL = {"go_to_pose": ("posture", 1), "avoid_obstacles": ("boundary", 0)}
+
+
+#: The supervisor's fault bits (``DDC_FAULT_*`` in ``firmware/src/ddc_supervisor.h``).
+FAULT_BITS = {
+    0x01: "encoder-left",
+    0x02: "encoder-right",
+    0x04: "stall-left",
+    0x08: "stall-right",
+    0x10: "range-open",
+    0x20: "range-high",
+    0x40: "range-stuck",
+    0x80: "watchdog",
+}
+
+
+def fault_names(faults: int) -> list[str]:
+    """The names of the fault bits set in ``faults``."""
+    return [name for bit, name in FAULT_BITS.items() if faults & bit]
 
 
 class HILError(RuntimeError):
@@ -193,6 +215,8 @@ class Emulator:
         Awake bursts with at least this many main-program cycles are recorded.
     library : path-like, optional
         The harness; default :func:`library_path`.
+    vcc_mv : int
+        AVcc and AREF [mV] (the ADC's reference).
     """
 
     def __init__(
@@ -201,12 +225,13 @@ class Emulator:
         *,
         burst_min: int = BURST_MIN,
         library: str | os.PathLike[str] | None = None,
+        vcc_mv: int = VCC_MV,
     ) -> None:
         self._h: int | None = None
         self._lib = _load(str(library if library is not None else library_path()))
         if not Path(elf).is_file():
             raise HILError(f"no AVR program at {elf}: {_ELF_HINT}")
-        h = self._lib.hil_open(str(elf).encode(), F_CPU, VCC_MV, burst_min)
+        h = self._lib.hil_open(str(elf).encode(), F_CPU, int(vcc_mv), burst_min)
         if not h:
             raise HILError(f"simavr cannot load {elf}: {self._lib.hil_last_error().decode()}")
         self._h = h
@@ -292,7 +317,7 @@ class Emulator:
 def elf_symbols(path: str | os.PathLike[str]) -> dict[str, tuple[int, int]]:
     """Data objects of an AVR ELF: ``name -> (data-space address, size [bytes])``.
 
-    Static C++ names (``_ZL4pose``) are given as declared (``pose``).
+    Static C++ names (``_ZL4pose``, ``_ZL4pose.lto_priv.3``) are given as declared (``pose``).
     """
     data = Path(path).read_bytes()
     if data[:4] != b"\x7fELF" or data[4] != 1 or data[5] != 1:
@@ -314,6 +339,7 @@ def elf_symbols(path: str | os.PathLike[str]) -> dict[str, tuple[int, int]]:
                 continue
             end = data.index(b"\0", str_off + name_off)
             name = data[str_off + name_off : end].decode()
+            name = re.sub(r"\.lto_priv\.\d+$", "", name)  # renamed by link-time optimisation
             m = re.fullmatch(r"_ZL(\d+)(\w+)", name)
             if m and len(m.group(2)) == int(m.group(1)):
                 name = m.group(2)
@@ -387,7 +413,7 @@ def default_scenario(example: str) -> Scenario:
         model="dynamic",
         ticks_per_rev=int(k.values.get("TICKS_PER_REV", 20)),
         encoder="single",
-        wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=False),
+        wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=_signed(k)),
     )
     sim = SimConfig(
         dt=0.001,
@@ -411,6 +437,11 @@ def default_scenario(example: str) -> Scenario:
     )
 
 
+def _signed(k: SketchConstants) -> bool:
+    """Whether the sketch drives its wheels both ways (``SIGNED_PWM``, default off)."""
+    return bool(k.values.get("SIGNED_PWM", 0.0))
+
+
 def _scenario(example: str, scenario: Scenario | str | os.PathLike[str] | None) -> Scenario:
     if scenario is None:
         return default_scenario(example)
@@ -431,6 +462,113 @@ def _compose(start: Sequence[float], local: Sequence[float]) -> tuple[float, flo
 def _world_goal(start: Sequence[float], goal: Sequence[float]) -> tuple[float, ...]:
     x, y, th = _compose(start, (goal[0], goal[1], goal[2] if len(goal) > 2 else 0.0))
     return (x, y, th) if len(goal) > 2 else (x, y)
+
+
+# ---- the plant's roughness and injected faults ------------------------------------------
+@dataclass(frozen=True)
+class HILPlant:
+    """How rough the emulated robot is; every option off (ideal) by default.
+
+    Attributes
+    ----------
+    deadband : int
+        Duty magnitude [PWM counts, 0..255] below which a motor does not move (static
+        friction, the L293D's threshold): such a duty reaches the plant as 0.
+    l293d_drop : float
+        Voltage lost in the L293D's two output transistors [V] (about 1.4 to 2 V at the
+        thesis motors' currents): the motor sees ``duty * (supply - drop) / nominal``.
+    supply : float
+        Battery voltage [V], also the ATmega's AVcc and so its ADC reference; nominal 5 V.
+    ir_mount : float
+        Where the Sharp sensor sits ahead of the wheel axle [m] (the sketch assumes the
+        robot's centre unless told otherwise).
+    ir_period : float
+        The Sharp sensor's output update period [s]: it holds each measurement this long
+        (about 38 ms for the GP2Y0A02); 0 updates every millisecond.
+    ir_noise : float or None
+        Output noise [V, standard deviation]; None keeps the scenario sensor's own.
+    ir_floor : float
+        The sensor's output with nothing in range [V]: a real GP2Y0A02 never reads 0 V
+        while powered (its curve ends at 0.4 V at 1.5 m); 0 V means an open or dead output.
+    """
+
+    deadband: int = 0
+    l293d_drop: float = 0.0
+    supply: float = 5.0
+    ir_mount: float = 0.0
+    ir_period: float = 0.0
+    ir_noise: float | None = None
+    ir_floor: float = 0.25
+
+    def __post_init__(self) -> None:
+        if not 0 <= int(self.deadband) <= 255:
+            raise ParameterError(f"deadband must be 0..255 PWM counts, got {self.deadband!r}")
+        for name in ("l293d_drop", "ir_mount", "ir_period", "ir_floor"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0.0):
+                raise ParameterError(f"{name} must be a number >= 0, got {value!r}")
+        if not (isinstance(self.supply, int | float) and 3.0 <= self.supply <= 5.5):
+            raise ParameterError(f"supply must be 3.0..5.5 V, got {self.supply!r}")
+        if self.l293d_drop >= self.supply:
+            raise ParameterError("l293d_drop must be below the supply voltage")
+        if self.ir_noise is not None and not (
+            isinstance(self.ir_noise, int | float) and self.ir_noise >= 0.0
+        ):
+            raise ParameterError(f"ir_noise must be >= 0 V or None, got {self.ir_noise!r}")
+
+    def motor_duty(self, duty: int) -> float:
+        """The duty the motor model sees for a commanded one (dead band, drop, supply)."""
+        if abs(duty) <= self.deadband:
+            return 0.0
+        return duty * (self.supply - self.l293d_drop) / (VCC_MV / 1000.0)
+
+
+#: The faults :class:`HILFault` can inject.
+FAULT_KINDS = (
+    "ir-open",
+    "ir-short",
+    "encoder-lost-left",
+    "encoder-lost-right",
+    "stall-left",
+    "stall-right",
+    "burst-left",
+    "burst-right",
+)
+
+
+@dataclass(frozen=True)
+class HILFault:
+    """A fault injected into the emulated robot from time ``at`` on.
+
+    Attributes
+    ----------
+    kind : str
+        ``ir-open`` (the Sharp output at 0 V), ``ir-short`` (at the supply),
+        ``encoder-lost-left|right`` (the wheel turns, its line stays idle), ``stall-left|right``
+        (the wheel blocked: no rotation, no count), ``burst-left|right`` (``pulses`` extra
+        edges on that encoder line within one millisecond, once).
+    at : float
+        When [s], >= 0.
+    pulses : int
+        Edges of a burst.
+    """
+
+    kind: str
+    at: float = 5.0
+    pulses: int = 40
+
+    def __post_init__(self) -> None:
+        if self.kind not in FAULT_KINDS:
+            from ..params import did_you_mean
+
+            raise ParameterError(
+                f"unknown fault {self.kind!r}{did_you_mean(self.kind, list(FAULT_KINDS))}; "
+                f"the faults are {', '.join(FAULT_KINDS)}"
+            )
+        if not (isinstance(self.at, int | float) and math.isfinite(self.at) and self.at >= 0):
+            raise ParameterError(f"fault time must be >= 0 s, got {self.at!r}")
+        if not (isinstance(self.pulses, int) and self.pulses > 0):
+            raise ParameterError(f"pulses must be a positive integer, got {self.pulses!r}")
 
 
 # ---- the loop ---------------------------------------------------------------------------
@@ -500,6 +638,8 @@ def simulate_hil(
     duration: float | None = None,
     *,
     settle: float = 1.0,
+    plant_options: HILPlant | None = None,
+    faults: Sequence[HILFault] = (),
     library: str | os.PathLike[str] | None = None,
 ) -> HILResult:
     """Run an example's AVR program in the loop with the scenario's robot and world.
@@ -517,6 +657,11 @@ def simulate_hil(
     settle : float
         The run ends once the firmware has held both motors off for this long [s] after
         driving, with the wheels at rest.
+    plant_options : HILPlant, optional
+        Dead band, L293D drop, supply, IR mount, update period, noise and floor; ideal
+        (but for the IR floor) when omitted.
+    faults : sequence of HILFault
+        Faults injected during the run.
     library : path-like, optional
         The harness library; default :func:`library_path`.
 
@@ -527,7 +672,11 @@ def simulate_hil(
         driving), ``control_period_cycles``, ``control_step_share`` (max / period),
         ``interrupt_share`` (all handlers / all cycles), ``encoder_interrupt_share``,
         ``cycles_per_encoder_interrupt``, the encoder edges driven and the handler entries
-        counted (equal when no tick is lost or invented), ``firmware_stopped_at``.
+        counted (equal when no tick is lost or invented), ``firmware_stopped_at``,
+        ``firmware_arrived_at`` (the first control step at which the sketch's arrival latch
+        left "driving", when it has one), ``firmware_faults`` (the supervisor's latched fault
+        bits at the end, :data:`FAULT_BITS`), their names and ``firmware_fault_at`` (the
+        first control step that reported one) [s].
     """
     from ..sim.stepper import PlantStepper
     from ..world.queries import world_distance_kernel
@@ -559,8 +708,23 @@ def simulate_hil(
     heading_tol = sc.sim.heading_tolerance
     mode_sym = _MODE_SYMBOL.get(example)
 
+    opts = plant_options or HILPlant()
+    for f in faults:
+        if not isinstance(f, HILFault):
+            raise ParameterError(f"faults must be HILFault objects, got {f!r}")
+    fault_ms = [(round(f.at * 1000.0), f) for f in faults]
+    ir_every = max(1, round(opts.ir_period * 1000.0))
+    if sensor is not None:
+        sensor = replace(
+            sensor,
+            mount=(opts.ir_mount or sensor.mount[0], sensor.mount[1], sensor.mount[2]),
+            noise_std=sensor.noise_std if opts.ir_noise is None else opts.ir_noise,
+        )
+    vcc_mv = round(opts.supply * 1000.0)
+    held_mv = 0
+
     plant = PlantStepper(sc.robot, list(start), dt=0.001, faults=sc.faults, seed=sc.sim.seed)
-    emu = Emulator(elf_path(example), library=library)
+    emu = Emulator(elf_path(example), library=library, vcc_mv=vcc_mv)
     rows: list[list[float]] = []
     odo_rows: list[list[float]] = []
     steps: list[list[float]] = []
@@ -575,16 +739,43 @@ def simulate_hil(
     driven = False
     idle_ms = 0
     stopped_at: float | None = None
+    arrived_at: float | None = None
+    fw_faults = 0
+    fault_at: float | None = None
+    has_arrival = "arrival" in emu.symbols
+    has_supervisor = "supervisor" in emu.symbols
     first = True
     try:
         for ms in range(n_ms):
             duty = emu.duty()
             pose_before = plant.pose
-            mv = 0
-            if sensor is not None:
-                mv = _sharp_millivolts(sensor, world, pose_before, rng)
-            el, er = plant.step(duty[0], duty[1])
-            emu.step(el, er, max(0, min(mv, VCC_MV)))
+            if sensor is not None and ms % ir_every == 0:
+                held_mv = max(
+                    round(1000.0 * opts.ir_floor),
+                    _sharp_millivolts(sensor, world, pose_before, rng),
+                )
+            mv = held_mv
+            el, er = plant.step(opts.motor_duty(duty[0]), opts.motor_duty(duty[1]))
+            for at_ms, f in fault_ms:
+                if ms < at_ms:
+                    continue
+                if f.kind == "ir-open":
+                    mv = 0
+                elif f.kind == "ir-short":
+                    mv = vcc_mv
+                elif f.kind in ("encoder-lost-left", "stall-left"):
+                    el = 0
+                elif f.kind in ("encoder-lost-right", "stall-right"):
+                    er = 0
+                elif f.kind == "burst-left" and ms == at_ms:
+                    el += f.pulses
+                elif f.kind == "burst-right" and ms == at_ms:
+                    er += f.pulses
+                if f.kind == "stall-left":
+                    plant.hold_wheel(0)
+                elif f.kind == "stall-right":
+                    plant.hold_wheel(1)
+            emu.step(el, er, max(0, min(mv, vcc_mv)))
             t = (ms + 1) * 0.001
             bursts = emu.take_bursts()
             if first and bursts:  # reset to the first sleep: start-up, not a control step
@@ -601,6 +792,13 @@ def simulate_hil(
                         events.append((t, mode, new_mode))
                     mode = new_mode
                 odo_rows.append([t, *fw_pose])
+                if has_arrival and arrived_at is None and emu.read("arrival", 1)[0] != 0:
+                    arrived_at = t
+                if has_supervisor:
+                    now = emu.read("supervisor", 1)[0]
+                    if now and not fw_faults:
+                        fault_at = t
+                    fw_faults = now
             pose = plant.pose
             if obstacles:  # as collides(): the disc touches or overlaps an obstacle
                 d_obs = world_distance_kernel(wa, float(pose[0]), float(pose[1]))[0]
@@ -665,7 +863,13 @@ def simulate_hil(
         trajectory=traj,
         firmware_odometry=np.array(odo_rows, dtype=float).reshape(-1, 4),
         control_steps=ctrl,
-        stats=_cycle_stats(stats, ctrl, k.tick, stopped_at),
+        stats={
+            **_cycle_stats(stats, ctrl, k.tick, stopped_at),
+            "firmware_arrived_at": arrived_at,
+            "firmware_faults": fw_faults,
+            "firmware_fault_names": fault_names(fw_faults),
+            "firmware_fault_at": fault_at,
+        },
         example=example,
     )
 
@@ -804,12 +1008,21 @@ def run_hil(
 class _SketchLoop:
     """The sketch's outer loop in software: its law, then its speed/acceleration limiter.
 
-    At the stop radius the sketch resets the limiter and stops; so does this.
+    Nothing moves before ``START_DELAY_MS``. At the stop radius the sketch resets the limiter
+    and stops, and stays stopped until pushed beyond ``RELEASE_RADIUS``; so does this. A
+    twist that asks a wheel for more than ``WHEEL_SPEED_MAX`` is scaled down, ``v`` and
+    ``omega`` by one factor (written here from the wheel map, eq 4.5, independently of the C).
     """
 
     def __init__(self, law: Any, k: SketchConstants, posture: bool, c_limiter: bool) -> None:
         self.law, self.k, self.posture = law, k, posture
         v = k.values
+        self.start = v.get("START_DELAY_MS", 0.0) / 1000.0
+        self.release = v.get("RELEASE_RADIUS", math.inf)
+        self.wheel_max = v.get("WHEEL_SPEED_MAX", math.inf)
+        self.radius = v.get("WHEEL_RADIUS", 0.019)
+        self.half_sep = 0.5 * v.get("WHEEL_SEPARATION", 0.099)
+        self.arrived = False
         lims = (
             (v.get("V_MAX", math.inf), v.get("ACCEL_MAX", math.inf)),
             (v.get("OMEGA_MAX", math.inf), v.get("ALPHA_MAX", math.inf)),
@@ -826,18 +1039,28 @@ class _SketchLoop:
             self.law.reset()
         for lim in self._lim:
             lim.reset()
+        self.arrived = False
 
     def __call__(self, t: float, pose: Any, goal: Any) -> tuple[float, float]:
         v, w = self.law(t, pose, goal, self.k.tick)
+        d = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
         if self.posture:
             stopped = int(self.law.state[-1]) == 3
         else:
-            stopped = math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < self.k.stop_radius
-        if stopped:
+            stopped = d < self.k.stop_radius
+        if self.arrived and d > self.release:
+            self.arrived = False
+        self.arrived = self.arrived or stopped
+        # the firmware's first control step comes one tick after t = 0
+        if self.arrived or t + self.k.tick < self.start - 1e-9:
             for lim in self._lim:
                 lim.reset()
             return 0.0, 0.0
-        return self._lim[0].step(v, self.k.tick), self._lim[1].step(w, self.k.tick)
+        v, w = self._lim[0].step(v, self.k.tick), self._lim[1].step(w, self.k.tick)
+        most = max(abs(v - self.half_sep * w), abs(v + self.half_sep * w)) / self.radius
+        if most > self.wheel_max:
+            v, w = v * self.wheel_max / most, w * self.wheel_max / most
+        return v, w
 
 
 class _PyLimiter:
@@ -898,7 +1121,9 @@ def sil_reference(
         name, c_lib = base, False
     loop = _SketchLoop(law, k, base == "posture", c_lib)
     robot = replace(
-        sc.robot, encoder="single", wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=False)
+        sc.robot,
+        encoder="single",
+        wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=_signed(k)),
     )
     sim = replace(
         sc.sim,

@@ -88,6 +88,12 @@ class PlantStepper:
         self._k += 1
         return int(st[K.S_NL] - nl), int(st[K.S_NR] - nr)
 
+    def hold_wheel(self, side: int) -> None:
+        """Stop wheel ``side`` (0 left, 1 right) dead, as a blocked wheel: call after a step."""
+        if side not in (0, 1):
+            raise ParameterError(f"side must be 0 (left) or 1 (right), got {side!r}")
+        self._st[K.S_WL + side] = 0.0
+
     @property
     def time(self) -> float:
         """Simulated time [s]."""
