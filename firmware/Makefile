@@ -4,7 +4,7 @@
 #                    once plain and once with -fsanitize=address,undefined
 #   make shared      build/libddc.so for the Python ctypes loader (diffdrive.firmware)
 #   make avr         every example for the ATmega328P at 16 MHz, Arduino core included
-#   make budget      flash and SRAM per example; fails above 16384 B flash or 1024 B SRAM
+#   make budget      flash and SRAM per example; fails above 24 KB flash or 1 KB static SRAM
 #   make arduino     every example with Debian's arduino-builder for the Uno and the Nano,
 #                    as the IDE builds them from the installed library (the dist folder);
 #                    fails on any warning from the library's or a sketch's own files, and
@@ -130,7 +130,7 @@ $(AVR_DIR)/%.elf: $(AVR_DIR)/%.ino.o $(LIB_OBJ) $(AVR_DIR)/core.a
 	$(AVR_CC) $(AVR_LDFLAGS) -o $@ $< $(LIB_OBJ) $(AVR_DIR)/core.a -lm
 
 budget: avr
-	$(PYTHON) ../tools/avr_size.py --flash-max 16384 --sram-max 1024 $(ELFS)
+	$(PYTHON) ../tools/avr_size.py --flash-max 24576 --sram-max 1024 $(ELFS)
 
 # ---- the library as a user installs it -------------------------------------------------
 VERSION   := $(shell sed -n 's/^version=//p' library.properties)

@@ -14,8 +14,10 @@
  * Safety: nothing moves for START_DELAY_MS after reset; the obstacle guard (no approach
  * inside GUARD_DISTANCE, the sensor's 20 cm minimum range, where it can still measure) is
  * applied to the twist the wheels will really make: after the limiter and after the twist
- * is scaled to what the wheels can reach, and the wheels may reverse, so a turn in place
- * stays a turn. Once inside STOP_RADIUS it stays stopped until pushed beyond
+ * is scaled to what the wheels can reach, and after a wheel's backward request is clamped
+ * to 0 (this sketch drives forward only, SIGNED_PWM 0: a turn in place becomes a pivot on
+ * one wheel, which moves the robot forward, so the guard scales the whole twist down until
+ * that forward motion is allowed). With SIGNED_PWM 1 the wheels reverse when asked. Once inside STOP_RADIUS it stays stopped until pushed beyond
  * RELEASE_RADIUS. The supervisor latches a fault and holds both motors off on an encoder
  * glitch, a stalled wheel or lost encoder, and on an implausible range sensor: 0 V (open,
  * which must not read as a clear path), above what it can output (shorted to 5 V), or a
@@ -59,7 +61,7 @@ static const float WHEEL_RADIUS = 0.019f;
 static const float WHEEL_SEPARATION = 0.099f;
 static const uint16_t TICKS_PER_REV = 20;
 static const float WHEEL_SPEED_MAX = 4.5f;    /* [rad/s] a wheel reaches under load */
-static const uint8_t SIGNED_PWM = 1;          /* counts take the sign of the drive */
+static const uint8_t SIGNED_PWM = 0; /* forward only: its pivots carry it round the wall */
 
 static ddc_odometry_config_t odometry;
 static ddc_boundary_config_t behaviour;
@@ -174,14 +176,31 @@ void loop()
     } else {
         ddc_twist_limiter_step(&limits, &limiter, &cmd, dt, &cmd);
         ddc_drive_reachable(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, WHEEL_SPEED_MAX);
-        /* the guard on what the wheels will do; the limiter carries on from there */
-        cmd.v = ddc_avoid_guard_speed(&behaviour.limits, &ahead, 1, &pose, cmd.v);
-        if (cmd.v < limiter.v.value) {
+        /* the guard on what the wheels will do (a backward request clamped to 0 when
+         * unsigned); the limiter carries on from there */
+        ddc_twist_t actual;
+        float allowed;
+        ddc_twist_to_wheels(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, speeds);
+        if (!SIGNED_PWM) {
+            speeds[DDC_LEFT] = fmaxf(speeds[DDC_LEFT], 0.0f);
+            speeds[DDC_RIGHT] = fmaxf(speeds[DDC_RIGHT], 0.0f);
+        }
+        ddc_wheels_to_twist(speeds, WHEEL_RADIUS, WHEEL_SEPARATION, &actual);
+        allowed = ddc_avoid_guard_speed(&behaviour.limits, &ahead, 1, &pose, actual.v);
+        if (actual.v > 0.0f && allowed < actual.v) {
+            float k = allowed / actual.v;
+            cmd.v *= k;
+            cmd.omega *= k;
             limiter.v.value = cmd.v;
+            limiter.omega.value = cmd.omega;
         }
     }
     ddc_drive_step(&drive, &wheels, &cmd, ticks, dt, pwm);
     ddc_twist_to_wheels(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, speeds);
+    if (!SIGNED_PWM) { /* what the wheels are asked for after the clamp */
+        speeds[DDC_LEFT] = fmaxf(speeds[DDC_LEFT], 0.0f);
+        speeds[DDC_RIGHT] = fmaxf(speeds[DDC_RIGHT], 0.0f);
+    }
     duty[DDC_LEFT] = ddc_round_pwm(pwm[DDC_LEFT]);
     duty[DDC_RIGHT] = ddc_round_pwm(pwm[DDC_RIGHT]);
     if (ddc_supervisor_drive(&supervisor, duty, speeds, duty) != DDC_FAULT_NONE) {
