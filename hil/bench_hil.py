@@ -4,23 +4,41 @@
 
 Prints the `<!-- bench_hil -->` section of bench/RESULTS.md: per example, the main-program
 cycles of one control step (exact: the emulator is deterministic), its share of the control
-period, the interrupt load over the run, and the encoder interrupt load at top speed.
+period, the interrupt load over the run, the encoder interrupt load at top speed, and the
+memory: flash, static RAM and the stack's high-water mark over the run.
 """
 
 from __future__ import annotations
 
 import subprocess
+import sys
+from pathlib import Path
 
 from diffdrive.embedded import hil
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
+from avr_size import section_sizes  # noqa: E402
+
+FLASH_BUDGET = 24 * 1024
+RAM_BUDGET = 1792  # of the 2048 B: static data + peak stack
 
 
 def main() -> None:
     """Run the examples and print the section."""
     rows = []
+    mem = []
     for ex in hil.EXAMPLES:
         res = hil.simulate_hil(ex, duration=60.0)
         st = res.stats
         c = st["control_step_cycles"]
+        size = section_sizes(hil.elf_path(ex))
+        flash = size["text"] + size["data"]
+        static = size["data"] + size["bss"]
+        ram = static + st["peak_stack_bytes"]
+        mem.append(
+            f"| `{ex}` | {flash} | {static} | {st['peak_stack_bytes']} | {ram} | "
+            f"{'ok' if flash <= FLASH_BUDGET and ram <= RAM_BUDGET else 'OVER'} |"
+        )
         rows.append(
             f"| `{ex}` | {st['control_steps']} | {c['min']} | {c['mean']:.0f} | {c['max']} | "
             f"{c['max'] / hil.F_CPU * 1e3:.2f} ms | {100 * st['control_step_share']:.2f} % | "
@@ -53,6 +71,14 @@ def main() -> None:
         f"{100 * load['interrupt_share']:.3f} %. Edges driven = interrupts counted "
         f"({load['edges']} = {load['encoder_interrupts']}): no tick lost or invented."
     )
+    print(
+        "\nMemory per example: flash = .text + .data, static RAM = .data + .bss (avr-size), "
+        "peak stack = the high-water mark of the run (the harness paints the SRAM at load; "
+        "`hil.peak_stack`). Budget: 24 KB flash, 1.75 KB RAM (static + stack) of 2 KB.\n"
+    )
+    print("| example | flash [B] | static RAM [B] | peak stack [B] | RAM in all [B] | budget |")
+    print("|---|---:|---:|---:|---:|---|")
+    print("\n".join(mem))
     print("<!-- /bench_hil -->")
 
 

@@ -289,6 +289,9 @@ hil_t *hil_open(const char *elf_path, uint32_t freq_hz, uint32_t vcc_mv, uint32_
     h->fw.frequency = freq_hz;
     h->fw.vcc = h->fw.avcc = h->fw.aref = vcc_mv;
     avr_load_firmware(h->avr, &h->fw);
+    /* paint the SRAM: the start-up code initialises .data and .bss, so what still holds the
+     * pattern above them afterwards is stack the program never reached */
+    memset(h->avr->data + 0x100u, HIL_PAINT, DATA_END - 0x100u);
     h->avr->frequency = freq_hz;
     h->avr->vcc = h->avr->avcc = h->avr->aref = vcc_mv;
     h->avr->sleep = sleep_none;

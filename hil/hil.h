@@ -27,6 +27,9 @@ extern "C" {
 
 #define HIL_ABI_VERSION 1
 #define HIL_VECTORS 32
+/* Every SRAM byte (0x100..RAMEND) holds this at load: a stack high-water mark is the lowest
+ * address above the static data that no longer does (hil_read_data). */
+#define HIL_PAINT 0xA5u
 
 typedef struct hil hil_t;
 

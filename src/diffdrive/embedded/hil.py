@@ -66,6 +66,8 @@ __all__ = [
     "fault_names",
     "library_path",
     "path_deviation",
+    "peak_stack",
+    "static_ram_end",
     "read_sketch",
     "run_hil",
     "sil_reference",
@@ -312,6 +314,45 @@ class Emulator:
     def read_floats(self, symbol: str, count: int, offset: int = 0) -> tuple[float, ...]:
         """``count`` little-endian floats of a static variable."""
         return struct.unpack(f"<{count}f", self.read(symbol, 4 * count, offset))
+
+
+#: The byte the harness paints the SRAM with at load (``HIL_PAINT`` in ``hil/hil.h``).
+PAINT = 0xA5
+_RAM_END = 0x900  # RAMEND + 1 of the ATmega328P
+
+
+def static_ram_end(path: str | os.PathLike[str]) -> int:
+    """The first SRAM address (data space) above ``.data`` and ``.bss`` of an AVR ELF."""
+    data = Path(path).read_bytes()
+    if data[:4] != b"\x7fELF":
+        raise HILError(f"{path} is not an ELF")
+    (shoff,) = struct.unpack_from("<I", data, 32)
+    shentsize, shnum = struct.unpack_from("<HH", data, 46)
+    end = 0x100
+    for i in range(shnum):
+        _name, _type, flags, addr, _off, size = struct.unpack_from(
+            "<6I", data, shoff + i * shentsize
+        )
+        if flags & 0x2 and 0x800100 <= addr < 0x810000:  # SHF_ALLOC, in SRAM
+            end = max(end, addr - 0x800000 + size)
+    return end
+
+
+def peak_stack(emu: Emulator, elf: str | os.PathLike[str]) -> int:
+    """Deepest stack the program has used so far [bytes]: the SRAM painted at load, from
+    the end of the static data up to the first byte that no longer holds the paint.
+
+    A high-water mark: it can only miss bytes that were pushed holding the paint value.
+    """
+    start = static_ram_end(elf)
+    n = _RAM_END - start
+    buf = (ctypes.c_uint8 * n)()
+    if emu._lib.hil_read_data(emu.handle, start, buf, n) != 0:
+        raise HILError("the SRAM cannot be read")
+    for i, b in enumerate(buf):
+        if b != PAINT:
+            return n - i
+    return 0
 
 
 def elf_symbols(path: str | os.PathLike[str]) -> dict[str, tuple[int, int]]:
@@ -676,7 +717,9 @@ def simulate_hil(
         ``firmware_arrived_at`` (the first control step at which the sketch's arrival latch
         left "driving", when it has one), ``firmware_faults`` (the supervisor's latched fault
         bits at the end, :data:`FAULT_BITS`), their names and ``firmware_fault_at`` (the
-        first control step that reported one) [s].
+        first control step that reported one) [s], ``peak_stack_bytes`` (the stack's
+        high-water mark over the run, :func:`peak_stack`) and ``static_ram_bytes``
+        (``.data`` + ``.bss``).
     """
     from ..sim.stepper import PlantStepper
     from ..world.queries import world_distance_kernel
@@ -827,6 +870,7 @@ def simulate_hil(
                     stopped_at = t - idle_ms * 0.001
                     break
         stats = emu.stats()
+        stack = peak_stack(emu, elf_path(example))
     finally:
         emu.close()
 
@@ -869,6 +913,8 @@ def simulate_hil(
             "firmware_faults": fw_faults,
             "firmware_fault_names": fault_names(fw_faults),
             "firmware_fault_at": fault_at,
+            "peak_stack_bytes": stack,
+            "static_ram_bytes": static_ram_end(elf_path(example)) - 0x100,
         },
         example=example,
     )

@@ -1,0 +1,132 @@
+"""Faults injected into the emulated robot end safe (issue 12's fault suite).
+
+Every case runs an example's AVR program on simavr against the dynamic plant with one fault
+(or a harder world) and must end with no collision and either the goal reached, or both
+motors at 0 PWM with the fault reported by the firmware's supervisor within 500 ms of the
+injection. Faults are injected at 5 s, 3 s after the 2 s start delay, while driving.
+
+The table of cases and outcomes is in ``firmware/README.md``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from diffdrive.embedded import hil
+from diffdrive.embedded.hil import HILFault, HILPlant
+
+pytestmark = pytest.mark.skipif(
+    not hil.library_path().is_file() or not all(hil.elf_path(e).is_file() for e in hil.EXAMPLES),
+    reason="HIL harness or firmware ELFs not built (make -C hil check builds both)",
+)
+
+AT = 5.0  # [s] injection time
+REPORT_WITHIN = 0.5  # [s]
+
+
+def _stopped_with_fault(res, fault: str) -> None:
+    traj, st = res.trajectory, res.stats
+    assert not traj.collided
+    assert fault in st["firmware_fault_names"], st["firmware_fault_names"]
+    reported = st["firmware_fault_at"]
+    assert reported is not None
+    assert AT <= reported <= AT + REPORT_WITHIN
+    # from the report on, both motors at 0 PWM (one 1 ms record of latency at most)
+    after = traj.time > reported + 0.002
+    assert after.any()
+    assert np.all(traj.pwm[after] == 0.0)
+    # the robot came to rest where it stopped: no creep
+    assert st["firmware_stopped_at"] is not None
+
+
+@pytest.mark.parametrize(
+    ("example", "kind", "fault"),
+    [
+        ("avoid_obstacles", "ir-open", "range-open"),
+        ("avoid_obstacles", "ir-short", "range-high"),
+        ("go_to_point", "encoder-lost-right", "stall-right"),
+        ("go_to_point", "stall-left", "stall-left"),
+        ("go_to_point", "burst-right", "encoder-right"),
+    ],
+)
+def test_fault_stops_both_motors_and_is_reported(example, kind, fault):
+    res = hil.simulate_hil(example, duration=20.0, faults=[HILFault(kind, AT)])
+    _stopped_with_fault(res, fault)
+
+
+def test_ir_open_is_not_a_clear_path():
+    # 0 V would convert to "nothing in range"; the firmware must not drive on into the wall
+    res = hil.simulate_hil("avoid_obstacles", duration=60.0, faults=[HILFault("ir-open", AT)])
+    assert res.trajectory.status != "goal"  # it stopped instead
+    assert res.trajectory.path_length < 0.2
+
+
+def test_no_fault_without_one():
+    for ex in ("go_to_point", "avoid_obstacles"):
+        res = hil.simulate_hil(ex, duration=60.0)
+        assert res.stats["firmware_faults"] == 0
+        assert res.trajectory.status == "goal"
+
+
+def test_supply_sag_still_reaches_the_goal():
+    # 4.8 V: the motors get 4 % less, the ADC reference (AVcc) drops with them
+    res = hil.simulate_hil("go_to_point", duration=60.0, plant_options=HILPlant(supply=4.8))
+    assert res.stats["firmware_faults"] == 0
+    assert res.trajectory.status == "goal"
+    assert not res.trajectory.collided
+
+
+def _wall(length: float) -> tuple[dict, ...]:
+    # a wall of this length across the straight line to the goal (1, 1), centred on it
+    h = 0.5 * length / math.sqrt(2.0)
+    return ({"segment": [[0.5 - h, 0.5 + h], [0.5 + h, 0.5 - h]]},)
+
+
+def test_thesis_wall_reached_without_collision():
+    res = hil.simulate_hil("avoid_obstacles", duration=90.0)  # the 0.4 m wall of 5.1
+    assert res.trajectory.status == "goal"
+    assert not res.trajectory.collided
+    assert res.stats["firmware_faults"] == 0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="one forward beam never sees the wall's end it slides past: collision there",
+)
+def test_head_on_wall_of_0_6_m():
+    sc = hil.default_scenario("avoid_obstacles").replace(obstacles=_wall(0.6), world=None)
+    res = hil.simulate_hil("avoid_obstacles", sc, duration=120.0)
+    assert not res.trajectory.collided
+    assert res.trajectory.status == "goal" or res.stats["firmware_faults"] != 0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="forward-only wheels cannot turn inside the guard distance: it stops, unreported",
+)
+def test_wall_of_1_2_m():
+    sc = hil.default_scenario("avoid_obstacles").replace(obstacles=_wall(1.2), world=None)
+    res = hil.simulate_hil("avoid_obstacles", sc, duration=120.0)
+    assert not res.trajectory.collided
+    assert res.trajectory.status == "goal" or res.stats["firmware_faults"] != 0
+
+
+def test_memory_fits_the_budget():
+    # 1.75 KB of the 2 KB for static data and the deepest stack of a whole run
+    for ex in hil.EXAMPLES:
+        res = hil.simulate_hil(ex, duration=60.0)
+        st = res.stats
+        # main's frame, the control step's locals and an interrupt's saved registers at the
+        # least: the paint was overwritten, so the measure works
+        assert st["peak_stack_bytes"] > 40
+        assert st["static_ram_bytes"] + st["peak_stack_bytes"] <= 1792
+
+
+def test_fault_options_are_checked():
+    with pytest.raises(ValueError, match="did you mean 'ir-open'"):
+        HILFault("ir-opn")
+    with pytest.raises(ValueError, match="supply"):
+        HILPlant(supply=9.0)
