@@ -17,7 +17,7 @@ from pathlib import Path
 from diffdrive.embedded import hil
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
-from avr_size import section_sizes  # noqa: E402
+from avr_size import section_sizes
 
 FLASH_BUDGET = 24 * 1024
 RAM_BUDGET = 1792  # of the 2048 B: static data + peak stack

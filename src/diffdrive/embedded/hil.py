@@ -67,11 +67,11 @@ __all__ = [
     "library_path",
     "path_deviation",
     "peak_stack",
-    "static_ram_end",
     "read_sketch",
     "run_hil",
     "sil_reference",
     "simulate_hil",
+    "static_ram_end",
 ]
 
 #: The sketches that run in the loop.
