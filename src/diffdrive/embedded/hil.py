@@ -339,10 +339,11 @@ def static_ram_end(path: str | os.PathLike[str]) -> int:
 
 
 def peak_stack(emu: Emulator, elf: str | os.PathLike[str]) -> int:
-    """Deepest stack the program has used so far [bytes]: the SRAM painted at load, from
-    the end of the static data up to the first byte that no longer holds the paint.
+    """Return the deepest stack the program has used so far [bytes].
 
-    A high-water mark: it can only miss bytes that were pushed holding the paint value.
+    The harness paints the SRAM at load; this counts from the end of the static data up to
+    the first byte that no longer holds the paint. A high-water mark: it can only miss bytes
+    that were pushed holding the paint value.
     """
     start = static_ram_end(elf)
     n = _RAM_END - start
