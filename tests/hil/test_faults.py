@@ -130,3 +130,20 @@ def test_fault_options_are_checked():
         HILFault("ir-opn")
     with pytest.raises(ValueError, match="supply"):
         HILPlant(supply=9.0)
+
+
+def test_rough_plant_still_reaches_the_goals():
+    # a dead band of 20 PWM, 1.4 V lost in the L293D of a 4.8 V supply (the motors get 71 %
+    # of nominal), the Sharp sensor 4 cm ahead of the axle, holding each reading 38 ms, with
+    # 20 mV of noise
+    rough = HILPlant(
+        deadband=20, l293d_drop=1.4, supply=4.8, ir_mount=0.04, ir_period=0.038, ir_noise=0.02
+    )
+    for ex in hil.EXAMPLES:
+        res = hil.simulate_hil(ex, duration=90.0, plant_options=rough)
+        assert res.trajectory.status == "goal", ex
+        assert not res.trajectory.collided
+        assert res.stats["firmware_faults"] == 0
+        if ex == "go_to_pose":  # still within 5 degrees of its goal heading
+            err = math.remainder(res.trajectory.final_pose[2] - math.pi / 2, 2.0 * math.pi)
+            assert abs(err) < math.radians(5.0)

@@ -150,7 +150,7 @@ def test_reaches_goal_and_matches_sil(name, fixture, request):
     }
     sil_path, sil_stop = _sil_driven(sil)
     dev = hil.path_deviation(_driven(traj, stopped), sil_path)
-    assert dev < 0.02, f"HIL path {dev * 100:.2f} cm from the SIL path ({law})"
+    assert dev < 0.005, f"HIL path {dev * 1000:.2f} mm from the SIL path ({law})"
     # one control tick later than the simulator's first sample at t = 0, then in step
     assert abs(stopped - sil_stop - 0.1) <= 0.2
     # nothing moved before the start delay
