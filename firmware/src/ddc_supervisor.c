@@ -8,15 +8,17 @@ void ddc_supervisor_config_default(ddc_supervisor_config_t *config)
     config->stall_pwm = 120.0f;
     config->stall_samples = 3;
     config->rest_samples = 5;
+    config->blocked_samples = 10;
     config->ir_adc_min = 20;  /* 0.1 V of 5 V in 1024 counts */
     config->ir_adc_max = 655; /* 3.2 V */
     config->ir_stuck_travel = 0.15f;
     config->ir_adc_far = 82; /* 0.4 V: the 1.5 m end of the rated branch */
 }
 
-void ddc_supervisor_reset(ddc_supervisor_t *state, uint8_t initial_faults)
+void ddc_supervisor_reset(ddc_supervisor_t *state, uint16_t initial_faults)
 {
     state->faults = initial_faults;
+    state->blocked = 0;
     state->stall_count[DDC_LEFT] = 0;
     state->stall_count[DDC_RIGHT] = 0;
     state->last_pwm[DDC_LEFT] = 0;
@@ -33,8 +35,8 @@ void ddc_supervisor_reset(ddc_supervisor_t *state, uint8_t initial_faults)
     state->ir_travel = 0.0f;
 }
 
-uint8_t ddc_supervisor_encoders(const ddc_supervisor_config_t *config, ddc_supervisor_t *state,
-                                const uint16_t counts[2], float dt, float ticks[2])
+uint16_t ddc_supervisor_encoders(const ddc_supervisor_config_t *config, ddc_supervisor_t *state,
+                                 const uint16_t counts[2], float dt, float ticks[2])
 {
     float most = config->max_tick_rate * dt;
     int i;
@@ -42,7 +44,7 @@ uint8_t ddc_supervisor_encoders(const ddc_supervisor_config_t *config, ddc_super
         int16_t pwm = state->last_pwm[i];
         float n = (float)counts[i];
         if (n > most) {
-            state->faults |= (uint8_t)(DDC_FAULT_ENCODER_LEFT << i);
+            state->faults |= (uint16_t)(DDC_FAULT_ENCODER_LEFT << i);
             n = 0.0f;
         }
         if (state->direction[i] < 0) {
@@ -73,7 +75,7 @@ uint8_t ddc_supervisor_encoders(const ddc_supervisor_config_t *config, ddc_super
                 ++state->stall_count[i];
             }
             if (state->stall_count[i] >= config->stall_samples) {
-                state->faults |= (uint8_t)(DDC_FAULT_STALL_LEFT << i);
+                state->faults |= (uint16_t)(DDC_FAULT_STALL_LEFT << i);
             }
         } else {
             state->stall_count[i] = 0;
@@ -82,8 +84,8 @@ uint8_t ddc_supervisor_encoders(const ddc_supervisor_config_t *config, ddc_super
     return state->faults;
 }
 
-uint8_t ddc_supervisor_range(const ddc_supervisor_config_t *config, ddc_supervisor_t *state,
-                             uint16_t adc, float travel)
+uint16_t ddc_supervisor_range(const ddc_supervisor_config_t *config, ddc_supervisor_t *state,
+                              uint16_t adc, float travel)
 {
     if (adc < config->ir_adc_min) {
         state->faults |= DDC_FAULT_RANGE_OPEN;
@@ -101,8 +103,8 @@ uint8_t ddc_supervisor_range(const ddc_supervisor_config_t *config, ddc_supervis
     return state->faults;
 }
 
-uint8_t ddc_supervisor_drive(ddc_supervisor_t *state, const int16_t pwm[2],
-                             const float requests[2], int16_t out[2])
+uint16_t ddc_supervisor_drive(ddc_supervisor_t *state, const int16_t pwm[2],
+                              const float requests[2], int16_t out[2])
 {
     int i;
     for (i = 0; i < 2; ++i) {
@@ -117,6 +119,20 @@ uint8_t ddc_supervisor_drive(ddc_supervisor_t *state, const int16_t pwm[2],
         }
         out[i] = duty;
         state->last_pwm[i] = duty;
+    }
+    return state->faults;
+}
+
+uint16_t ddc_supervisor_guard(const ddc_supervisor_config_t *config, ddc_supervisor_t *state,
+                              uint8_t held)
+{
+    if (!held) {
+        state->blocked = 0;
+    } else if (state->blocked < 255u) {
+        ++state->blocked;
+    }
+    if (state->blocked >= config->blocked_samples) {
+        state->faults |= DDC_FAULT_BLOCKED;
     }
     return state->faults;
 }

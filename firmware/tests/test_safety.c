@@ -386,3 +386,20 @@ void test_supervisor_range_faults(void)
     }
     CHECK(st.faults == 0);
 }
+
+void test_supervisor_blocked(void)
+{
+    ddc_supervisor_config_t cfg;
+    ddc_supervisor_t st;
+    int k;
+    ddc_supervisor_config_default(&cfg);
+    ddc_supervisor_reset(&st, 0);
+    /* 9 samples held, one free: the count starts again; then 10 in a row is blocked */
+    for (k = 0; k < 9; ++k) {
+        CHECK(ddc_supervisor_guard(&cfg, &st, 1) == 0);
+    }
+    CHECK(ddc_supervisor_guard(&cfg, &st, 0) == 0);
+    for (k = 1; k <= 10; ++k) {
+        CHECK((ddc_supervisor_guard(&cfg, &st, 1) == DDC_FAULT_BLOCKED) == (k == 10));
+    }
+}

@@ -46,7 +46,8 @@
     X(test_supervisor_no_stall_while_reversing)                                                        \
     X(test_supervisor_encoder_glitch)                                                      \
     X(test_supervisor_stall_stops_motors)                                                  \
-    X(test_supervisor_range_faults)
+    X(test_supervisor_range_faults)                                                        \
+    X(test_supervisor_blocked)
 
 #define DDC_DECLARE_TEST(name) void name(void);
 DDC_TEST_CASES(DDC_DECLARE_TEST)

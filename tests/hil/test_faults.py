@@ -103,15 +103,18 @@ def test_head_on_wall_of_0_6_m():
     assert res.trajectory.status == "goal" or res.stats["firmware_faults"] != 0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="forward-only wheels cannot turn inside the guard distance: it stops, unreported",
-)
-def test_wall_of_1_2_m():
+def test_wall_of_1_2_m_ends_blocked_and_reported():
+    # a forward-only robot facing the wall inside the guard distance cannot turn away
+    # without approaching it: the guard holds it still, and after 1 s the supervisor says
+    # so (blocked) and both motors stay off. Safe, but the goal is not reached.
     sc = hil.default_scenario("avoid_obstacles").replace(obstacles=_wall(1.2), world=None)
     res = hil.simulate_hil("avoid_obstacles", sc, duration=120.0)
-    assert not res.trajectory.collided
-    assert res.trajectory.status == "goal" or res.stats["firmware_faults"] != 0
+    traj, st = res.trajectory, res.stats
+    assert not traj.collided
+    assert st["firmware_fault_names"] == ["blocked"]
+    after = traj.time > st["firmware_fault_at"] + 0.002
+    assert after.any()
+    assert np.all(traj.pwm[after] == 0.0)
 
 
 def test_memory_fits_the_budget():

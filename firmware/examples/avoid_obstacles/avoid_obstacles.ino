@@ -21,8 +21,9 @@
  * RELEASE_RADIUS. The supervisor latches a fault and holds both motors off on an encoder
  * glitch, a stalled wheel or lost encoder, and on an implausible range sensor: 0 V (open,
  * which must not read as a clear path), above what it can output (shorted to 5 V), or a
- * reading frozen while the robot moves. The hardware watchdog resets a hung loop, and
- * after a watchdog reset the robot stays stopped.
+ * reading frozen while the robot moves, and when the guard has held it still for a second
+ * (it cannot turn away from what is ahead without moving towards it). The hardware
+ * watchdog resets a hung loop, and after a watchdog reset the robot stays stopped.
  *
  * Differences from listing A.3, on purpose: the IR count is converted to a distance by the
  * sensor's characteristic, with "too close" and "out of range" told apart (too close is an
@@ -187,6 +188,7 @@ void loop()
         }
         ddc_wheels_to_twist(speeds, WHEEL_RADIUS, WHEEL_SEPARATION, &actual);
         allowed = ddc_avoid_guard_speed(&behaviour.limits, &ahead, 1, &pose, actual.v);
+        ddc_supervisor_guard(&safety, &supervisor, (uint8_t)(allowed <= 0.0f && actual.v > 0.0f));
         if (actual.v > 0.0f && allowed < actual.v) {
             float k = allowed / actual.v;
             cmd.v *= k;

@@ -110,6 +110,7 @@ FAULT_BITS = {
     0x20: "range-high",
     0x40: "range-stuck",
     0x80: "watchdog",
+    0x100: "blocked",
 }
 
 
@@ -839,7 +840,7 @@ def simulate_hil(
                 if has_arrival and arrived_at is None and emu.read("arrival", 1)[0] != 0:
                     arrived_at = t
                 if has_supervisor:
-                    now = emu.read("supervisor", 1)[0]
+                    now = int.from_bytes(emu.read("supervisor", 2), "little")
                     if now and not fw_faults:
                         fault_at = t
                     fw_faults = now
