@@ -9,6 +9,7 @@ single-channel encoders and the firmware wheel PI on the same dynamic plant.
 
 from __future__ import annotations
 
+import ctypes
 import json
 import math
 
@@ -224,3 +225,18 @@ def test_run_hil_writes_run_files(tmp_path):
 def test_kinematic_scenario_is_refused():
     with pytest.raises(ValueError, match=r"robot\.model must be 'dynamic'"):
         hil.simulate_hil("go_to_point", "go-to-point", duration=1.0)
+
+
+def test_watchdog_is_armed():
+    # ATmega328P datasheet: WDTCSR at data address 0x60; WDE is bit 3, the prescaler bits
+    # WDP3..0 are bits 5, 2..0. WDTO_500MS is WDP2 | WDP0 (64 k cycles of the 128 kHz
+    # oscillator, 0.5 s), system reset mode: WDE set, WDIE (bit 6) clear.
+    with hil.Emulator(hil.elf_path("go_to_point")) as emu:
+        for _ in range(300):
+            emu.step(0, 0)
+        buf = (ctypes.c_uint8 * 1)()
+        assert emu._lib.hil_read_data(emu.handle, 0x60, buf, 1) == 0
+        wdtcsr = buf[0]
+    assert wdtcsr & 0x08  # WDE
+    assert not wdtcsr & 0x40  # WDIE: reset, not interrupt
+    assert wdtcsr & 0x27 == 0x05  # WDP2 | WDP0
