@@ -21,6 +21,7 @@
 #include "ddc_posture.h"
 #include "ddc_supervisor.h"
 #include "ddc_switching.h"
+#include "ddc_tracking.h"
 #include "ddc_types.h"
 #include "ddc_wheel_pi.h"
 

@@ -44,7 +44,14 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..observation import FLAG_NONE, FLAG_TOO_CLOSE, READING_FIELDS, reading_point
+from ..observation import (
+    FLAG_NONE,
+    FLAG_TOO_CLOSE,
+    N_READINGS_AT,
+    READING_FIELDS,
+    READINGS_AT,
+    reading_point,
+)
 from ..params import ParameterError, check_nonnegative
 
 __all__ = [
@@ -104,7 +111,7 @@ def obstacle_point(
     obs: NDArray[np.float64], i: int, x: float, y: float, theta: float
 ) -> tuple[float, float, bool]:  # pragma: no cover - compiled
     """World point of reading ``i`` and whether there is one (see the module notes)."""
-    base = 1 + READING_FIELDS * i
+    base = READINGS_AT + READING_FIELDS * i
     flag = obs[base + 4]
     if flag == FLAG_NONE or not obs[base] < math.inf:
         return 0.0, 0.0, False
@@ -125,7 +132,7 @@ def nearest_obstacle(
     ``d_o`` is ``inf`` (and the point ``(0, 0)``) when nothing is seen.
     """
     best, bx, by = math.inf, 0.0, 0.0
-    for i in range(int(obs[0])):
+    for i in range(int(obs[N_READINGS_AT])):
         px, py, ok = obstacle_point(obs, i, x, y, theta)
         if ok:
             d = math.hypot(px - x, py - y)
@@ -148,7 +155,7 @@ def guard_speed(
     if d_guard <= 0.0:
         return v
     gain = params[P_GUARD_GAIN]
-    for i in range(int(obs[0])):
+    for i in range(int(obs[N_READINGS_AT])):
         px, py, ok = obstacle_point(obs, i, x, y, theta)
         if not ok:
             continue

@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
+from ..law import command
 from ..params import ParameterError
 from ..robot import Robot
 from ..scenarios import load_scenario
@@ -1090,7 +1091,7 @@ class _SketchLoop:
         self.arrived = False
 
     def __call__(self, t: float, pose: Any, goal: Any) -> tuple[float, float]:
-        v, w = self.law(t, pose, goal, self.k.tick)
+        v, w = command(self.law, t, pose, goal, self.k.tick)[:2]
         d = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
         if self.posture:
             stopped = int(self.law.state[-1]) == 3
