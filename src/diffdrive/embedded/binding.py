@@ -71,6 +71,7 @@ _CONFIGS = {
     "path": "diffdrive.controllers.path:PathConfig",
     "switching": "diffdrive.behaviours.switching:SwitchingConfig",
     "boundary": "diffdrive.behaviours.boundary:BoundaryFollowingConfig",
+    "tracking": "diffdrive.controllers.tracking:TrackingConfig",
 }
 
 
@@ -199,6 +200,7 @@ def _config(core: Core, kind: str, params: Sequence[float]) -> Any:
         "path": "ddc_path_config_t *",
         "switching": "ddc_switching_config_t *",
         "boundary": "ddc_boundary_config_t *",
+        "tracking": "ddc_tracking_config_t *",
     }[kind]
     cfg = core.ffi.new(c_type)
     _fill(cfg, core.plans[kind], params)
@@ -410,6 +412,30 @@ class CartesianC(_Unit):
         self._set_pose(x, y, theta)
         self._point.x, self._point.y = gx, gy
         self._lib.ddc_cartesian_step(self.config, self._pose, self._point, self._cmd)
+        return float(self._cmd.v), float(self._cmd.omega)
+
+
+class TrackingC(_Unit):
+    """The C tracking law (``ddc_tracking_step``): the Kanayama law on its reference.
+
+    Parameters
+    ----------
+    params : sequence of float
+        ``TrackingConfig(...).pack()`` (10 values).
+    """
+
+    def __init__(self, params: Iterable[float]) -> None:
+        p = _floats(params, 10, "TrackingConfig")
+        super().__init__()
+        self.config = _config(self._core, "tracking", p)
+
+    def reset(self) -> None:
+        """Nothing to clear: the law is a function of the time and the pose."""
+
+    def step(self, t: float, x: float, y: float, theta: float) -> tuple[float, float]:
+        """Return ``(v [m/s], omega [rad/s])`` at time ``t`` [s] for pose ``(x, y, theta)``."""
+        self._set_pose(x, y, theta)
+        self._lib.ddc_tracking_step(self.config, t, self._pose, self._cmd)
         return float(self._cmd.v), float(self._cmd.omega)
 
 

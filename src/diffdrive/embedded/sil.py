@@ -37,6 +37,7 @@ from ..behaviours.switching import SWITCHING_MODES, SwitchingConfig
 from ..controllers.cartesian import CartesianConfig
 from ..controllers.path import PathConfig
 from ..controllers.posture import PostureConfig
+from ..controllers.tracking import TrackingConfig
 from ..law import Command, Law, Observation, goal_vector, state_size
 from ..registry import ControllerSpec, get_controller, register
 from . import binding as firmware
@@ -48,6 +49,7 @@ __all__ = [
     "FirmwarePath",
     "FirmwarePosture",
     "FirmwareSwitching",
+    "FirmwareTracking",
 ]
 
 
@@ -180,6 +182,19 @@ class FirmwareCartesian(FirmwareController):
         return self._c.step(x, y, theta, float(goal[0]), float(goal[1]))
 
 
+class FirmwareTracking(FirmwareController):
+    """``firmware.tracking``: the C tracking law (``ddc_tracking_step``); the goal is ignored."""
+
+    def _setup(self) -> None:
+        self._c = firmware.TrackingC(self.params)
+
+    def __call__(self, obs: Observation) -> Command:
+        """The command at the observation's time for its pose."""
+        p = np.asarray(obs.pose, dtype=float)
+        v, w = self._c.step(float(obs.t), float(p[0]), float(p[1]), wrap_angle(float(p[2])))
+        return Command(v, w, 0)
+
+
 class FirmwarePosture(FirmwareController):
     """``firmware.posture``: the C running-reference posture law (``ddc_posture_step``)."""
 
@@ -231,6 +246,7 @@ _ENTRIES: tuple[tuple[str, type, type[FirmwareController], str], ...] = (
     ("firmware.cartesian", CartesianConfig, FirmwareCartesian, "the C cartesian law, in the loop"),
     ("firmware.posture", PostureConfig, FirmwarePosture, "the C posture law, in the loop"),
     ("firmware.path", PathConfig, FirmwarePath, "the C waypoint tracker, in the loop"),
+    ("firmware.tracking", TrackingConfig, FirmwareTracking, "the C tracking law, in the loop"),
     (
         "firmware.switching",
         SwitchingConfig,
