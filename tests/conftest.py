@@ -8,6 +8,9 @@ import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
+# the coverage-guided fuzzer (make fuzz) needs atheris, an optional extra: not a test module
+collect_ignore_glob = ["fuzz/*.py"]
+
 
 @pytest.fixture
 def cartesian():
