@@ -640,6 +640,10 @@ def _build_parser() -> argparse.ArgumentParser:
             "controller.k_theta=0.5:1:3 --json",
         ],
         "check": ["diffdrive check my.yaml", "diffdrive check my.yaml --json"],
+        "calibrate": [
+            "diffdrive calibrate cw1.csv cw2.csv ccw1.csv ccw2.csv",
+            "diffdrive calibrate out/umbmark-*/trajectory.csv --side 1.0 --json",
+        ],
     }
 
     def add(name: str, **kwargs: Any) -> argparse.ArgumentParser:
