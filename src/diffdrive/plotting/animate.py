@@ -10,15 +10,25 @@ the recorded trajectory, evenly spaced, at most ``max_frames`` of them.
 
 GIFs are written through Pillow, MP4s through ffmpeg (when it is installed). Figures are
 plain :class:`matplotlib.figure.Figure` objects on the Agg canvas: no pyplot, no display.
+
+In a notebook, :func:`inline` (``Trajectory.animate()``) returns an :class:`InlineAnimation`
+that plays in the cell with no matplotlib backend chosen: an HTML5 ``<video>`` with the H.264
+MP4 embedded as base64 when ffmpeg is installed (a few hundred KiB, and the browser's own
+player), otherwise matplotlib's JavaScript player with every frame embedded as a PNG (needs
+nothing but matplotlib, about ten times larger).
 """
 
 from __future__ import annotations
 
+import base64
 import math
 import os
 import shutil
+import tempfile
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -27,10 +37,22 @@ from numpy.typing import NDArray
 from ..files import atomic_target
 from ..params import ParameterError
 
-__all__ = ["ANIMATION_SUFFIXES", "AnimationError", "animate", "frame_indices", "mode_labels"]
+__all__ = [
+    "ANIMATION_SUFFIXES",
+    "INLINE_KINDS",
+    "AnimationError",
+    "InlineAnimation",
+    "animate",
+    "frame_indices",
+    "inline",
+    "mode_labels",
+]
 
 #: Output formats by file suffix.
 ANIMATION_SUFFIXES = (".gif", ".mp4")
+
+#: What :func:`inline` can embed: an HTML5 video (through ffmpeg) or a JavaScript player.
+INLINE_KINDS = ("video", "jshtml")
 
 _FFMPEG_HINT = (
     "ffmpeg is not installed (not found on PATH), so an .mp4 cannot be written; install it "
@@ -297,11 +319,7 @@ def animate(
     from ..sim import Scenario, simulate
 
     path = Path(out_path)
-    if isinstance(fps, bool) or not isinstance(fps, int) or fps < 1:
-        raise AnimationError(f"fps must be a whole number >= 1, got {fps!r}")
-    if not (size > 0 and dpi > 0):
-        raise AnimationError(f"size and dpi must be positive, got {size!r} and {dpi!r}")
-    frame_indices(1, max_frames)  # validates max_frames
+    _check_options(fps, max_frames, size, dpi)
     writer = _writer(path, fps)
     if isinstance(scenario_or_name, Scenario):
         if overrides:
@@ -314,6 +332,161 @@ def animate(
     with atomic_target(path) as tmp:
         _render(scenario, traj, tmp, writer, max_frames, size, dpi)
     return path
+
+
+def _check_options(fps: Any, max_frames: Any, size: Any, dpi: Any) -> None:
+    if isinstance(fps, bool) or not isinstance(fps, int) or fps < 1:
+        raise AnimationError(f"fps must be a whole number >= 1, got {fps!r}")
+    try:
+        positive = bool(size > 0 and dpi > 0)
+    except TypeError:
+        positive = False
+    if not positive:
+        raise AnimationError(f"size and dpi must be positive, got {size!r} and {dpi!r}")
+    frame_indices(1, max_frames)  # validates max_frames
+
+
+@dataclass(frozen=True)
+class InlineAnimation:
+    """An animation that plays in a Jupyter cell (the value of :meth:`Trajectory.animate`).
+
+    Attributes
+    ----------
+    kind : {"video", "jshtml"}
+        ``"video"``: an HTML5 ``<video>`` with the H.264 MP4 embedded as base64;
+        ``"jshtml"``: matplotlib's JavaScript player with the frames embedded as PNGs.
+    html : str
+        The self-contained HTML (what the notebook shows).
+    frames : int
+        Number of frames.
+    fps : int
+        Frames per second.
+    """
+
+    kind: str
+    html: str
+    frames: int
+    fps: int
+
+    def _repr_html_(self) -> str:
+        return self.html
+
+    def __repr__(self) -> str:
+        return (
+            f"InlineAnimation({self.kind}, {self.frames} frames at {self.fps} fps, "
+            f"{len(self.html) // 1024} KiB)"
+        )
+
+
+def _stand_in(traj: Any) -> Any:
+    """What the renderer reads of a scenario, for a trajectory shown without its scenario."""
+    from ..robot import Robot
+    from ..world import World
+
+    return SimpleNamespace(
+        robot=Robot(),
+        world=World.from_spec([]),
+        sensors=(),
+        controller=None,
+        name=traj.scenario,
+        estimation=None,
+    )
+
+
+def _check_matches(traj: Any, scenario: Any) -> None:
+    """Fail when ``scenario`` cannot be the one ``traj`` was run from (goal or sensors)."""
+    if tuple(scenario.goal) != tuple(traj.goal):
+        raise AnimationError(
+            f"the scenario's goal {tuple(scenario.goal)} is not the trajectory's "
+            f"{tuple(traj.goal)}: pass the scenario the trajectory was run from"
+        )
+    k = len(_flat_sensors(scenario.sensors)[0])
+    n = 0 if traj.ranges is None else traj.ranges.shape[1]
+    if k != n:
+        raise AnimationError(
+            f"the scenario has {k} range sensors, the trajectory recorded {n}: pass the "
+            "scenario the trajectory was run from"
+        )
+
+
+def inline(
+    traj: Any,
+    scenario: Any = None,
+    *,
+    kind: str | None = None,
+    fps: int = 20,
+    max_frames: int = 150,
+    size: float = 4.0,
+    dpi: int = 80,
+) -> InlineAnimation:
+    """An animation of a recorded run that plays inline in Jupyter.
+
+    Nothing is simulated again: the frames are samples of ``traj``.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run to show.
+    scenario : Scenario, optional
+        The scenario ``traj`` was run from: its obstacles, sensors' beams, robot dimensions
+        and beacons are drawn. Without it, the robot is drawn with the default
+        :class:`~diffdrive.robot.Robot` dimensions in an empty world.
+    kind : {"video", "jshtml"}, optional
+        Force one kind (``"video"`` needs ffmpeg); by default a video when ffmpeg is on
+        ``PATH``, else the JavaScript player.
+    fps, max_frames, size, dpi :
+        As for :func:`animate` (``size`` [in]); at most ``max_frames`` frames, evenly spaced.
+
+    Returns
+    -------
+    InlineAnimation
+        Shown by Jupyter through its ``_repr_html_``.
+
+    Raises
+    ------
+    AnimationError
+        For a bad option, ``kind="video"`` without ffmpeg, or a scenario that does not match
+        the trajectory (another goal or another number of range sensors).
+    """
+    from matplotlib import animation
+
+    from ..sim import Scenario, Trajectory
+
+    if not isinstance(traj, Trajectory):
+        raise AnimationError(f"inline() takes a Trajectory, got {type(traj).__name__}")
+    if scenario is not None and not isinstance(scenario, Scenario):
+        raise AnimationError(f"scenario must be a Scenario or None, got {type(scenario).__name__}")
+    if kind is not None and kind not in INLINE_KINDS:
+        raise AnimationError(f"kind must be one of {', '.join(INLINE_KINDS)}, got {kind!r}")
+    _check_options(fps, max_frames, size, dpi)
+    if len(traj.time) == 0:
+        raise AnimationError("the trajectory has no recorded samples to animate")
+    if scenario is None:
+        scenario = _stand_in(traj)
+    else:
+        _check_matches(traj, scenario)
+    has_ffmpeg = shutil.which("ffmpeg") is not None
+    if kind == "video" and not has_ffmpeg:
+        raise AnimationError(_FFMPEG_HINT.replace("an .mp4", "a video"))
+    chosen = kind or ("video" if has_ffmpeg else "jshtml")
+    frames = len(frame_indices(len(traj.time), max_frames))
+    with tempfile.TemporaryDirectory(prefix="diffdrive-anim-") as tmp:
+        if chosen == "video":
+            target = Path(tmp) / "run.mp4"
+            _render(scenario, traj, target, _writer(target, fps), max_frames, size, dpi)
+            data = base64.b64encode(target.read_bytes()).decode("ascii")
+            html = (
+                "<video class='diffdrive-animation' controls autoplay loop muted playsinline>"
+                f"<source type='video/mp4' src='data:video/mp4;base64,{data}'></video>"
+            )
+        else:
+            target = Path(tmp) / "run.html"
+            writer = animation.HTMLWriter(
+                fps=fps, embed_frames=True, default_mode="loop", embed_limit=math.inf
+            )
+            _render(scenario, traj, target, writer, max_frames, size, dpi)
+            html = target.read_text(encoding="utf-8")
+    return InlineAnimation(kind=chosen, html=html, frames=frames, fps=fps)
 
 
 def _first_run(name: str, overrides: list[str]) -> Any:

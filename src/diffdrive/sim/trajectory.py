@@ -285,6 +285,36 @@ class Trajectory:
         _show_figures_inline()
         return fig
 
+    def animate(self, scenario: Any = None, **kwargs: Any) -> Any:
+        """An animation of the run that plays inline in Jupyter.
+
+        Parameters
+        ----------
+        scenario : Scenario, optional
+            The scenario this trajectory was run from, so that its obstacles, sensor beams
+            and robot are drawn; without it the default robot moves in an empty world.
+        **kwargs
+            ``kind`` (``"video"`` or ``"jshtml"``), ``fps``, ``max_frames``, ``size`` [in],
+            ``dpi``: see :func:`diffdrive.plotting.animate.inline`.
+
+        Returns
+        -------
+        diffdrive.plotting.animate.InlineAnimation
+            An HTML5 video when ffmpeg is installed, else matplotlib's JavaScript player;
+            the notebook shows it as the value of a cell, with no backend to choose.
+
+        Examples
+        --------
+        >>> from diffdrive.controllers import make_controller
+        >>> from diffdrive.sim import Scenario, simulate
+        >>> sc = Scenario(make_controller("cartesian", k_s=0.4, k_theta=0.5), goal=(0.5, 0.2))
+        >>> simulate(sc).animate(sc, kind="jshtml", max_frames=3, size=1.0, dpi=40).frames
+        3
+        """
+        from ..plotting.animate import inline
+
+        return inline(self, scenario, **kwargs)
+
     def _repr_html_(self) -> str:
         """A compact summary table for Jupyter."""
         import html
