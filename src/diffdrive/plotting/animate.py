@@ -11,11 +11,12 @@ the recorded trajectory, evenly spaced, at most ``max_frames`` of them.
 GIFs are written through Pillow, MP4s through ffmpeg (when it is installed). Figures are
 plain :class:`matplotlib.figure.Figure` objects on the Agg canvas: no pyplot, no display.
 
-In a notebook, :func:`inline` (``Trajectory.animate()``) returns an :class:`InlineAnimation`
-that plays in the cell with no matplotlib backend chosen: an HTML5 ``<video>`` with the H.264
-MP4 embedded as base64 when ffmpeg is installed (a few hundred KiB, and the browser's own
-player), otherwise matplotlib's JavaScript player with every frame embedded as a PNG (needs
-nothing but matplotlib, about ten times larger).
+In a notebook, :func:`inline` (:meth:`diffdrive.sim.Trajectory.animate`) returns an
+:class:`InlineAnimation` that plays in the cell with no matplotlib backend chosen: an HTML5
+``<video>`` with the H.264 MP4 embedded as base64 when ffmpeg is installed (small, and the
+browser's own player with seeking), otherwise matplotlib's JavaScript player with every
+frame embedded as a PNG (needs nothing but matplotlib; for 150 frames of ``go-to-point``
+2.7 MiB against the video's 40 KiB).
 """
 
 from __future__ import annotations
@@ -348,7 +349,7 @@ def _check_options(fps: Any, max_frames: Any, size: Any, dpi: Any) -> None:
 
 @dataclass(frozen=True)
 class InlineAnimation:
-    """An animation that plays in a Jupyter cell (the value of :meth:`Trajectory.animate`).
+    """An animation that plays in a Jupyter cell (what ``Trajectory.animate()`` returns).
 
     Attributes
     ----------
