@@ -119,6 +119,15 @@ def test_the_tuner_resimulates_on_a_slider_change():
     direct = simulate(_scenario(k_s=0.8))
     assert tuner.trajectory.final_pose == direct.final_pose
     assert tuner.message == ""
+    # v_max is "no limit" (inf) by default: its slider is off until the switch is cleared
+    vmax = tuner.controls["v_max"]
+    vmax.value = 0.1
+    assert tuner.scenario.controller.config.v_max == math.inf
+    vmax._no_limit.value = False
+    assert tuner.scenario.controller.config.v_max == pytest.approx(0.1)
+    # at 0.1 m/s until k_s d = v_max (d = 0.125 m): 0.875 / 0.1 = 8.75 s, then the exponential
+    # tail ln(0.125 / 0.01) / 0.8 = 3.16 s
+    assert tuner.trajectory.time_to_goal == pytest.approx(8.75 + math.log(12.5) / 0.8, rel=0.05)
     # k_theta <= k_s: the law's warning (eq 4.33) is shown, the run still made
     tuner.controls["k_theta"].value = 0.5
     assert "4.33" in tuner.message
