@@ -68,7 +68,7 @@ def billion_laughs(levels=9, fan=9):
         ("x: !!python/object:os.system [echo]\n" + BASE, r"not valid YAML"),
         (
             "sensors: [{type: ring, count: 100000000, sensor: {type: ultrasonic}}]\n" + BASE,
-            r"sensors\[0\]\.count: 100,000,000 sensors in all is more than the 32",
+            r"sensors\[0\]\.count: 100,000,000 sensors in all is more than the 262,176",
         ),
         ("sensors: [{type: nearest}]\nsweep: {controller.k_s: [0.1, 0.2]}\n" + BASE, None),
     ],

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .jobs import FigureResult, Verdict, figure, save_figure_files
+from .jobs import FigureResult, Row, Verdict, figure, save_figure_files
 
 __all__: list[str] = []
 
@@ -71,6 +71,13 @@ def fig_6_1(out: Path) -> FigureResult:
             "ekf_error_max_m": round(float(est.max()), 4),
             "path_length_m": round(float(tr.path_length), 2),
         },
+        rows=[
+            Row("position error at the end, odometry", "m", float(odo[-1]), case="odometry"),
+            Row("largest position error, odometry", "m", float(odo.max()), case="odometry"),
+            Row("position error at the end, EKF", "m", float(est[-1]), case="EKF, 4 beacons"),
+            Row("largest position error, EKF", "m", float(est.max()), case="EKF, 4 beacons"),
+            Row("path length", "m", float(tr.path_length)),
+        ],
         verdict=verdict,
         explanation=(
             f"Odometry ends {odo[-1]:.2f} m off (at most {odo.max():.2f} m) while the EKF "
@@ -97,6 +104,11 @@ def fig_6_2(out: Path) -> FigureResult:
             "pf_error_final_m": round(float(est[-1]), 4),
             "pf_error_max_m": round(float(est.max()), 4),
         },
+        rows=[
+            Row("position error at the end, odometry", "m", float(odo[-1]), case="odometry"),
+            Row("position error at the end, particle filter", "m", float(est[-1]), case="PF"),
+            Row("largest position error, particle filter", "m", float(est.max()), case="PF"),
+        ],
         verdict="new",
         explanation=f"Odometry ends {odo[-1]:.2f} m off; the particle filter stays within "
         f"{est.max() * 100:.1f} cm.",
@@ -122,6 +134,11 @@ def fig_6_3(out: Path) -> FigureResult:
             "found_within_5cm_at_s": None if found is None else round(float(found), 2),
             "error_after_5s_max_m": round(float(est[tr.time > 5.0].max()), 4),
         },
+        rows=[
+            Row("estimate's error at the start", "m", float(est[0])),
+            Row("time until within 5 cm", "s", None if found is None else float(found)),
+            Row("largest error after 5 s", "m", float(est[tr.time > 5.0].max())),
+        ],
         verdict="new",
         explanation="Found (within 5 cm) after "
         + ("never" if found is None else f"{found:.2f} s")
@@ -173,6 +190,26 @@ def fig_6_4(out: Path) -> FigureResult:
             "end_error_before_m": round(cal.max_error_before, 4),
             "end_error_after_m": round(cal.max_error_after, 5),
         },
+        rows=[
+            Row(
+                "wheel-diameter ratio E_d",
+                "1",
+                float(cal.diameter_ratio),
+                thesis=float(ed_true),
+                tol_rel=0.002,
+                source="injected",
+            ),
+            Row(
+                "separation factor E_b",
+                "1",
+                float(cal.separation_factor),
+                thesis=float(eb_true),
+                tol_rel=0.002,
+                source="injected",
+            ),
+            Row("largest end-point error before", "m", float(cal.max_error_before)),
+            Row("largest end-point error with the corrections", "m", float(cal.max_error_after)),
+        ],
         verdict="agrees" if max(abs(err_d), abs(err_b)) < 0.002 else "differs",
         explanation=f"Recovered E_d = {cal.diameter_ratio:.5f} (injected {ed_true:.5f}) and "
         f"E_b = {cal.separation_factor:.5f} (injected {eb_true}); the paper's first-order "
