@@ -89,6 +89,7 @@ REC_COLUMNS = (
 )
 N_REC = len(REC_COLUMNS)  # then one column per range reading: range_0, range_1, ...
 SENSE_COUNTER = 1 << 40  # counter space of the sensor noise (the plant uses k * 16 + ...)
+MISS_COUNTER = 1 << 41  # keys of the missed-tick streams of steps with more than 4 edges
 MAX_EVENTS = 4096
 
 
@@ -192,9 +193,15 @@ def _encoder(
     st[idx_pos] = frac - whole
     n = int(whole)
     if p[P_MISS] > 0.0:
+        # one independent draw per edge: the step's four counters for the first four edges,
+        # then a stream of this encoder step's own (keyed from MISS_COUNTER + counter)
+        sub = np.uint64(0)
+        if abs(n) > 4:
+            sub = np.uint64(uniform(key, MISS_COUNTER + counter) * 9007199254740992.0)
         kept = 0
         for j in range(abs(n)):
-            if uniform(key, counter + (j % 4)) >= p[P_MISS]:
+            u = uniform(key, counter + j) if j < 4 else uniform(sub, j)
+            if u >= p[P_MISS]:
                 kept += 1
         n = kept if n > 0 else -kept
     if p[P_ENC] == 0.0:
