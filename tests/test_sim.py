@@ -326,22 +326,53 @@ def test_continuous_wheel_pi_removes_the_steady_state_error():
     assert tr.wheel_speed[-1, 0] == pytest.approx(0.05 / 0.019, rel=0.01)
 
 
-def test_plant_stepper_matches_the_simulator_under_the_same_pwm():
-    # a constant full-duty run through the stepper equals the simulator's dynamic model
-    # with the firmware wheel loop when the PI is pinned at full duty
+def test_plant_stepper_follows_the_motor_equations_under_constant_pwm():
+    # Constant duties 255 and 127 for 3 s on a motor with k_t = k_b = 0.5, R_a = 1 ohm,
+    # L_a = 0.1 mH, J = 0.1, B = 0, gear 1 (eqs 3.5-3.8): x = (omega, i),
+    # x' = A x + b e_a with A = [[-B/J, k_t/J], [-k_b/L_a, -R_a/L_a]], b = [0, 1/L_a] and
+    # e_a = duty / 255 * 6 V. From rest the exact solution is x(t) = x_ss + e^{At} (0 - x_ss),
+    # x_ss = -A^-1 b e_a (omega_ss = e_a / k_b when B = 0), and the wheel turns by
+    # int_0^T omega = [x_ss T + A^-1 (e^{AT} - I)(0 - x_ss)]_0. The plant steps the motor
+    # exactly (zero-order hold), so the speeds at T agree to rounding; the angle is summed
+    # per step, so it agrees to within omega * dt / 2 of the integral.
+    from scipy.linalg import expm
+
+    from diffdrive.motors import MotorParams
     from diffdrive.sim.stepper import PlantStepper
 
-    stepper = PlantStepper(Robot(model="dynamic", encoder="quadrature"), (0.0, 0.0, 0.0))
-    total = [0, 0]
-    for _ in range(3000):
-        el, er = stepper.step(255, 200)
-        total[0] += el
-        total[1] += er
-    # 3 s of unequal duty: the right wheel is slower, the robot turns right (omega < 0)
-    assert stepper.pose[2] < 0
-    assert stepper.time == pytest.approx(3.0)
-    # encoder edges equal the wheel rotation: floor(angle * 20 / 2 pi) at rest-start
-    assert total[0] > total[1] > 0
+    motor = MotorParams(k_t=0.5, k_b=0.5, resistance=1.0, inductance=1e-4, inertia=0.1, damping=0.0)
+    radius, sep, tpr, duration = 0.02, 0.1, 20, 3.0
+    robot = Robot(
+        model="dynamic",
+        encoder="quadrature",
+        wheel_radius=radius,
+        wheel_separation=sep,
+        ticks_per_rev=tpr,
+        motor=motor,
+    )
+    a = np.array([[0.0, 0.5 / 0.1], [-0.5 / 1e-4, -1.0 / 1e-4]])
+    b = np.array([0.0, 1.0 / 1e-4])
+    speed, angle = [], []
+    for duty in (255, 127):
+        x_ss = -np.linalg.solve(a, b * duty / 255.0 * 6.0)
+        speed.append((x_ss + expm(a * duration) @ (-x_ss))[0])
+        integral = x_ss * duration + np.linalg.solve(a, (expm(a * duration) - np.eye(2)) @ -x_ss)
+        angle.append(integral[0])
+    # mechanical time constant J R_a / (k_t k_b) = 0.4 s (the electrical pole is 250x faster):
+    # about 6 V / k_b (1 - e^{-T / 0.4 s}) = 12 (1 - e^{-7.5}) rad/s
+    assert speed[0] == pytest.approx(12.0 * (1.0 - math.exp(-7.5)), rel=1e-4)
+    stepper = PlantStepper(robot, (0.0, 0.0, 0.0))
+    edges = np.array([stepper.step(255, 127) for _ in range(3000)])
+    assert stepper.time == pytest.approx(duration)
+    np.testing.assert_allclose(stepper.wheel_speed, speed, rtol=1e-9)
+    # encoder edges: whole ticks of the wheel angle, tpr / (2 pi) per radian
+    total = edges.sum(axis=0)
+    for side in range(2):
+        assert abs(total[side] - math.floor(angle[side] * tpr / (2.0 * math.pi))) <= 1
+    # the right wheel is slower: the robot turns right by R (angle_r - angle_l) / L
+    heading = radius * (angle[1] - angle[0]) / sep
+    assert heading < -1.0
+    assert stepper.pose[2] == pytest.approx(heading, abs=radius * 12.0 * 0.001 / sep)
     with pytest.raises(ParameterError, match="dynamic"):
         PlantStepper(Robot(), (0.0, 0.0, 0.0))
 

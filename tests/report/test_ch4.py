@@ -73,20 +73,70 @@ def test_job_writes_png_and_svg_and_a_complete_result(results, fig_id):
         assert all(s.startswith("thesis/fig4.") for s in r.scenarios)
 
 
-def test_sweep_verdicts_follow_the_measured_runs(results):
+# Eqs 4.33 and 4.53: the linearised errors are stable exactly when k_theta > k_s > 0. The
+# cartesian figures use k_theta = 0.5 (listing A.4), the posture figures k_theta = 0.4, each
+# with k_s = 0.1, 0.3, 0.5, 0.7: inside the region 0.1 and 0.3, outside 0.5 and 0.7 (0.5 is on
+# the boundary k_theta = k_s for the cartesian law: not strictly inside). Outside the region
+# the cartesian heading error settles at the non-zero root e* of k_s sin(e) cos(e) = k_theta e,
+# |e*| < pi / 2, so d' = -k_s d cos(e*) < 0 still drives the distance to zero: the robot
+# spirals into the goal. The posture law's angles keep swinging about the approach line while
+# d shrinks. So every run reaches the goal position, the errors die out only inside the region,
+# and the thesis's claim "converges only where k_theta > k_s" holds for the angles, not the
+# position: the verdict is "partly".
+SWEEPS = {
+    "fig4.16": 0.5,
+    "fig4.17": 0.5,
+    "fig4.18": 0.5,
+    "fig4.19": 0.5,
+    "fig4.24": 0.4,
+    "fig4.27": 0.4,
+}
+
+
+@pytest.mark.parametrize(("fig_id", "k_theta"), SWEEPS.items())
+def test_sweep_verdicts_follow_the_analysis(results, fig_id, k_theta):
     _, res = results
-    for fig_id in ("fig4.16", "fig4.17", "fig4.18", "fig4.19", "fig4.24", "fig4.27"):
-        runs = res[fig_id].measured["runs"]
-        assert [r["k_s"] for r in runs] == [0.1, 0.3, 0.5, 0.7]
-        stable = [r["linear_stable"] for r in runs]
-        reached = [r["reached_goal"] for r in runs]
-        converge = [r["errors_converge"] for r in runs]
-        expected = "agrees" if reached == stable else "partly" if converge == stable else "differs"
-        assert res[fig_id].verdict == expected
-        for r in runs:
-            x, y, _ = r["final_pose"]
-            if r["reached_goal"]:
-                assert math.hypot(1.0 - x, 1.0 - y) < 0.011
+    runs = res[fig_id].measured["runs"]
+    assert [r["k_s"] for r in runs] == [0.1, 0.3, 0.5, 0.7]
+    assert res[fig_id].parameters["k_theta"] == k_theta
+    assert [r["linear_stable"] for r in runs] == [True, True, False, False]
+    assert [r["reached_goal"] for r in runs] == [True, True, True, True]
+    assert [r["errors_converge"] for r in runs] == [True, True, False, False]
+    assert res[fig_id].verdict == "partly"
+    for r in runs:
+        x, y, _ = r["final_pose"]
+        assert math.hypot(1.0 - x, 1.0 - y) < 0.011
+
+
+def _row(k_s, stable, reached, converge):
+    return {
+        "k_s": k_s,
+        "k_theta": 0.4,
+        "linear_stable": stable,
+        "reached_goal": reached,
+        "errors_converge": converge,
+        "time_to_goal_s": 10.0 if reached else None,
+        "predicted_fixed_heading_error_rad": 0.0 if stable else 0.3,
+        "asymptotic": {"late_swing_rad": 0.0 if stable else 0.2},
+    }
+
+
+@pytest.mark.parametrize("system", ["cartesian", "posture"])
+@pytest.mark.parametrize(
+    ("reached", "converge", "expected"),
+    [
+        ((True, False), (True, False), "agrees"),  # exactly the stable gains reach the goal
+        ((True, True), (True, False), "partly"),  # all reach it; only the stable ones settle
+        ((True, True), (True, True), "differs"),  # nothing follows the region
+        ((False, True), (False, True), "differs"),  # the region inverted
+    ],
+)
+def test_sweep_verdict_rule_on_hand_made_runs(system, reached, converge, expected):
+    # two gains, k_s = 0.1 inside the region and 0.7 outside
+    rows = [_row(0.1, True, reached[0], converge[0]), _row(0.7, False, reached[1], converge[1])]
+    verdict, explanation = ch4._sweep_verdict(rows, system)
+    assert verdict == expected
+    assert "inside the region: k_s = 0.1" in explanation
 
 
 def test_cartesian_sweep_numbers(results):
@@ -107,15 +157,49 @@ def test_cartesian_sweep_numbers(results):
     assert runs[0.7]["heading_turned_rad"] > 10 * runs[0.1]["heading_turned_rad"]
 
 
-def test_table_verdict_counts_the_cells(results):
+def _step_metrics(g: float, z: float) -> tuple[float, float]:
+    # an independent closed loop: plant 3300 / ((s + 1.02)(s + 5000)) (eq 4.1), controller
+    # g (s + z) / s * (100 / (s + 100))^2 (eq 4.2), H = G / (1 + G) (eq 4.4); the 2 % settling
+    # time and the peak overshoot [%] of its unit step response
+    import numpy as np
+    from scipy import signal
+
+    num = 3300.0 * g * 1e4 * np.array([1.0, z])
+    den = np.polymul(
+        np.polymul([1.0, 0.0], np.polymul([1.0, 1.02], [1.0, 5000.0])), [1.0, 200.0, 1e4]
+    )
+    t = np.linspace(0.0, 10.0, 400_001)
+    _, y = signal.step((num, np.polyadd(den, num)), T=t)
+    outside = np.nonzero(np.abs(y - 1.0) > 0.02)[0]
+    return float(t[outside[-1] + 1]), float(max(0.0, 100.0 * (y.max() - 1.0)))
+
+
+# thesis Table 4.1: (g, z, settling time [s], peak overshoot [%])
+TABLE_4_1 = [(7.5, 1.0, 1.0, 0.0), (5.0, 5.0, 5.0 / 3.0, 10.0), (9.0, 5.5, 1.0, 5.0)]
+
+
+def test_table_verdict_from_an_independent_step_response(results):
+    from diffdrive.analysis.metrics import OVERSHOOT_ABS_TOL_PCT, RELATIVE_TOL, SETTLING_ABS_TOL_S
+
     _, res = results
     t = res["table4.1"]
     rows = t.measured["rows"]
-    cells = [r["settling_verdict"] == "agrees" for r in rows]
-    cells += [r["overshoot_verdict"] == "agrees" for r in rows]
-    expected = "agrees" if all(cells) else "partly" if any(cells) else "differs"
-    assert t.verdict == expected
-    assert [(r["g"], r["z"]) for r in rows] == [(7.5, 1.0), (5.0, 5.0), (9.0, 5.5)]
+    assert [(r["g"], r["z"]) for r in rows] == [(g, z) for g, z, _, _ in TABLE_4_1]
+    agree = []
+    for r, (g, z, ts_thesis, os_thesis) in zip(rows, TABLE_4_1, strict=True):
+        ts, os_ = _step_metrics(g, z)
+        assert r["settling_time_s"] == pytest.approx(ts, abs=1e-3)
+        assert r["overshoot_pct"] == pytest.approx(os_, abs=0.05)
+        assert (r["thesis_settling_time_s"], r["thesis_overshoot_pct"]) == (ts_thesis, os_thesis)
+        ts_ok = abs(ts - ts_thesis) <= max(RELATIVE_TOL * ts_thesis, SETTLING_ABS_TOL_S)
+        os_ok = abs(os_ - os_thesis) <= max(RELATIVE_TOL * os_thesis, OVERSHOOT_ABS_TOL_PCT)
+        assert (r["settling_verdict"] == "agrees") == ts_ok
+        assert (r["overshoot_verdict"] == "agrees") == os_ok
+        agree += [ts_ok, os_ok]
+    # design 1 settles in 0.75 s (not 1 s) without overshoot, design 2 settles in time but
+    # overshoots 25 %, design 3 misses both: some cells agree, not all
+    assert agree == [False, True, True, False, False, False]
+    assert t.verdict == "partly"
     for s in t.measured["simulator"]:
         assert s["within_10_pct"]
         assert s["simulated_settling_time_s"] == pytest.approx(

@@ -103,16 +103,39 @@ def test_ring_mounts_and_readings_in_a_box():
     np.testing.assert_allclose(rb.distances[1], 0.9, rtol=1e-12)
 
 
-def test_ring_of_sharp_sensors_and_shared_noise():
+def test_ring_of_sharp_sensors_sees_the_box_and_draws_independent_noise():
+    # box [-1, 1]^2, robot at the origin facing +x, six IR sensors on a 5 cm circle from
+    # 0.1 rad: sensor k sits at 0.05 (cos phi_k, sin phi_k), phi_k = 0.1 + k pi / 3, looking
+    # along phi_k, so its beam leaves the circle radially and meets the wall x = +-1 at
+    # 1 / |cos phi_k| - 0.05 and the wall y = +-1 at 1 / |sin phi_k| - 0.05: the nearer one
     w = World(bounds=[-1.0, -1.0, 1.0, 1.0])
-    ring = Ring(SharpGP2Y0A02(noise_std=0.05), count=6, radius=0.05, start_angle=0.1)
-    a = ring.sense(w, [0.0, 0.0, 0.0], np.random.default_rng(9))
-    b = ring.sense(w, [0.0, 0.0, 0.0], np.random.default_rng(9))
+    phi = 0.1 + np.arange(6) * math.pi / 3.0
+    expected = np.minimum(1.0 / np.abs(np.cos(phi)), 1.0 / np.abs(np.sin(phi))) - 0.05
+    clean = Ring(SharpGP2Y0A02(noise_std=0.0), count=6, radius=0.05, start_angle=0.1)
+    r = clean.sense(w, [0.0, 0.0, 0.0], None)
+    np.testing.assert_allclose([x.true_distance for x in r.readings], expected, rtol=1e-12)
+    np.testing.assert_allclose(r.mounts[:, 0], 0.05 * np.cos(phi), atol=1e-15)
+    np.testing.assert_allclose(r.mounts[:, 1], 0.05 * np.sin(phi), atol=1e-15)
+    np.testing.assert_allclose(r.mounts[:, 2], phi, atol=1e-15)
+    # the IR's 10-bit reading of a true distance in its rated 0.2-1.5 m is within 3 cm of it
+    np.testing.assert_allclose(r.distances, expected, atol=0.03)
+    # with noise: the six sensors share one generator but each draws its own, independent
+    # noise: over N poses, each member's voltage error has the configured 0.05 V spread and
+    # zero mean (+-4 sigma / sqrt(N)), and any two members' errors are uncorrelated (+-5 /
+    # sqrt(N)). One draw shared by the members would give correlation 1.
+    n = 4000
+    poses = np.zeros((n, 3))
+    noisy = Ring(SharpGP2Y0A02(noise_std=0.05), count=6, radius=0.05, start_angle=0.1)
+    a = noisy.sense(w, poses, np.random.default_rng(9))
+    b = noisy.sense(w, poses, np.random.default_rng(9))
     np.testing.assert_array_equal(a.distances, b.distances)
-    # the six sensors draw different noise from the one generator
-    volts = [r.voltage for r in a.readings]
-    assert len(set(volts)) == 6
-    assert a.mounts[0, 2] == pytest.approx(0.1)
+    base = clean.sense(w, poses, None)
+    err = np.stack([x.voltage - y.voltage for x, y in zip(a.readings, base.readings, strict=True)])
+    assert err.shape == (6, n)
+    np.testing.assert_allclose(err.std(axis=1), 0.05, rtol=0.05)
+    np.testing.assert_allclose(err.mean(axis=1), 0.0, atol=4.0 * 0.05 / math.sqrt(n))
+    corr = np.corrcoef(err)
+    assert np.all(np.abs(corr[np.triu_indices(6, 1)]) < 5.0 / math.sqrt(n))
 
 
 def test_ring_bad_config():
