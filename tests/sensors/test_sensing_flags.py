@@ -19,8 +19,7 @@ def _read(world: World, sensors, pose=(0.0, 0.0, 0.0)) -> list[tuple[float, int]
     n = int(obs[0])
     assert n == len(sensors)
     return [
-        (float(obs[1 + READING_FIELDS * i]), int(obs[1 + READING_FIELDS * i + 4]))
-        for i in range(n)
+        (float(obs[1 + READING_FIELDS * i]), int(obs[1 + READING_FIELDS * i + 4])) for i in range(n)
     ]
 
 
