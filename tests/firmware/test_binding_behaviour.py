@@ -42,9 +42,14 @@ def test_cartesian_gains_limits_and_radii_reach_their_fields(fw):
     )
     # 3 cm away, inside the stop radius: stopped
     assert fw.c_cartesian_command(unlimited.pack(), 0.0, 0.0, 0.0, 0.0, 0.03) == (0.0, 0.0)
-    # the object form holds the same configuration
+    # the object form, from (0.1, -0.2) heading 0.3 rad to (1.0, 0.5): d = sqrt(0.9^2 + 0.7^2),
+    # e = atan2(0.7, 0.9) - 0.3; v = 0.3 d cos(e) = 0.3205 is cut to 0.2, omega = 0.8 e = 0.2888
     law = fw.CartesianC(limited.pack())
-    assert law.step(0.0, 0.0, 0.0, 1.0, 1.0) == (approx(0.2), approx(0.5))
+    d, e = math.hypot(0.9, 0.7), math.atan2(0.7, 0.9) - 0.3
+    assert 0.3 * d * math.cos(e) > 0.2
+    assert law.step(0.1, -0.2, 0.3, 1.0, 0.5) == (approx(0.2), approx(0.8 * e))
+    law = fw.CartesianC(unlimited.pack())
+    assert law.step(0.1, -0.2, 0.3, 1.0, 0.5) == (approx(0.3 * d * math.cos(e)), approx(0.8 * e))
 
 
 def test_posture_gains_reach_their_fields(fw):
