@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test lint typecheck native pytest bench firmware clean
+.PHONY: demo test lint typecheck native pytest bench firmware mutate mutate-known clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -45,6 +45,19 @@ firmware: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py
+
+# mutation testing (not part of `make test`; slow): the hand-found mutants, then cosmic-ray
+# over MUTATE_GROUPS (kinematics odometry motors sim controllers behaviours sensors binding;
+# default all), MUTATE_SAMPLE mutants per group if set; report in build/mutate/report.md
+MUTATE_GROUPS ?=
+MUTATE_SAMPLE ?=
+mutate: mutate-known
+	$(BIN)/python tools/mutate.py run $(MUTATE_GROUPS) $(if $(MUTATE_SAMPLE),--sample $(MUTATE_SAMPLE))
+
+mutate-known: $(STAMP)
+	@$(BIN)/python -c "import cosmic_ray" 2>/dev/null || $(BIN)/python -m pip install --quiet -e ".[test,mutate]"
+	sh firmware/install-deps.sh
+	$(BIN)/python tools/mutate.py known
 
 clean:
 	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build

@@ -463,12 +463,13 @@ def _tally(session: Path) -> tuple[dict[str, int], list[str]]:
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import TestOutcome, WorkerOutcome
 
-    counts = {"killed": 0, "survived": 0, "incompetent": 0, "skipped": 0}
+    counts = {"killed": 0, "survived": 0, "incompetent": 0, "skipped": 0, "filtered": 0}
     survivors = []
     with use_db(str(session), WorkDB.Mode.open) as db:
         for item, result in db.completed_work_items:
             if result.worker_outcome == WorkerOutcome.SKIPPED:
                 counts["skipped"] += 1
+                counts["filtered"] += result.output != "not sampled"
             elif result.test_outcome == TestOutcome.SURVIVED:
                 counts["survived"] += 1
                 m = item.mutations[0]
@@ -490,10 +491,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"unknown group(s) {', '.join(unknown)}; choose from {', '.join(GROUPS)}")
         return 2
     cosmic = _tool("cosmic-ray")
-    lines = ["| group | mutants run | killed | survived | incompetent | score | time |"]
-    lines.append("| --- | --- | --- | --- | --- | --- | --- |")
+    lines = ["| group | mutants | run | killed | survived | incompetent | score | time |"]
+    lines.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
     all_survivors = []
-    status = 0
+    killed = executed = 0
     for name in names:
         group = GROUPS[name]
         rc, base, out = _run_tests(group.tests, 1800.0)
@@ -520,15 +521,24 @@ def run(args: argparse.Namespace) -> int:
         elapsed = time.monotonic() - t0
         counts, survivors = _tally(session)
         ran = counts["killed"] + counts["survived"]
+        # after the operator filter: run, incompetent, or left out of the sample
+        eligible = ran + counts["incompetent"] + counts["skipped"] - counts["filtered"]
         score = counts["killed"] / ran if ran else float("nan")
         lines.append(
-            f"| {name} | {ran} | {counts['killed']} | {counts['survived']} | "
+            f"| {name} | {eligible} | {ran} | {counts['killed']} | {counts['survived']} | "
             f"{counts['incompetent']} | {score:.0%} | {elapsed / 60:.0f} min |"
         )
         all_survivors += [f"- {s}" for s in survivors]
         print(lines[-1])
-        status = status or (1 if survivors else 0)
-    sample = f"a sample of {args.sample} per group (seed {args.seed})" if args.sample else "all"
+        killed += counts["killed"]
+        executed += ran
+    total_score = killed / executed if executed else float("nan")
+    lines.append(f"| all | | {executed} | {killed} | {executed - killed} | | {total_score:.0%} | |")
+    sample = (
+        "all"
+        if args.sample is None
+        else f"a random sample of {args.sample} per group (seed {args.seed})"
+    )
     report = (
         f"# Mutation score ({sample} mutants; NUMBA_DISABLE_JIT=1)\n\n"
         + "\n".join(lines)
@@ -538,7 +548,10 @@ def run(args: argparse.Namespace) -> int:
     )
     (BUILD / "report.md").write_text(report)
     print(report)
-    return 0 if args.no_fail or not status else status
+    if args.fail_under is not None and total_score < args.fail_under / 100.0:
+        print(f"score {total_score:.0%} is under {args.fail_under:g} %")
+        return 1
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -552,7 +565,7 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("groups", nargs="*", help=f"groups to mutate (default all): {', '.join(GROUPS)}")
     r.add_argument("--sample", type=int, help="run a random sample of N mutants per group")
     r.add_argument("--seed", type=int, default=0, help="seed of the sample")
-    r.add_argument("--no-fail", action="store_true", help="exit 0 even when mutants survive")
+    r.add_argument("--fail-under", type=float, help="exit 1 if the total score [%%] is lower")
     args = parser.parse_args(argv)
     return known(args) if args.command == "known" else run(args)
 
