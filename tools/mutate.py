@@ -473,9 +473,14 @@ def _tally(session: Path) -> tuple[dict[str, int], list[str]]:
             elif result.test_outcome == TestOutcome.SURVIVED:
                 counts["survived"] += 1
                 m = item.mutations[0]
+                change = [
+                    ln[1:].strip()
+                    for ln in (result.diff or "").splitlines()
+                    if ln[:1] in "+-" and ln[:3] not in ("+++", "---")
+                ]
                 survivors.append(
-                    f"{Path(m.module_path).relative_to(ROOT / 'src')}:{m.start_pos[0]} "
-                    f"{m.operator_name.removeprefix('core/')} (#{m.occurrence})"
+                    f"{m.module_path}:{m.start_pos[0]} {m.operator_name.removeprefix('core/')}: "
+                    f"`{' -> '.join(change)}`"
                 )
             elif result.test_outcome == TestOutcome.INCOMPETENT:
                 counts["incompetent"] += 1
@@ -504,17 +509,20 @@ def run(args: argparse.Namespace) -> int:
         print(f"{name}: baseline {base:.1f} s")
         cfg = _config(name, group, max(60.0, 4.0 * base))
         session = BUILD / f"{name}.sqlite"
-        session.unlink(missing_ok=True)
+        resume = args.resume and session.is_file()
+        if not resume:
+            session.unlink(missing_ok=True)
         sources = [ROOT / s for s in group.sources]
         files = [f for s in sources for f in ([s] if s.is_file() else sorted(s.rglob("*.py")))]
         t0 = time.monotonic()
         with _Restore(files):
-            subprocess.run([cosmic, "init", str(cfg), str(session)], cwd=ROOT, check=True)
-            subprocess.run(
-                [_tool("cr-filter-operators"), str(session), str(cfg)], cwd=ROOT, check=True
-            )
-            subprocess.run([_tool("cr-filter-pragma"), str(session)], cwd=ROOT, check=True)
-            _sample(session, args.sample, args.seed)
+            if not resume:
+                subprocess.run([cosmic, "init", str(cfg), str(session)], cwd=ROOT, check=True)
+                subprocess.run(
+                    [_tool("cr-filter-operators"), str(session), str(cfg)], cwd=ROOT, check=True
+                )
+                subprocess.run([_tool("cr-filter-pragma"), str(session)], cwd=ROOT, check=True)
+                _sample(session, args.sample, args.seed)
             subprocess.run(
                 [cosmic, "exec", str(cfg), str(session)], cwd=ROOT, env=_env(), check=True
             )
@@ -565,6 +573,9 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("groups", nargs="*", help=f"groups to mutate (default all): {', '.join(GROUPS)}")
     r.add_argument("--sample", type=int, help="run a random sample of N mutants per group")
     r.add_argument("--seed", type=int, default=0, help="seed of the sample")
+    r.add_argument(
+        "--resume", action="store_true", help="go on with a group's existing session, if any"
+    )
     r.add_argument("--fail-under", type=float, help="exit 1 if the total score [%%] is lower")
     args = parser.parse_args(argv)
     return known(args) if args.command == "known" else run(args)
