@@ -141,3 +141,23 @@ def test_missed_ticks_are_independent_bernoulli_losses(duty):
     assert abs(np.corrcoef(z[:, 0], z[:, 1])[0, 1]) < bound
     assert abs(np.corrcoef(z[1:, 0], z[:-1, 0])[0, 1]) < bound
     assert abs(np.corrcoef(z[1:, 1], z[:-1, 1])[0, 1]) < bound
+
+
+@pytest.mark.parametrize("every", [2, 3])
+def test_command_is_held_between_control_samples(every):
+    # kills: a controller that runs at every plant step when control_period = every * dt.
+    # Zero-order hold: the command computed at a sample drives the kinematic robot for
+    # `every` plant steps, so between two samples (the recorded rows) the heading advances by
+    # exactly every * dt * omega of the first (each Euler step adds dt * omega); a command
+    # recomputed in between would add the cartesian law's next, different omega
+    dt = 0.01
+    sc = Scenario(
+        make_controller("cartesian"),
+        goal=(1.0, 0.5),
+        sim=SimConfig(dt=dt, duration=0.6, control_period=every * dt),
+    )
+    tr = simulate(sc)
+    t, theta, omega = tr.time[:-1], tr.pose[:-1, 2], tr.command[:-1, 1]
+    np.testing.assert_allclose(np.diff(t), every * dt, rtol=1e-9)
+    assert np.all(np.abs(np.diff(omega)) > 1e-4)  # the law's omega changes at every sample
+    np.testing.assert_allclose(np.diff(theta), every * dt * omega[:-1], rtol=1e-9, atol=1e-15)
