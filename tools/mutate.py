@@ -15,17 +15,18 @@ Two commands:
 Why cosmic-ray and how numba is handled: cosmic-ray writes each mutant into the module's
 source file and runs the test command in a fresh process, so a mutated ``@njit`` function is
 compiled from the mutated source (mutmut 3 instead rewrites functions into trampolines and
-leaves decorated functions alone, which would skip every compiled kernel). A warm numba cache
-would still hide a mutation in a function that a kernel calls from another module, so every
-test command runs with ``NUMBA_DISABLE_JIT=1``: the kernels run as plain Python, which is
-faster than a cold compile per mutant and sees every edit. SplitMix64's intended uint64
-wrap-around then raises numpy's overflow warning, which the test settings turn into an error,
-so that one warning is ignored in mutation runs.
+leaves decorated functions alone, which would skip every compiled kernel). numba's own cache
+would hide a mutation in a function that a kernel calls from another module; the package's
+cache is keyed to a hash of all its sources (``diffdrive._jit``), so every mutant compiles
+afresh. Mutation runs use a cache directory of their own (``build/mutate/numba-cache``) so
+that they leave the developer's cache alone. The test settings turn warnings into errors; the
+mutation runs ignore numpy's overflow warning, which SplitMix64's intended wrap-around raises
+when a kernel runs as plain Python.
 
 Operators left out (``EXCLUDED_OPERATORS``): replacements into or out of bitwise, shift,
 power, modulo and floor-division operators and identity/membership tests between numbers
 (they mostly crash at once, or touch ``X | None`` annotations that are never evaluated), and
-removing decorators (removing ``@njit`` changes nothing with the JIT disabled).
+removing decorators (the law declarations refuse an uncompiled step at once).
 """
 
 from __future__ import annotations
@@ -59,7 +60,11 @@ PYTEST = [
     "ignore:overflow encountered:RuntimeWarning",
 ]
 
-ENV = {"NUMBA_DISABLE_JIT": "1", "PYTHONDONTWRITEBYTECODE": "1"}
+#: numba's cache is keyed to a hash of every source file of the package (diffdrive._jit), so
+#: a mutant never runs stale machine code; mutation runs keep their compiles in a cache of
+#: their own. NUMBA_DISABLE_JIT=1 would be faster but the law declarations refuse a step that
+#: is not compiled.
+ENV = {"NUMBA_CACHE_DIR": str(BUILD / "numba-cache"), "PYTHONDONTWRITEBYTECODE": "1"}
 
 
 @dataclass(frozen=True)

@@ -7,20 +7,28 @@ import math
 import numpy as np
 import pytest
 
-from diffdrive.observation import FLAG_NONE, FLAG_TOO_CLOSE, FLAG_VALID, OBS_SIZE, READING_FIELDS
+from diffdrive.observation import (
+    FLAG_NONE,
+    FLAG_TOO_CLOSE,
+    FLAG_VALID,
+    N_READINGS_AT,
+    READING_FIELDS,
+    READINGS_AT,
+    block_size,
+)
 from diffdrive.sensors import Nearest, SharpGP2Y0A02, Ultrasonic
 from diffdrive.sim.sensing import pack_sensors, sense_all
 from diffdrive.world import World
 
 
 def _read(world: World, sensors, pose=(0.0, 0.0, 0.0)) -> list[tuple[float, int]]:
-    obs = np.zeros(OBS_SIZE)
-    sense_all(world.arrays, pack_sensors(sensors), *pose, np.uint64(7), 0, obs)
-    n = int(obs[0])
+    rows = pack_sensors(sensors)
+    block = np.zeros(block_size(rows.shape[0]))
+    sense_all(world.arrays, rows, *pose, np.uint64(7), 0, block)
+    n = int(block[N_READINGS_AT])
     assert n == len(sensors)
-    return [
-        (float(obs[1 + READING_FIELDS * i]), int(obs[1 + READING_FIELDS * i + 4])) for i in range(n)
-    ]
+    at = [READINGS_AT + READING_FIELDS * i for i in range(n)]
+    return [(float(block[a]), int(block[a + 4])) for a in at]
 
 
 def _wall(x: float) -> World:
