@@ -158,8 +158,8 @@ KNOWN: tuple[Known, ...] = (
     Known(
         "ultrasonic too-close reading flagged valid",
         "src/diffdrive/sim/sensing.py",
-        "r, flag = row[4], FLAG_TOO_CLOSE",
-        "r, flag = row[4], FLAG_VALID",
+        "r, flag = lo, FLAG_TOO_CLOSE",
+        "r, flag = lo, FLAG_VALID",
         ("tests/sensors/test_sensing_flags.py",),
     ),
     Known(
@@ -624,7 +624,7 @@ def run(args: argparse.Namespace) -> int:
         else f"a random sample of {args.sample} per group (seed {args.seed})"
     )
     report = (
-        f"# Mutation score ({sample} mutants; NUMBA_DISABLE_JIT=1)\n\n"
+        f"# Mutation score ({sample} mutants)\n\n"
         + "\n".join(lines)
         + "\n\nSurviving mutants (file:line operator):\n\n"
         + ("\n".join(all_survivors) or "none")

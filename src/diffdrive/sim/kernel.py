@@ -111,7 +111,7 @@ REC_COLUMNS = (
 )
 N_REC = len(REC_COLUMNS)  # then one column per range reading: range_0, range_1, ...
 SENSE_COUNTER = 1 << 40  # counter space of the sensor noise (the plant uses k * 16 + ...)
-MISS_COUNTER = 1 << 41  # keys of the missed-tick streams of steps with more than 4 edges
+MISS_COUNTER = 1 << 41  # missed-tick stream keys, steps with > 4 edges (< 2^42 for 2^33 steps)
 MAX_EVENTS = 4096
 
 
