@@ -5,16 +5,34 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test lint typecheck native pytest bench firmware mutate mutate-known clean
+FUZZ_SECONDS ?= 600
 
-$(STAMP): pyproject.toml
+.PHONY: demo test lint typecheck native ffi pytest bench firmware docs fuzz mutate mutate-known clean
+
+# installing the package compiles the firmware's C core into diffdrive.embedded._ddc (setup.py)
+$(STAMP): pyproject.toml setup.py
+	sh tools/install-build-deps.sh $(PYTHON)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	@touch $(STAMP)
 
-demo: $(STAMP)
+demo: ffi
 	$(BIN)/diffdrive reproduce --out $(OUT)
+
+# the documentation site (Sphinx, furo, numpydoc, myst-nb) into docs/_build/html; warnings are
+# errors and every tutorial is executed. The firmware tutorial needs the C core (SIL); its HIL
+# part runs where simavr and gcc-avr are installed (sh hil/install-deps.sh).
+DOCS_STAMP := $(VENV)/.docs-installed
+$(DOCS_STAMP): pyproject.toml $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
+	@touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP) ffi
+	@if command -v simavr >/dev/null 2>&1 && command -v avr-gcc >/dev/null 2>&1; then \
+		$(MAKE) -C firmware avr && $(MAKE) -C hil all; \
+	else echo "docs: no simavr/gcc-avr here: the HIL part of the firmware tutorial says so"; fi
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 test: lint typecheck pytest firmware
 
@@ -25,14 +43,18 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
+# the firmware extension again, if firmware/src changed since the install compiled it
+ffi: $(STAMP)
+	$(BIN)/python src/diffdrive/embedded/_build_ffi.py --if-stale
+
 # what the tests need besides Python: the system packages (installed with apt-get as root,
-# otherwise each script says what to install and fails), the firmware's host library
-# (software in the loop), its AVR programs and the simavr harness (hardware in the loop)
-native: $(STAMP)
+# otherwise each script says what to install and fails), the firmware extension (software in
+# the loop), the firmware's AVR programs and the simavr harness (hardware in the loop)
+native: ffi
 	sh firmware/install-deps.sh
 	sh hil/install-deps.sh
 	sh tools/install-report-deps.sh
-	$(MAKE) -C firmware shared avr
+	$(MAKE) -C firmware avr
 	$(MAKE) -C hil all selftest
 
 pytest: native
@@ -42,6 +64,15 @@ pytest: native
 firmware: $(STAMP)
 	sh firmware/install-deps.sh
 	$(MAKE) -C firmware check PYTHON=$(abspath $(BIN)/python)
+
+# coverage-guided fuzzing of the scenario loader (atheris/libFuzzer; not part of `make test`):
+# seeds in tests/fuzz/corpus, the working corpus and any finding under build/fuzz/
+fuzz: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[fuzz]"
+	mkdir -p build/fuzz/corpus
+	cd build/fuzz && $(abspath $(BIN)/python) $(abspath tests/fuzz/fuzz_loader.py) corpus \
+		$(abspath tests/fuzz/corpus) -dict=$(abspath tests/fuzz/yaml.dict) \
+		-max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -timeout=10 -artifact_prefix=./
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py
@@ -60,4 +91,5 @@ mutate-known: $(STAMP)
 	$(BIN)/python tools/mutate.py known
 
 clean:
-	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build
+	rm -rf $(VENV) $(OUT) build firmware/build bench/build hil/build docs/_build docs/_generated \
+		src/diffdrive/embedded/_ddc.*

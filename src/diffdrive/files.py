@@ -15,19 +15,29 @@ from pathlib import Path
 __all__ = ["atomic_target", "atomic_write_text"]
 
 
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_target(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it to ``path``.
 
     The temporary file keeps ``path``'s suffix (writers such as numpy or ffmpeg pick their
-    format from it). On any error the temporary file is removed and ``path`` is untouched.
+    format from it), a short name whatever the target's, and the permissions of the user's
+    umask. On any error the temporary file is removed and ``path`` is untouched.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(
-        dir=target.parent, prefix=f".{target.stem[:40]}.", suffix=f".tmp{target.suffix}"
+        dir=target.parent, prefix=f".{target.stem[:40]}.", suffix=f".tmp{target.suffix[:16]}"
     )
-    os.close(fd)
+    try:  # mkstemp makes it 0600: give it what open() would, the user's umask
+        os.fchmod(fd, 0o666 & ~_umask())
+    finally:
+        os.close(fd)
     tmp = Path(tmp_name)
     try:
         yield tmp

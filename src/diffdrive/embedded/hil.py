@@ -53,20 +53,26 @@ from ..sim.trajectory import Trajectory, atomic_write_text
 
 __all__ = [
     "EXAMPLES",
+    "FAULT_BITS",
     "F_CPU",
     "HILError",
+    "HILFault",
+    "HILPlant",
     "HILResult",
     "SketchConstants",
     "default_scenario",
     "elf_path",
     "elf_symbols",
     "encoder_interrupt_load",
+    "fault_names",
     "library_path",
     "path_deviation",
+    "peak_stack",
     "read_sketch",
     "run_hil",
     "sil_reference",
     "simulate_hil",
+    "static_ram_end",
 ]
 
 #: The sketches that run in the loop.
@@ -79,6 +85,7 @@ VCC_MV = 5000
 BURST_MIN = 200
 CYCLES_PER_MS = F_CPU // 1000
 LIB_ENV = "DIFFDRIVE_LIBHIL"
+SOURCE_ENV = "DIFFDRIVE_SOURCE"
 ELF_ENV = "DIFFDRIVE_HIL_ELF_DIR"
 _BUILD_HINT = "build it with `make -C hil` (simavr: `hil/install-deps.sh`)"
 _ELF_HINT = "build the examples with `make -C firmware avr`"
@@ -91,16 +98,65 @@ _MODE_NAMES = {
     "go_to_pose": ("forward", "reverse", "final-turn", "stopped"),
     "avoid_obstacles": ("go-to-goal", "follow", "avoid"),
 }
-# where each sketch keeps its mode: (symbol, byte offset)
-_MODE_SYMBOL = {"go_to_pose": ("posture", 1), "avoid_obstacles": ("boundary", 0)}
+# where each sketch keeps its mode: (symbol, its C type); the byte offset of ``mode`` in it
+# comes from the headers (binding.mode_offset)
+_MODE_SYMBOL = {
+    "go_to_pose": ("posture", "ddc_posture_t"),
+    "avoid_obstacles": ("boundary", "ddc_boundary_t"),
+}
+
+
+#: The supervisor's fault bits (``DDC_FAULT_*`` in ``firmware/src/ddc_supervisor.h``).
+FAULT_BITS = {
+    0x01: "encoder-left",
+    0x02: "encoder-right",
+    0x04: "stall-left",
+    0x08: "stall-right",
+    0x10: "range-open",
+    0x20: "range-high",
+    0x40: "range-stuck",
+    0x80: "watchdog",
+    0x100: "blocked",
+}
+
+
+def fault_names(faults: int) -> list[str]:
+    """The names of the fault bits set in ``faults``."""
+    return [name for bit, name in FAULT_BITS.items() if faults & bit]
 
 
 class HILError(RuntimeError):
     """The harness, an ELF or a sketch is missing or unusable; the message names the fix."""
 
 
+def _mode_symbol(example: str) -> tuple[str, int] | None:
+    """The sketch's variable holding its mode and the mode's byte offset in it on the AVR."""
+    entry = _MODE_SYMBOL.get(example)
+    if entry is None:
+        return None
+    from .binding import avr_offset
+
+    symbol, c_type = entry
+    return symbol, avr_offset(c_type, "mode")
+
+
 def _repo_root() -> Path:
-    return Path(__file__).resolve().parents[3]
+    """The source tree the harness, the sketches and their builds live in.
+
+    ``$DIFFDRIVE_SOURCE`` if set, else the checkout this module lives in (an editable
+    install). An installed package carries no ``firmware/`` or ``hil/``: the HIL then needs
+    the variable.
+    """
+    env = os.environ.get(SOURCE_ENV)
+    root = Path(env) if env else Path(__file__).resolve().parents[3]
+    if not (root / "firmware" / "examples").is_dir() or not (root / "hil").is_dir():
+        where = f"${SOURCE_ENV}={env}" if env else f"{root} (the installed package)"
+        raise HILError(
+            f"hardware in the loop needs the diffdrive source tree (firmware/, hil/), not "
+            f"found at {where}: set ${SOURCE_ENV} to a checkout where `make -C firmware avr` "
+            "and `make -C hil` have been run"
+        )
+    return root
 
 
 def library_path() -> Path:
@@ -194,6 +250,8 @@ class Emulator:
         Awake bursts with at least this many main-program cycles are recorded.
     library : path-like, optional
         The harness; default :func:`library_path`.
+    vcc_mv : int
+        AVcc and AREF [mV] (the ADC's reference).
     """
 
     def __init__(
@@ -202,12 +260,13 @@ class Emulator:
         *,
         burst_min: int = BURST_MIN,
         library: str | os.PathLike[str] | None = None,
+        vcc_mv: int = VCC_MV,
     ) -> None:
         self._h: int | None = None
         self._lib = _load(str(library if library is not None else library_path()))
         if not Path(elf).is_file():
             raise HILError(f"no AVR program at {elf}: {_ELF_HINT}")
-        h = self._lib.hil_open(str(elf).encode(), F_CPU, VCC_MV, burst_min)
+        h = self._lib.hil_open(str(elf).encode(), F_CPU, int(vcc_mv), burst_min)
         if not h:
             raise HILError(f"simavr cannot load {elf}: {self._lib.hil_last_error().decode()}")
         self._h = h
@@ -290,10 +349,50 @@ class Emulator:
         return struct.unpack(f"<{count}f", self.read(symbol, 4 * count, offset))
 
 
+#: The byte the harness paints the SRAM with at load (``HIL_PAINT`` in ``hil/hil.h``).
+PAINT = 0xA5
+_RAM_END = 0x900  # RAMEND + 1 of the ATmega328P
+
+
+def static_ram_end(path: str | os.PathLike[str]) -> int:
+    """The first SRAM address (data space) above ``.data`` and ``.bss`` of an AVR ELF."""
+    data = Path(path).read_bytes()
+    if data[:4] != b"\x7fELF":
+        raise HILError(f"{path} is not an ELF")
+    (shoff,) = struct.unpack_from("<I", data, 32)
+    shentsize, shnum = struct.unpack_from("<HH", data, 46)
+    end = 0x100
+    for i in range(shnum):
+        _name, _type, flags, addr, _off, size = struct.unpack_from(
+            "<6I", data, shoff + i * shentsize
+        )
+        if flags & 0x2 and 0x800100 <= addr < 0x810000:  # SHF_ALLOC, in SRAM
+            end = max(end, addr - 0x800000 + size)
+    return end
+
+
+def peak_stack(emu: Emulator, elf: str | os.PathLike[str]) -> int:
+    """Return the deepest stack the program has used so far [bytes].
+
+    The harness paints the SRAM at load; this counts from the end of the static data up to
+    the first byte that no longer holds the paint. A high-water mark: it can only miss bytes
+    that were pushed holding the paint value.
+    """
+    start = static_ram_end(elf)
+    n = _RAM_END - start
+    buf = (ctypes.c_uint8 * n)()
+    if emu._lib.hil_read_data(emu.handle, start, buf, n) != 0:
+        raise HILError("the SRAM cannot be read")
+    for i, b in enumerate(buf):
+        if b != PAINT:
+            return n - i
+    return 0
+
+
 def elf_symbols(path: str | os.PathLike[str]) -> dict[str, tuple[int, int]]:
     """Data objects of an AVR ELF: ``name -> (data-space address, size [bytes])``.
 
-    Static C++ names (``_ZL4pose``) are given as declared (``pose``).
+    Static C++ names (``_ZL4pose``, ``_ZL4pose.lto_priv.3``) are given as declared (``pose``).
     """
     data = Path(path).read_bytes()
     if data[:4] != b"\x7fELF" or data[4] != 1 or data[5] != 1:
@@ -315,6 +414,7 @@ def elf_symbols(path: str | os.PathLike[str]) -> dict[str, tuple[int, int]]:
                 continue
             end = data.index(b"\0", str_off + name_off)
             name = data[str_off + name_off : end].decode()
+            name = re.sub(r"\.lto_priv\.\d+$", "", name)  # renamed by link-time optimisation
             m = re.fullmatch(r"_ZL(\d+)(\w+)", name)
             if m and len(m.group(2)) == int(m.group(1)):
                 name = m.group(2)
@@ -388,7 +488,7 @@ def default_scenario(example: str) -> Scenario:
         model="dynamic",
         ticks_per_rev=int(k.values.get("TICKS_PER_REV", 20)),
         encoder="single",
-        wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=False),
+        wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=_signed(k)),
     )
     sim = SimConfig(
         dt=0.001,
@@ -412,6 +512,11 @@ def default_scenario(example: str) -> Scenario:
     )
 
 
+def _signed(k: SketchConstants) -> bool:
+    """Whether the sketch drives its wheels both ways (``SIGNED_PWM``, default off)."""
+    return bool(k.values.get("SIGNED_PWM", 0.0))
+
+
 def _scenario(example: str, scenario: Scenario | str | os.PathLike[str] | None) -> Scenario:
     if scenario is None:
         return default_scenario(example)
@@ -432,6 +537,113 @@ def _compose(start: Sequence[float], local: Sequence[float]) -> tuple[float, flo
 def _world_goal(start: Sequence[float], goal: Sequence[float]) -> tuple[float, ...]:
     x, y, th = _compose(start, (goal[0], goal[1], goal[2] if len(goal) > 2 else 0.0))
     return (x, y, th) if len(goal) > 2 else (x, y)
+
+
+# ---- the plant's roughness and injected faults ------------------------------------------
+@dataclass(frozen=True)
+class HILPlant:
+    """How rough the emulated robot is; every option off (ideal) by default.
+
+    Attributes
+    ----------
+    deadband : int
+        Duty magnitude [PWM counts, 0..255] below which a motor does not move (static
+        friction, the L293D's threshold): such a duty reaches the plant as 0.
+    l293d_drop : float
+        Voltage lost in the L293D's two output transistors [V] (about 1.4 to 2 V at the
+        thesis motors' currents): the motor sees ``duty * (supply - drop) / nominal``.
+    supply : float
+        Battery voltage [V], also the ATmega's AVcc and so its ADC reference; nominal 5 V.
+    ir_mount : float
+        Where the Sharp sensor sits ahead of the wheel axle [m] (the sketch assumes the
+        robot's centre unless told otherwise).
+    ir_period : float
+        The Sharp sensor's output update period [s]: it holds each measurement this long
+        (about 38 ms for the GP2Y0A02); 0 updates every millisecond.
+    ir_noise : float or None
+        Output noise [V, standard deviation]; None keeps the scenario sensor's own.
+    ir_floor : float
+        The sensor's output with nothing in range [V]: a real GP2Y0A02 never reads 0 V
+        while powered (its curve ends at 0.4 V at 1.5 m); 0 V means an open or dead output.
+    """
+
+    deadband: int = 0
+    l293d_drop: float = 0.0
+    supply: float = 5.0
+    ir_mount: float = 0.0
+    ir_period: float = 0.0
+    ir_noise: float | None = None
+    ir_floor: float = 0.25
+
+    def __post_init__(self) -> None:
+        if not 0 <= int(self.deadband) <= 255:
+            raise ParameterError(f"deadband must be 0..255 PWM counts, got {self.deadband!r}")
+        for name in ("l293d_drop", "ir_mount", "ir_period", "ir_floor"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0.0):
+                raise ParameterError(f"{name} must be a number >= 0, got {value!r}")
+        if not (isinstance(self.supply, int | float) and 3.0 <= self.supply <= 5.5):
+            raise ParameterError(f"supply must be 3.0..5.5 V, got {self.supply!r}")
+        if self.l293d_drop >= self.supply:
+            raise ParameterError("l293d_drop must be below the supply voltage")
+        if self.ir_noise is not None and not (
+            isinstance(self.ir_noise, int | float) and self.ir_noise >= 0.0
+        ):
+            raise ParameterError(f"ir_noise must be >= 0 V or None, got {self.ir_noise!r}")
+
+    def motor_duty(self, duty: int) -> float:
+        """The duty the motor model sees for a commanded one (dead band, drop, supply)."""
+        if abs(duty) <= self.deadband:
+            return 0.0
+        return duty * (self.supply - self.l293d_drop) / (VCC_MV / 1000.0)
+
+
+#: The faults :class:`HILFault` can inject.
+FAULT_KINDS = (
+    "ir-open",
+    "ir-short",
+    "encoder-lost-left",
+    "encoder-lost-right",
+    "stall-left",
+    "stall-right",
+    "burst-left",
+    "burst-right",
+)
+
+
+@dataclass(frozen=True)
+class HILFault:
+    """A fault injected into the emulated robot from time ``at`` on.
+
+    Attributes
+    ----------
+    kind : str
+        ``ir-open`` (the Sharp output at 0 V), ``ir-short`` (at the supply),
+        ``encoder-lost-left|right`` (the wheel turns, its line stays idle), ``stall-left|right``
+        (the wheel blocked: no rotation, no count), ``burst-left|right`` (``pulses`` extra
+        edges on that encoder line within one millisecond, once).
+    at : float
+        When [s], >= 0.
+    pulses : int
+        Edges of a burst.
+    """
+
+    kind: str
+    at: float = 5.0
+    pulses: int = 40
+
+    def __post_init__(self) -> None:
+        if self.kind not in FAULT_KINDS:
+            from ..params import did_you_mean
+
+            raise ParameterError(
+                f"unknown fault {self.kind!r}{did_you_mean(self.kind, list(FAULT_KINDS))}; "
+                f"the faults are {', '.join(FAULT_KINDS)}"
+            )
+        if not (isinstance(self.at, int | float) and math.isfinite(self.at) and self.at >= 0):
+            raise ParameterError(f"fault time must be >= 0 s, got {self.at!r}")
+        if not (isinstance(self.pulses, int) and self.pulses > 0):
+            raise ParameterError(f"pulses must be a positive integer, got {self.pulses!r}")
 
 
 # ---- the loop ---------------------------------------------------------------------------
@@ -501,6 +713,8 @@ def simulate_hil(
     duration: float | None = None,
     *,
     settle: float = 1.0,
+    plant_options: HILPlant | None = None,
+    faults: Sequence[HILFault] = (),
     library: str | os.PathLike[str] | None = None,
 ) -> HILResult:
     """Run an example's AVR program in the loop with the scenario's robot and world.
@@ -518,6 +732,11 @@ def simulate_hil(
     settle : float
         The run ends once the firmware has held both motors off for this long [s] after
         driving, with the wheels at rest.
+    plant_options : HILPlant, optional
+        Dead band, L293D drop, supply, IR mount, update period, noise and floor; ideal
+        (but for the IR floor) when omitted.
+    faults : sequence of HILFault
+        Faults injected during the run.
     library : path-like, optional
         The harness library; default :func:`library_path`.
 
@@ -528,7 +747,13 @@ def simulate_hil(
         driving), ``control_period_cycles``, ``control_step_share`` (max / period),
         ``interrupt_share`` (all handlers / all cycles), ``encoder_interrupt_share``,
         ``cycles_per_encoder_interrupt``, the encoder edges driven and the handler entries
-        counted (equal when no tick is lost or invented), ``firmware_stopped_at``.
+        counted (equal when no tick is lost or invented), ``firmware_stopped_at``,
+        ``firmware_arrived_at`` (the first control step at which the sketch's arrival latch
+        left "driving", when it has one), ``firmware_faults`` (the supervisor's latched fault
+        bits at the end, :data:`FAULT_BITS`), their names and ``firmware_fault_at`` (the
+        first control step that reported one) [s], ``peak_stack_bytes`` (the stack's
+        high-water mark over the run, :func:`peak_stack`) and ``static_ram_bytes``
+        (``.data`` + ``.bss``).
     """
     from ..sim.stepper import PlantStepper
     from ..world.queries import world_distance_kernel
@@ -558,10 +783,25 @@ def simulate_hil(
     rng = np.random.default_rng(sc.sim.seed)
     record_every = max(1, round((sc.sim.record_dt or 0.01) / 0.001))
     heading_tol = sc.sim.heading_tolerance
-    mode_sym = _MODE_SYMBOL.get(example)
+    mode_sym = _mode_symbol(example)
+
+    opts = plant_options or HILPlant()
+    for f in faults:
+        if not isinstance(f, HILFault):
+            raise ParameterError(f"faults must be HILFault objects, got {f!r}")
+    fault_ms = [(round(f.at * 1000.0), f) for f in faults]
+    ir_every = max(1, round(opts.ir_period * 1000.0))
+    if sensor is not None:
+        sensor = replace(
+            sensor,
+            mount=(opts.ir_mount or sensor.mount[0], sensor.mount[1], sensor.mount[2]),
+            noise_std=sensor.noise_std if opts.ir_noise is None else opts.ir_noise,
+        )
+    vcc_mv = round(opts.supply * 1000.0)
+    held_mv = 0
 
     plant = PlantStepper(sc.robot, list(start), dt=0.001, faults=sc.faults, seed=sc.sim.seed)
-    emu = Emulator(elf_path(example), library=library)
+    emu = Emulator(elf_path(example), library=library, vcc_mv=vcc_mv)
     rows: list[list[float]] = []
     odo_rows: list[list[float]] = []
     steps: list[list[float]] = []
@@ -576,16 +816,43 @@ def simulate_hil(
     driven = False
     idle_ms = 0
     stopped_at: float | None = None
+    arrived_at: float | None = None
+    fw_faults = 0
+    fault_at: float | None = None
+    has_arrival = "arrival" in emu.symbols
+    has_supervisor = "supervisor" in emu.symbols
     first = True
     try:
         for ms in range(n_ms):
             duty = emu.duty()
             pose_before = plant.pose
-            mv = 0
-            if sensor is not None:
-                mv = _sharp_millivolts(sensor, world, pose_before, rng)
-            el, er = plant.step(duty[0], duty[1])
-            emu.step(el, er, max(0, min(mv, VCC_MV)))
+            if sensor is not None and ms % ir_every == 0:
+                held_mv = max(
+                    round(1000.0 * opts.ir_floor),
+                    _sharp_millivolts(sensor, world, pose_before, rng),
+                )
+            mv = held_mv
+            el, er = plant.step(opts.motor_duty(duty[0]), opts.motor_duty(duty[1]))
+            for at_ms, f in fault_ms:
+                if ms < at_ms:
+                    continue
+                if f.kind == "ir-open":
+                    mv = 0
+                elif f.kind == "ir-short":
+                    mv = vcc_mv
+                elif f.kind in ("encoder-lost-left", "stall-left"):
+                    el = 0
+                elif f.kind in ("encoder-lost-right", "stall-right"):
+                    er = 0
+                elif f.kind == "burst-left" and ms == at_ms:
+                    el += f.pulses
+                elif f.kind == "burst-right" and ms == at_ms:
+                    er += f.pulses
+                if f.kind == "stall-left":
+                    plant.hold_wheel(0)
+                elif f.kind == "stall-right":
+                    plant.hold_wheel(1)
+            emu.step(el, er, max(0, min(mv, vcc_mv)))
             t = (ms + 1) * 0.001
             bursts = emu.take_bursts()
             if first and bursts:  # reset to the first sleep: start-up, not a control step
@@ -602,6 +869,13 @@ def simulate_hil(
                         events.append((t, mode, new_mode))
                     mode = new_mode
                 odo_rows.append([t, *fw_pose])
+                if has_arrival and arrived_at is None and emu.read("arrival", 1)[0] != 0:
+                    arrived_at = t
+                if has_supervisor:
+                    now = int.from_bytes(emu.read("supervisor", 2), "little")
+                    if now and not fw_faults:
+                        fault_at = t
+                    fw_faults = now
             pose = plant.pose
             if obstacles:  # as collides(): the disc touches or overlaps an obstacle
                 d_obs = world_distance_kernel(wa, float(pose[0]), float(pose[1]))[0]
@@ -630,6 +904,7 @@ def simulate_hil(
                     stopped_at = t - idle_ms * 0.001
                     break
         stats = emu.stats()
+        stack = peak_stack(emu, elf_path(example))
     finally:
         emu.close()
 
@@ -666,7 +941,15 @@ def simulate_hil(
         trajectory=traj,
         firmware_odometry=np.array(odo_rows, dtype=float).reshape(-1, 4),
         control_steps=ctrl,
-        stats=_cycle_stats(stats, ctrl, k.tick, stopped_at),
+        stats={
+            **_cycle_stats(stats, ctrl, k.tick, stopped_at),
+            "firmware_arrived_at": arrived_at,
+            "firmware_faults": fw_faults,
+            "firmware_fault_names": fault_names(fw_faults),
+            "firmware_fault_at": fault_at,
+            "peak_stack_bytes": stack,
+            "static_ram_bytes": static_ram_end(elf_path(example)) - 0x100,
+        },
         example=example,
     )
 
@@ -805,12 +1088,21 @@ def run_hil(
 class _SketchLoop:
     """The sketch's outer loop in software: its law, then its speed/acceleration limiter.
 
-    At the stop radius the sketch resets the limiter and stops; so does this.
+    Nothing moves before ``START_DELAY_MS``. At the stop radius the sketch resets the limiter
+    and stops, and stays stopped until pushed beyond ``RELEASE_RADIUS``; so does this. A
+    twist that asks a wheel for more than ``WHEEL_SPEED_MAX`` is scaled down, ``v`` and
+    ``omega`` by one factor (written here from the wheel map, eq 4.5, independently of the C).
     """
 
     def __init__(self, law: Any, k: SketchConstants, posture: bool, c_limiter: bool) -> None:
         self.law, self.k, self.posture = law, k, posture
         v = k.values
+        self.start = v.get("START_DELAY_MS", 0.0) / 1000.0
+        self.release = v.get("RELEASE_RADIUS", math.inf)
+        self.wheel_max = v.get("WHEEL_SPEED_MAX", math.inf)
+        self.radius = v.get("WHEEL_RADIUS", 0.019)
+        self.half_sep = 0.5 * v.get("WHEEL_SEPARATION", 0.099)
+        self.arrived = False
         lims = (
             (v.get("V_MAX", math.inf), v.get("ACCEL_MAX", math.inf)),
             (v.get("OMEGA_MAX", math.inf), v.get("ALPHA_MAX", math.inf)),
@@ -827,18 +1119,28 @@ class _SketchLoop:
             self.law.reset()
         for lim in self._lim:
             lim.reset()
+        self.arrived = False
 
     def __call__(self, t: float, pose: Any, goal: Any) -> tuple[float, float]:
         v, w = command(self.law, t, pose, goal, self.k.tick)[:2]
+        d = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
         if self.posture:
             stopped = int(self.law.state[-1]) == 3
         else:
-            stopped = math.hypot(goal[0] - pose[0], goal[1] - pose[1]) < self.k.stop_radius
-        if stopped:
+            stopped = d < self.k.stop_radius
+        if self.arrived and d > self.release:
+            self.arrived = False
+        self.arrived = self.arrived or stopped
+        # the firmware's first control step comes one tick after t = 0
+        if self.arrived or t + self.k.tick < self.start - 1e-9:
             for lim in self._lim:
                 lim.reset()
             return 0.0, 0.0
-        return self._lim[0].step(v, self.k.tick), self._lim[1].step(w, self.k.tick)
+        v, w = self._lim[0].step(v, self.k.tick), self._lim[1].step(w, self.k.tick)
+        most = max(abs(v - self.half_sep * w), abs(v + self.half_sep * w)) / self.radius
+        if most > self.wheel_max:
+            v, w = v * self.wheel_max / most, w * self.wheel_max / most
+        return v, w
 
 
 class _PyLimiter:
@@ -862,8 +1164,8 @@ def sil_reference(
 ) -> tuple[Trajectory, str]:
     """The same run in software: the sketch's law and limiter on the simulator's plant.
 
-    The law is the firmware's C code through the host library (``firmware.cartesian`` /
-    ``firmware.posture``) when ``make -C firmware shared`` has built it, else the Python
+    The law is the firmware's C code through the package's extension (``firmware.cartesian``
+    / ``firmware.posture``) when it is built (the package install builds it), else the Python
     ``cartesian`` / ``posture`` law; the wheel loop is the simulator's firmware PI on ticks per
     sample, the control period the sketch's tick, the feedback its arc odometry from
     single-channel encoders. Only ``go_to_point`` and ``go_to_pose`` have one.
@@ -899,7 +1201,9 @@ def sil_reference(
         name, c_lib = base, False
     loop = _SketchLoop(law, k, base == "posture", c_lib)
     robot = replace(
-        sc.robot, encoder="single", wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=False)
+        sc.robot,
+        encoder="single",
+        wheel_loop=FirmwarePIConfig(kp=50.0, ki=5.0, signed=_signed(k)),
     )
     sim = replace(
         sc.sim,

@@ -1,16 +1,18 @@
 """Software in the loop: the firmware's C controllers as registered controllers.
 
-``firmware.cartesian``, ``firmware.posture`` and ``firmware.path`` take exactly the keys of
-``cartesian``, ``posture`` and ``path`` (they share the config classes) and compute each command
-with the C core of ``firmware/`` loaded from the host shared library
-(:mod:`diffdrive.embedded.binding`), in single precision as on the robot. The simulator runs them
-through its Python path, one call per
-control sample, so a scenario can swap ``type: cartesian`` for ``type: firmware.cartesian``
+``firmware.cartesian``, ``firmware.posture``, ``firmware.path``, ``firmware.switching`` and
+``firmware.boundary_following`` take exactly the keys of ``cartesian``, ``posture``, ``path``,
+``switching`` and ``boundary_following`` (they share the config classes) and compute each
+command with the C core of ``firmware/``, compiled into the package's extension when it was
+installed (:mod:`diffdrive.embedded.binding`), in single precision as on the robot. The C
+config structs are filled from the config's ``pack()`` through the field-by-field plan the
+binding checked against the headers. The simulator runs them through its Python path, one call
+per control sample, so a scenario can swap ``type: cartesian`` for ``type: firmware.cartesian``
 and compare the two closed loops.
 
-The library is loaded when a controller is built, never when this module is imported; a
-missing or mismatched library raises :class:`~diffdrive.embedded.binding.FirmwareError` then, whose
-message names the fix (``make -C firmware shared``).
+The extension is loaded when a controller is built, never when this module is imported; a
+missing, stale or mismatched one raises :class:`~diffdrive.embedded.binding.FirmwareError`
+then, whose message names the fix.
 
 The heading is wrapped to (-pi, pi] in double precision before it reaches the C code, as the
 firmware's odometry keeps it: the simulator's heading is continuous and, in float, would lose
@@ -35,6 +37,7 @@ from ..behaviours.switching import SWITCHING_MODES, SwitchingConfig
 from ..controllers.cartesian import CartesianConfig
 from ..controllers.path import PathConfig
 from ..controllers.posture import PostureConfig
+from ..controllers.tracking import TrackingConfig
 from ..law import Command, Law, Observation, goal_vector, state_size
 from ..registry import ControllerSpec, get_controller, register
 from . import binding as firmware
@@ -46,6 +49,7 @@ __all__ = [
     "FirmwarePath",
     "FirmwarePosture",
     "FirmwareSwitching",
+    "FirmwareTracking",
 ]
 
 
@@ -178,6 +182,19 @@ class FirmwareCartesian(FirmwareController):
         return self._c.step(x, y, theta, float(goal[0]), float(goal[1]))
 
 
+class FirmwareTracking(FirmwareController):
+    """``firmware.tracking``: the C tracking law (``ddc_tracking_step``); the goal is ignored."""
+
+    def _setup(self) -> None:
+        self._c = firmware.TrackingC(self.params)
+
+    def __call__(self, obs: Observation) -> Command:
+        """The command at the observation's time for its pose."""
+        p = np.asarray(obs.pose, dtype=float)
+        v, w = self._c.step(float(obs.t), float(p[0]), float(p[1]), wrap_angle(float(p[2])))
+        return Command(v, w, 0)
+
+
 class FirmwarePosture(FirmwareController):
     """``firmware.posture``: the C running-reference posture law (``ddc_posture_step``)."""
 
@@ -229,6 +246,7 @@ _ENTRIES: tuple[tuple[str, type, type[FirmwareController], str], ...] = (
     ("firmware.cartesian", CartesianConfig, FirmwareCartesian, "the C cartesian law, in the loop"),
     ("firmware.posture", PostureConfig, FirmwarePosture, "the C posture law, in the loop"),
     ("firmware.path", PathConfig, FirmwarePath, "the C waypoint tracker, in the loop"),
+    ("firmware.tracking", TrackingConfig, FirmwareTracking, "the C tracking law, in the loop"),
     (
         "firmware.switching",
         SwitchingConfig,

@@ -22,7 +22,7 @@ import hashlib
 import inspect
 import math
 import types
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -32,6 +32,7 @@ from .._jit import NO_REFCOUNT, WITH_REFCOUNT
 from ..angles import wrap_angle
 from ..controllers.wheel_pi import wheel_pi_step
 from ..encoders import carry_ticks
+from ..estimation.filters import estimator_init, estimator_step, record_estimate
 from ..kinematics import step_pose
 from ..observation import (
     O_GOAL_THETA,
@@ -434,6 +435,9 @@ def advance(
     w: WorldArrays,
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
 ) -> tuple[int, int]:  # pragma: no cover - compiled
     """Run plant steps ``k0 .. k1 - 1``; return ``(next step, next record row)``.
 
@@ -441,6 +445,10 @@ def advance(
     the command (a Python controller) and ``k1 - k0`` must not cross a sample boundary. Rows
     are recorded every ``record_every`` steps (``rec`` may have zero rows: then nothing is
     recorded). Stops early when the run ends.
+
+    With a pose filter (``ep`` not empty: :mod:`diffdrive.estimation`), the filter state
+    ``est`` steps at every sample after the odometry, ``P_FEEDBACK = 2`` drives on its
+    estimate, and ``erec`` gets its record next to ``rec``'s rows.
     """
     n_rows = rec.shape[0]
     k = k0
@@ -454,7 +462,13 @@ def advance(
                     w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, block
                 )
             sample_odometry(st, p)
+            if ep.shape[0] > 0:  # --- estimation: the filter steps on the sample's ticks
+                estimator_step(
+                    est, ep, st[S_SAMPLE_TL], st[S_SAMPLE_TR], st[S_X], st[S_Y], st[S_TH], key, k
+                )
             x, y, th = feedback_pose(st, p)
+            if p[P_FEEDBACK] == 2.0:  # --- estimation: drive on the filter's estimate
+                x, y, th = est[0], est[1], est[2]
             fill_header(obs, k * dt, x, y, th, goal)
             v, om, mode = law_step(cparams, cstate, obs, dt * control_every)
             set_command(st, p, v, om)
@@ -463,6 +477,8 @@ def advance(
             next_record += record_every
             if row < n_rows:
                 record_row(st, rec, row, obs)
+                if ep.shape[0] > 0:
+                    record_estimate(est, erec, row)
                 row += 1
         plant_step(st, p, k, key)
         k += 1
@@ -499,6 +515,24 @@ def finish(
     return row
 
 
+@njit(cache=True, error_model="numpy")
+def start_run(
+    st: NDArray[np.float64],
+    start: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    key: np.uint64,
+) -> None:  # pragma: no cover - compiled
+    """Put a robot at rest at ``start`` with a fresh law state (and filter)."""
+    init_state(st, start)
+    obs[OBS_HEADER] = 0.0
+    cstate[:] = 0.0
+    if ep.shape[0] > 0:
+        estimator_init(est, ep, key)
+
+
 @njit(**_LOOP_OPTIONS)
 def run_one(
     st: NDArray[np.float64],
@@ -517,11 +551,15 @@ def run_one(
     w: WorldArrays,
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
 ) -> int:  # pragma: no cover - compiled
-    """Run one robot with the bound law from rest to the end; return rows recorded."""
-    init_state(st, start)
-    obs[OBS_HEADER] = 0.0
-    cstate[:] = 0.0
+    """Run one robot with the bound law from rest to the end; return rows recorded.
+
+    The final row of ``erec`` (with a filter) is the caller's to write (``finish`` adds it).
+    """
+    start_run(st, start, obs, cstate, est, ep, key)
     k, row = advance(
         st,
         p,
@@ -540,6 +578,9 @@ def run_one(
         w,
         sensors,
         obs,
+        est,
+        ep,
+        erec,
     )
     return finish(st, n_steps, k, rec, row, obs)
 
@@ -562,6 +603,9 @@ def run_batch(
     w: WorldArrays,
     sensors: NDArray[np.float64],
     obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
 ) -> None:  # pragma: no cover - compiled
     """Run N robots (leading axis of every array but the shared world and sensors)."""
     for i in prange(st.shape[0]):
@@ -582,15 +626,89 @@ def run_batch(
             w,
             sensors,
             obs[i],
+            est[i],
+            ep[i],
+            erec[i],
         )
+
+
+@njit(parallel=True, **_LOOP_OPTIONS)
+def advance_batch(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    k0: int,
+    k1: int,
+    control_every: int,
+    record_every: int,
+    keys: NDArray[np.uint64],
+    rec: NDArray[np.float64],
+    ks: NDArray[np.int64],
+    rows: NDArray[np.int64],
+    events: NDArray[np.float64],
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
+) -> int:  # pragma: no cover - compiled
+    """Advance every robot still running through steps ``k0 .. k1 - 1``; return how many run.
+
+    A batch in slices (``sim/slices.py``) calls this once per slice; ``ks`` and ``rows`` keep
+    each robot's next step and record row between slices.
+    """
+    for i in prange(st.shape[0]):
+        if st[i, S_STATUS] == STATUS_RUNNING:
+            k, r = advance(
+                st[i],
+                p[i],
+                1,
+                cparams[i],
+                cstate[i],
+                goals[i],
+                k0,
+                k1,
+                control_every,
+                record_every,
+                keys[i],
+                rec[i],
+                rows[i],
+                events[i],
+                w,
+                sensors,
+                obs[i],
+                est[i],
+                ep[i],
+                erec[i],
+            )
+            ks[i] = k
+            rows[i] = r
+    running = 0
+    for i in range(st.shape[0]):
+        if st[i, S_STATUS] == STATUS_RUNNING:
+            running += 1
+    return running
+
+
+class Loop(NamedTuple):
+    """The loop functions compiled for one law (and one set of features)."""
+
+    advance: Any
+    run_one: Any
+    run_batch: Any
+    advance_batch: Any
 
 
 _LOOP_NAMES: dict[str, dict[str, Any]] = {
     "advance": _LOOP_OPTIONS,
     "run_one": _LOOP_OPTIONS,
     "run_batch": {"parallel": True, **_LOOP_OPTIONS},
+    "advance_batch": {"parallel": True, **_LOOP_OPTIONS},
 }
-_COPIES: dict[tuple[Any, ...], tuple[Any, Any, Any]] = {}
+_COPIES: dict[tuple[Any, ...], Loop] = {}
 
 
 def _source_tag(func: Any) -> str:
@@ -602,8 +720,8 @@ def _source_tag(func: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
-def specialised(step: Any, sensing: bool, world: bool) -> tuple[Any, Any, Any]:
-    """``(advance, run_one, run_batch)`` compiled for ``step``, with or without sensing/world.
+def specialised(step: Any, sensing: bool, world: bool) -> Loop:
+    """The loop functions compiled for ``step``, with or without sensing and world query.
 
     Each copy is the same Python code with its own globals (``law_step``, ``law_sense``,
     ``law_clearance`` and the copies of the loop functions it calls), compiled with the loop's
@@ -633,6 +751,6 @@ def specialised(step: Any, sensing: bool, world: bool) -> tuple[Any, Any, Any]:
         dispatcher = njit(**options)(fn)
         g[name] = dispatcher
         made.append(dispatcher)
-    out = (made[0], made[1], made[2])
+    out = Loop(*made)
     _COPIES[key] = out
     return out

@@ -13,6 +13,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
+from ..estimation.filters import COV_INDEX as _COV_INDEX
+from ..estimation.filters import EST_COLUMNS as _EST_COLUMNS
 from ..files import atomic_target, atomic_write_text
 from .kernel import REC_COLUMNS
 
@@ -25,6 +27,37 @@ def _frozen(a: NDArray[Any]) -> NDArray[Any]:
     return a
 
 
+def _show_figures_inline() -> None:
+    """In a running IPython kernel, display matplotlib Figures as PNG (once per session).
+
+    Our figures are made without pyplot, so the inline backend never registers them; this
+    registers a PNG formatter for :class:`matplotlib.figure.Figure` with the kernel itself,
+    which needs no backend to be chosen. Outside IPython it does nothing.
+    """
+    import sys
+
+    ipython_module = sys.modules.get("IPython")
+    if ipython_module is None:
+        return
+    shell = ipython_module.get_ipython()
+    if shell is None:
+        return
+    from matplotlib.figure import Figure
+
+    formatter = shell.display_formatter.formatters["image/png"]
+    if Figure in formatter.type_printers:  # already shown (pyplot's inline backend, or us)
+        return
+
+    def png(fig: Any) -> bytes:
+        import io
+
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+        return buf.getvalue()
+
+    formatter.for_type(Figure, png)
+
+
 @dataclass(frozen=True, eq=False)
 class Trajectory:
     """What one run recorded.
@@ -33,7 +66,10 @@ class Trajectory:
     ``x`` [m], ``y`` [m], ``theta`` [rad] (unwrapped); ``command`` is ``(n, 2)`` ``v`` [m/s],
     ``omega`` [rad/s]; ``wheel_speed`` ``(n, 2)`` ``(left, right)`` [rad/s]; ``pwm``
     ``(n, 2)`` signed duty; ``mode`` ``(n,)`` the controller's mode code; ``ranges``
-    ``(n, k)`` the range readings [m] of the k sensors (``inf``: nothing seen).
+    ``(n, k)`` the range readings [m] of the k sensors (``inf``: nothing seen). With a pose
+    filter (:mod:`diffdrive.estimation`): ``estimate`` ``(n, 3)``, its ``covariance``
+    ``(n, 3, 3)``, and the sample's normalised innovation squared ``nis`` with its degrees of
+    freedom ``nis_dof`` ``(n,)``; all ``None`` without one.
 
     ``status`` is ``"goal"``, ``"collided"``, ``"timeout"`` or ``"invalid"`` (the controller
     returned a non-finite command). Goal reached, collision and timeout are fields, never
@@ -59,6 +95,10 @@ class Trajectory:
     scenario: str
     mode_names: tuple[str, ...] = ()
     ranges: NDArray[np.float64] | None = None
+    estimate: NDArray[np.float64] | None = None
+    covariance: NDArray[np.float64] | None = None
+    nis: NDArray[np.float64] | None = None
+    nis_dof: NDArray[np.float64] | None = None
 
     @classmethod
     def from_record(
@@ -67,9 +107,25 @@ class Trajectory:
         *,
         events: NDArray[np.float64],
         n_events: int,
+        estimate: NDArray[np.float64] | None = None,
         **fields: Any,
     ) -> Trajectory:
-        """Build from the kernel's record array (columns ``REC_COLUMNS``)."""
+        """Build from the kernel's record array (columns ``REC_COLUMNS``).
+
+        ``estimate``: the filter's record (columns ``estimation.filters.EST_COLUMNS``), if any.
+        """
+        if estimate is not None:
+            e = estimate
+            cov = np.empty((len(e), 3, 3))
+            for (i, j), col in zip(_COV_INDEX, range(3, 9), strict=True):
+                cov[:, i, j] = e[:, col]
+                cov[:, j, i] = e[:, col]
+            fields.update(
+                estimate=_frozen(e[:, 0:3]),
+                covariance=_frozen(cov),
+                nis=_frozen(e[:, 9]),
+                nis_dof=_frozen(e[:, 10]),
+            )
         ev = tuple(
             (float(e[0]), int(e[1]), int(e[2])) for e in events[: min(n_events, len(events))]
         )
@@ -113,6 +169,14 @@ class Trajectory:
         return math.hypot(self.goal[0] - self.final_pose[0], self.goal[1] - self.final_pose[1])
 
     @property
+    def estimate_error(self) -> float | None:
+        """Distance between the final true and estimated positions [m] (``None``: no filter)."""
+        if self.estimate is None or not len(self.estimate):
+            return None
+        e = self.estimate[-1]
+        return math.hypot(self.final_pose[0] - e[0], self.final_pose[1] - e[1])
+
+    @property
     def odometry_error(self) -> float:
         """Distance between the final true and odometry positions [m]."""
         return math.hypot(
@@ -136,6 +200,7 @@ class Trajectory:
             ],
             "final_distance": self.final_distance,
             "odometry_error": self.odometry_error,
+            "estimate_error": self.estimate_error,
             "path_length": self.path_length,
             "min_clearance": self.min_clearance,
             "collided": self.collided,
@@ -154,7 +219,8 @@ class Trajectory:
     def columns(self) -> tuple[str, ...]:
         """Names of the columns of :meth:`to_array` (and of the CSV)."""
         n = 0 if self.ranges is None else self.ranges.shape[1]
-        return REC_COLUMNS + tuple(f"range_{i}" for i in range(n))
+        est = _EST_COLUMNS if self.estimate is not None else ()
+        return REC_COLUMNS + tuple(f"range_{i}" for i in range(n)) + est
 
     def to_array(self) -> NDArray[np.float64]:
         """All recorded columns as one array (columns :attr:`columns`)."""
@@ -169,6 +235,12 @@ class Trajectory:
         ]
         if self.ranges is not None and self.ranges.shape[1]:
             parts.append(self.ranges)
+        if self.estimate is not None:
+            assert self.covariance is not None
+            assert self.nis is not None
+            assert self.nis_dof is not None
+            cov = [self.covariance[:, i, j] for i, j in _COV_INDEX]
+            parts += [self.estimate, *cov, self.nis, self.nis_dof]
         return np.column_stack(parts)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
@@ -191,13 +263,57 @@ class Trajectory:
         return target
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw the path (true and odometry) and the goal; returns the matplotlib Axes.
+        """Draw the path (true and odometry), the start and the goal.
 
-        Pass ``world=`` to draw the obstacles too.
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new Figure (not attached to pyplot) when omitted.
+        **kwargs
+            Passed to :func:`diffdrive.plotting.trajectory.plot_trajectory`: ``world=`` draws
+            the obstacles too, ``odometry=False`` leaves out the estimate.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on (its first Axes is the path), so that a notebook shows it
+            inline as the value of a cell.
         """
         from ..plotting.trajectory import plot_trajectory
 
-        return plot_trajectory(self, ax=ax, **kwargs)
+        fig = plot_trajectory(self, ax=ax, **kwargs).figure
+        _show_figures_inline()
+        return fig
+
+    def _repr_html_(self) -> str:
+        """A compact summary table for Jupyter."""
+        import html
+
+        def num(v: float | None, unit: str, digits: int = 4) -> str:
+            return "—" if v is None else f"{v:.{digits}g} {unit}".strip()
+
+        fp = self.final_pose
+        duration = float(self.time[-1]) if len(self.time) else 0.0
+        rows = [
+            ("status", self.status),
+            ("time to goal", "never" if self.time_to_goal is None else num(self.time_to_goal, "s")),
+            ("final pose", f"({fp[0]:.4g} m, {fp[1]:.4g} m, {float(wrap_to_pi(fp[2])):.4g} rad)"),
+            ("distance to goal", num(self.final_distance, "m")),
+            ("path length", num(self.path_length, "m")),
+            ("least clearance", num(self.min_clearance, "m")),
+            ("odometry error", num(self.odometry_error, "m")),
+            ("mode switches", str(self.mode_switches)),
+            ("samples", f"{len(self.time)} over {num(duration, 's')}"),
+        ]
+        body = "".join(
+            f"<tr><th style='text-align:left'>{html.escape(k)}</th>"
+            f"<td style='text-align:left'>{html.escape(v)}</td></tr>"
+            for k, v in rows
+        )
+        return (
+            f"<table class='diffdrive-trajectory'><caption style='text-align:left'>"
+            f"<b>Trajectory</b> {html.escape(self.scenario)}</caption>{body}</table>"
+        )
 
     def __repr__(self) -> str:
         ttg = "never" if self.time_to_goal is None else f"{self.time_to_goal:.3f} s"
