@@ -31,6 +31,27 @@ def test_heading_error_is_wrapped():
     assert om == pytest.approx(2 * math.pi - 6.0)
 
 
+def test_heading_error_left_unwrapped_as_listing_a4():
+    # Same pose and goal as above with the switch off: e = -3 - 3 = -6 rad taken as it is,
+    # so omega = k_theta * (-6) and v = k_s d cos(-6) (d = 1 m).
+    c = make_controller("cartesian", k_s=0.4, k_theta=1.0, wrap_heading_error=False)
+    v, om = command(c, 0.0, [0, 0, 3.0], [math.cos(-3.0), math.sin(-3.0)], 0.01)[:2]
+    assert om == pytest.approx(-6.0)
+    assert v == pytest.approx(0.4 * math.cos(-6.0))
+    with pytest.raises(ParameterError, match="wrap_heading_error"):
+        CartesianConfig(wrap_heading_error=1)  # type: ignore[arg-type]
+    # the six numbers the C twin reads keep their offsets; the switch is packed last
+    assert list(CartesianConfig(k_s=0.3, k_theta=0.9).pack()) == [
+        0.3,
+        0.9,
+        math.inf,
+        math.inf,
+        0.0,
+        1e-3,
+        1.0,
+    ]
+
+
 def test_near_goal_singular_region_and_stop_radius():
     c = make_controller("cartesian", k_s=0.5, k_theta=1.0, singular_radius=0.01, stop_radius=0.002)
     # inside the singular radius: v = k_s d, omega = 0 (eqs 4.28-4.29), whatever the bearing

@@ -9,6 +9,7 @@ from diffdrive.kinematics import (
     wheel_matrix,
     wheels_to_twist,
 )
+from diffdrive.sim import SimConfig
 
 R, L = 0.019, 0.099
 
@@ -110,3 +111,13 @@ def test_bad_input(kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         unicycle_step(**args)
+
+
+def test_semi_implicit_turns_first_then_moves_along_the_new_heading():
+    # v = 1 m/s, omega = pi/2 rad/s for 1 s from the origin facing +x: the heading becomes
+    # pi/2 first and the whole 1 m step is taken along +y (plain Euler would go along +x).
+    out = unicycle_step([0.0, 0.0, 0.0], [1.0, math.pi / 2], 1.0, "semi_implicit")
+    assert out == pytest.approx([0.0, 1.0, math.pi / 2], abs=1e-12)
+    euler = unicycle_step([0.0, 0.0, 0.0], [1.0, math.pi / 2], 1.0, "euler")
+    assert euler == pytest.approx([1.0, 0.0, math.pi / 2], abs=1e-12)
+    assert SimConfig(integrator="semi_implicit").integrator == "semi_implicit"

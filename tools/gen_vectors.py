@@ -139,7 +139,7 @@ def cartesian_rows(rng: np.random.Generator) -> list[list[float]]:
         )
     for i in range(400):
         cfg = configs[i % len(configs)]
-        params = cfg.pack()
+        params = cfg.pack()[:6]  # the six numbers the C law reads
         x, y = (float(v) for v in rng.uniform(-2.0, 2.0, 2))
         th = float(rng.uniform(-4.0, 4.0))
         if i % 4 == 0:  # near the goal: the stop and singular branches

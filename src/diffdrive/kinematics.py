@@ -1,8 +1,9 @@
 """Unicycle kinematics and the differential-drive wheel map.
 
 Thesis references: the wheel map M of eq 3.1 and its inverse (eq 4.5), the non-holonomic
-unicycle model of eq 3.4, and its discretisations: Euler (eqs 3.16-3.18) and the exact
-arc (eqs 3.19-3.21).
+unicycle model of eq 3.4, and its discretisations: Euler (eqs 3.16-3.18), the exact
+arc (eqs 3.19-3.21), classical RK4 and the semi-implicit Euler step of listings A.6-A.8
+(the heading is advanced first and the position moves along the new heading).
 
 Conventions
 -----------
@@ -34,9 +35,9 @@ __all__ = [
     "wheels_to_twist",
 ]
 
-Integrator = Literal["euler", "arc", "rk4"]
+Integrator = Literal["euler", "arc", "rk4", "semi_implicit"]
 #: Integrator names and the integer codes the compiled kernels use.
-INTEGRATORS: dict[str, int] = {"euler": 0, "arc": 1, "rk4": 2}
+INTEGRATORS: dict[str, int] = {"euler": 0, "arc": 1, "rk4": 2, "semi_implicit": 3}
 
 
 def wheel_matrix(wheel_radius: float, wheel_separation: float) -> NDArray[np.float64]:
@@ -98,10 +99,15 @@ def step_pose(
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled
     """Advance one pose by a constant twist over ``dt`` (compiled scalar kernel).
 
-    ``method``: 0 Euler (eqs 3.16-3.18), 1 exact arc (3.19-3.21), 2 classical RK4.
+    ``method``: 0 Euler (eqs 3.16-3.18), 1 exact arc (3.19-3.21), 2 classical RK4,
+    3 semi-implicit Euler (heading first, then the position along the new heading, as
+    listings A.6-A.8 update).
     """
     if method == 0:
         return x + v * dt * math.cos(theta), y + v * dt * math.sin(theta), theta + omega * dt
+    if method == 3:
+        th = theta + omega * dt
+        return x + v * dt * math.cos(th), y + v * dt * math.sin(th), th
     if method == 1:
         dx, dy = arc_increment(theta, v * dt, omega * dt)
         return x + dx, y + dy, theta + omega * dt
@@ -146,8 +152,9 @@ def unicycle_step(
         ``v`` [m/s], ``omega`` [rad/s]; broadcast against ``pose``.
     dt : float
         Step [s], > 0.
-    method : {"euler", "arc", "rk4"}
-        Euler (eqs 3.16-3.18), the exact arc (3.19-3.21) or classical RK4.
+    method : {"euler", "arc", "rk4", "semi_implicit"}
+        Euler (eqs 3.16-3.18), the exact arc (3.19-3.21), classical RK4, or semi-implicit
+        Euler (heading first, then the position along the new heading: listings A.6-A.8).
 
     Returns
     -------

@@ -37,7 +37,8 @@ def odometry_increment(
     """Advance an odometry pose by one sample's ticks (compiled scalar kernel).
 
     ``method``: 0 Euler, 1 exact arc (RK4 is treated as the exact arc: for a constant
-    twist over the sample the arc is already exact).
+    twist over the sample the arc is already exact), 3 semi-implicit Euler (the heading
+    first, then the position along the new heading).
     """
     s_l = ticks_left * metres_per_tick
     s_r = ticks_right * metres_per_tick
@@ -45,6 +46,9 @@ def odometry_increment(
     dtheta = (s_r - s_l) / wheel_separation
     if method == 0:
         return x + ds * math.cos(theta), y + ds * math.sin(theta), theta + dtheta
+    if method == 3:
+        th = theta + dtheta
+        return x + ds * math.cos(th), y + ds * math.sin(th), th
     dx, dy = arc_increment(theta, ds, dtheta)
     return x + dx, y + dy, theta + dtheta
 
@@ -69,8 +73,9 @@ def odometry_update(
         [m], both > 0.
     ticks_per_rev : int
         Encoder ticks per wheel revolution, > 0.
-    method : {"euler", "arc", "rk4"}
-        Euler (3.16-3.18) or exact arc (3.19-3.21); ``"rk4"`` is the exact arc.
+    method : {"euler", "arc", "rk4", "semi_implicit"}
+        Euler (3.16-3.18) or exact arc (3.19-3.21); ``"rk4"`` is the exact arc;
+        ``"semi_implicit"`` turns first, then moves along the new heading.
 
     Returns
     -------

@@ -1,7 +1,8 @@
 """Cartesian stabilisation: drive to a point, heading free (thesis section 4.3).
 
 With ``d`` the distance to the goal (eq 4.20), ``beta`` the pointing angle (4.21) and
-``e_theta = wrap(beta - theta)`` (4.22, wrapped to (-pi, pi] where the listings do not wrap):
+``e_theta = wrap(beta - theta)`` (4.22, wrapped to (-pi, pi]; listing A.4 does not wrap, and
+``wrap_heading_error: false`` reproduces it):
 
     v     = k_s d cos(e_theta)    (4.23, 4.26)
     omega = k_theta e_theta       (4.27)
@@ -52,6 +53,14 @@ class CartesianConfig:
         ge=0,
         doc="Distance inside which the pointing angle is ignored (eqs 4.28-4.29)",
     )
+    wrap_heading_error: bool = param(
+        True,
+        kind="bool",
+        doc="Wrap e_theta = beta - theta to (-pi, pi]. Off, the error is taken as it comes "
+        "(listing A.4): once the heading has turned past the pointing angle by more than pi "
+        "the robot turns the long way and, at k_s >= 0.5, stalls on a line short of the goal. "
+        "Packed last, after the six numbers the C twin reads; the C law always wraps",
+    )
 
     def check(self) -> None:
         """Warn outside the stability region of eq 4.33."""
@@ -81,9 +90,20 @@ def saturate(value: float, limit: float) -> float:  # pragma: no cover - compile
 
 @njit(cache=True)
 def cartesian_command(
-    params: NDArray[np.float64], x: float, y: float, theta: float, gx: float, gy: float
+    params: NDArray[np.float64],
+    x: float,
+    y: float,
+    theta: float,
+    gx: float,
+    gy: float,
+    wrap: bool = True,
 ) -> tuple[float, float]:  # pragma: no cover - compiled
-    """Return ``(v, omega)`` of the cartesian law for pose ``(x, y, theta)``, goal ``(gx, gy)``."""
+    """Return ``(v, omega)`` of the cartesian law for pose ``(x, y, theta)``, goal ``(gx, gy)``.
+
+    Only the first six parameters are read (the prefix other laws share); ``wrap`` says
+    whether the heading error is wrapped to (-pi, pi] (the cartesian step passes its
+    ``wrap_heading_error``).
+    """
     k_s, k_theta = params[C.k_s], params[C.k_theta]
     ex, ey = gx - x, gy - y
     d = math.sqrt(ex * ex + ey * ey)
@@ -91,7 +111,9 @@ def cartesian_command(
         return 0.0, 0.0
     if d <= params[C.singular_radius]:
         return saturate(k_s * d, params[C.v_max]), 0.0
-    e_theta = wrap_angle(math.atan2(ey, ex) - theta)
+    e_theta = math.atan2(ey, ex) - theta
+    if wrap:
+        e_theta = wrap_angle(e_theta)
     v = k_s * d * math.cos(e_theta)
     omega = k_theta * e_theta
     return saturate(v, params[C.v_max]), saturate(omega, params[C.omega_max])

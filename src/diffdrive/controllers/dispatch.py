@@ -25,6 +25,7 @@ from .tracking import TRACKING
 __all__ = ["BUILTIN_CONTROLLERS", "goal_vector", "register_builtins"]
 
 _CONSTANT = index_of(ConstantConfig)
+_CARTESIAN = index_of(CartesianConfig)
 _STEP = {"cache": True, "error_model": "numpy", **WITH_REFCOUNT}
 
 
@@ -41,7 +42,15 @@ def cartesian_step(
     params: NDArray[np.float64], state: NDArray[np.float64], obs: NDArray[np.float64], dt: float
 ) -> tuple[float, float, int]:  # pragma: no cover - compiled
     """The cartesian law (eqs 4.20-4.29) on the observed pose and goal."""
-    v, w = cartesian_command(params, obs[O_X], obs[O_Y], obs[O_THETA], obs[O_GOAL_X], obs[O_GOAL_Y])
+    v, w = cartesian_command(
+        params,
+        obs[O_X],
+        obs[O_Y],
+        obs[O_THETA],
+        obs[O_GOAL_X],
+        obs[O_GOAL_Y],
+        params[_CARTESIAN.wrap_heading_error] != 0.0,
+    )
     return v, w, 0
 
 

@@ -30,7 +30,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..law import declare, index_of, param, require_prefix
+from ..law import declare, index_of, param
 from ..params import ParameterError
 from .cartesian import CartesianConfig, cartesian_command, saturate
 
@@ -105,8 +105,13 @@ class PathConfig:
         return {"waypoints": [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]}
 
 
-#: The path tracker hands its parameters to the cartesian law: they come first.
-require_prefix(PathConfig, CartesianConfig)
+#: The path tracker hands its parameters to the cartesian law: its six numbers (the prefix
+#: ``cartesian_command`` reads) come first. The cartesian law's last switch,
+#: ``wrap_heading_error``, is not shared: the tracker always wraps.
+_C = index_of(CartesianConfig)
+CARTESIAN_PREFIX: tuple[str, ...] = _C._fields[: _C.wrap_heading_error]
+if index_of(PathConfig)._fields[: len(CARTESIAN_PREFIX)] != CARTESIAN_PREFIX:
+    raise TypeError(f"PathConfig must declare {', '.join(CARTESIAN_PREFIX)} first")
 PP = index_of(PathConfig)
 
 

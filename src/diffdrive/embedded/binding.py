@@ -461,9 +461,7 @@ def c_cartesian_command(
 
     ``params`` is ``CartesianConfig(...).pack()``.
     """
-    if len(params) != 6:
-        raise ValueError(f"params must be CartesianConfig.pack() (6 values), got {len(params)}")
-    cfg = CartesianConfigC(*(float(p) for p in params))
+    cfg = CartesianConfigC(*_cartesian_floats(params))
     cmd = Twist()
     load().ddc_cartesian_step(
         ctypes.byref(cfg),
@@ -615,6 +613,21 @@ def _floats(params: Iterable[float], count: int, what: str) -> list[float]:
     return p
 
 
+def _cartesian_floats(params: Iterable[float]) -> list[float]:
+    """The six numbers of ``CartesianConfig.pack()`` that the C law reads.
+
+    The seventh, ``wrap_heading_error``, must be on: the C law always wraps.
+    """
+    p = [float(v) for v in params]
+    if len(p) not in (6, 7):
+        raise ValueError(f"params must be CartesianConfig.pack() (6 or 7 values), got {len(p)}")
+    if len(p) == 7 and p[6] == 0.0:
+        raise ValueError(
+            "wrap_heading_error: false has no C twin (the C cartesian law always wraps)"
+        )
+    return p[:6]
+
+
 class CartesianC:
     """The C cartesian law (``ddc_cartesian_step``) with its configuration held in C form.
 
@@ -624,12 +637,12 @@ class CartesianC:
     Parameters
     ----------
     params : sequence of float
-        ``CartesianConfig(...).pack()`` (6 values).
+        ``CartesianConfig(...).pack()`` (the six numbers, optionally the wrap switch on).
     """
 
     def __init__(self, params: Iterable[float]) -> None:
         self._lib = load()
-        self.config = CartesianConfigC(*_floats(params, 6, "CartesianConfig"))
+        self.config = CartesianConfigC(*_cartesian_floats(params))
         self._pose, self._goal, self._cmd = Pose(), Point(), Twist()
 
     def reset(self) -> None:

@@ -26,8 +26,10 @@ class SimConfig:
         step limits only how finely wheel speeds and encoder edges are resolved.
     duration : float
         Longest run [s], >= dt; a run that has not ended by then ends as a timeout.
-    integrator : {"euler", "arc", "rk4"}
-        How the true pose is advanced each plant step.
+    integrator : {"euler", "arc", "rk4", "semi_implicit"}
+        How the true pose is advanced each plant step: Euler (eqs 3.16-3.18, along the old
+        heading), the exact arc (3.19-3.21), classical RK4, or ``semi_implicit`` (the heading
+        first, then the position along the new heading, as listings A.6-A.8 update).
     seed : int
         Seed of the run's random generator (faults, sensor noise), >= 0.
     control_period : float or None
