@@ -37,10 +37,12 @@ def load_builtins() -> None:
     if _BUILTINS_LOADED:
         return
     _BUILTINS_LOADED = True
+    from .behaviours.listings import register_listings
     from .controllers.dispatch import register_builtins
     from .embedded.sil import register_sil
 
     register_builtins()
+    register_listings()
     register_sil()
     _BUILTIN_NAMES.update(_REGISTRY)
 
