@@ -54,9 +54,10 @@ def test_heading_error_left_unwrapped_as_listing_a4():
 
 def test_near_goal_singular_region_and_stop_radius():
     c = make_controller("cartesian", k_s=0.5, k_theta=1.0, singular_radius=0.01, stop_radius=0.002)
-    # inside the singular radius: v = k_s d, omega = 0 (eqs 4.28-4.29), whatever the bearing
+    # inside the singular radius: stopped, whatever the bearing (eqs 4.28-4.29's v = k_s d
+    # would carry the robot out of the radius again and round the goal)
     v, om = command(c, 0.0, [0, 0, 0], [0.0, 0.005], 0.01)[:2]
-    assert (v, om) == pytest.approx((0.0025, 0.0))
+    assert (v, om) == (0.0, 0.0)
     assert command(c, 0.0, [0, 0, 0], [0.001, 0.0], 0.01)[:2] == (0.0, 0.0)
 
 

@@ -17,7 +17,8 @@ uint8_t ddc_cartesian_step(const ddc_cartesian_config_t *config, const ddc_pose_
         return DDC_CARTESIAN_STOPPED;
     }
     if (d <= config->singular_radius) {
-        command->v = ddc_saturatef(config->k_s * d, config->v_max);
+        /* the pointing angle is meaningless here: stop rather than drive on (which circles) */
+        command->v = 0.0f;
         command->omega = 0.0f;
         return DDC_CARTESIAN_SINGULAR;
     }

@@ -214,13 +214,13 @@ void test_cartesian_branches(void)
     CHECK(ddc_cartesian_step(&cfg, &pose, &goal, &cmd) == DDC_CARTESIAN_STOPPED);
     CHECK_CLOSE(cmd.v, 0.0, 0.0, 0.0);
     CHECK_CLOSE(cmd.omega, 0.0, 0.0, 0.0);
-    /* inside the singular radius: heading ignored */
+    /* inside the singular radius: the pointing angle is meaningless, the robot stops */
     cfg.stop_radius = 0.0f;
     cfg.singular_radius = 0.05f;
     goal.x = 0.0f;
     goal.y = 0.03f;
     CHECK(ddc_cartesian_step(&cfg, &pose, &goal, &cmd) == DDC_CARTESIAN_SINGULAR);
-    CHECK_CLOSE(cmd.v, 0.4 * 0.03, TOL, 0.0);
+    CHECK_CLOSE(cmd.v, 0.0, 0.0, 0.0);
     CHECK_CLOSE(cmd.omega, 0.0, 0.0, 0.0);
 }
 

@@ -7,8 +7,11 @@ With ``d`` the distance to the goal (eq 4.20), ``beta`` the pointing angle (4.21
     v     = k_s d cos(e_theta)    (4.23, 4.26)
     omega = k_theta e_theta       (4.27)
 
-Near the goal ``beta`` is undefined; inside ``singular_radius`` the law becomes
-``v = k_s d, omega = 0`` (4.28, 4.29). Inside ``stop_radius`` the robot stops. The linearised
+Near the goal ``beta`` is undefined; inside ``singular_radius`` the thesis's law becomes
+``v = k_s d, omega = 0`` (4.28, 4.29), which drives the robot out of the radius again so that
+it circles the goal at about that distance with its heading turning for ever. Ours stops
+there instead (``v = omega = 0``), as it does inside ``stop_radius``: the robot comes to rest
+at most ``singular_radius`` from the goal. The linearised
 error dynamics (4.32) are stable for ``k_theta > k_s > 0`` (4.33).
 """
 
@@ -51,7 +54,8 @@ class CartesianConfig:
         1e-3,
         unit="m",
         ge=0,
-        doc="Distance inside which the pointing angle is ignored (eqs 4.28-4.29)",
+        doc="Distance inside which the pointing angle is meaningless and the robot stops "
+        "(eqs 4.28-4.29 drive on at v = k_s d, which circles the goal)",
     )
     wrap_heading_error: bool = param(
         True,
@@ -110,7 +114,9 @@ def cartesian_command(
     if d <= params[C.stop_radius]:
         return 0.0, 0.0
     if d <= params[C.singular_radius]:
-        return saturate(k_s * d, params[C.v_max]), 0.0
+        # eqs 4.28-4.29 drive on at v = k_s d with omega = 0, which carries the robot out of
+        # the radius again: it then circles the goal for ever. It stops here instead.
+        return 0.0, 0.0
     e_theta = math.atan2(ey, ex) - theta
     if wrap:
         e_theta = wrap_angle(e_theta)
