@@ -182,6 +182,12 @@ class BlendingConfig(LimitsMixin):
         small ones make it shy of obstacles far away. The thesis's 0.5 /cm is 50 /m;
         listing A.7 uses 0.2 /cm = 20 /m, which suits its point robot; the default (10 /m,
         with ``k_theta_o = 3``) keeps the default footprint off the thesis's wall.
+    guard_distance : float
+        Distance [m] from the centre below which no obstacle point seen may be approached,
+        >= 0 (0 turns the guard off; see :mod:`diffdrive.behaviours.common`). On by default:
+        the blend alone lets the goal term drive the robot into clutter.
+    guard_gain : float
+        Rate [1/s] at which an obstacle point may be approached beyond ``guard_distance``.
     v_max, omega_max, stop_radius : float
         The common limits.
     """
@@ -194,10 +200,13 @@ class BlendingConfig(LimitsMixin):
     v_max: float = 0.15
     omega_max: float = math.inf
     stop_radius: float = 0.0
+    guard_distance: float = 0.075
+    guard_gain: float = 1.0
 
     def __post_init__(self) -> None:
         check_positive(self, "k_s", "k_theta", "k_theta_o", "gamma")
         check_nonnegative(self, "k_o")
+        check_guard(self)
         self.check_limits()
 
     def pack(self) -> NDArray[np.float64]:

@@ -106,6 +106,21 @@ class VFHConfig(LimitsMixin):
     omega_max: float = math.inf
     stop_radius: float = 0.0
 
+    def check_sensors(self, sensors: tuple[object, ...]) -> None:
+        """Refuse a sensor set VFH cannot work with: without readings it would run blind.
+
+        Raises
+        ------
+        ParameterError
+            If ``sensors`` is empty: the histogram would stay empty and the robot would drive
+            straight at the goal through whatever lies in between.
+        """
+        if not sensors:
+            raise ParameterError(
+                "vfh needs range sensors (e.g. sensors: [{type: nearest}] or a ring); "
+                "with none its histogram is empty and it drives blind"
+            )
+
     def __post_init__(self) -> None:
         check_positive(self, "k_s", "k_theta", "window", "enlarge")
         check_nonnegative(self, "tau_low", "tau_high", "mu_goal", "mu_heading", "mu_previous")

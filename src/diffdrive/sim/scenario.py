@@ -107,6 +107,9 @@ class Scenario:
             pack_sensors(self.sensors)
         except ParameterError as exc:
             raise ParameterError(f"sensors: {exc}") from None
+        check_sensors = getattr(getattr(self.controller, "config", None), "check_sensors", None)
+        if callable(check_sensors):  # a law that needs particular sensors says so
+            check_sensors(self.sensors)
         if self.world is None:
             try:
                 world = World.from_spec(list(self.obstacles), bounds=self.bounds)

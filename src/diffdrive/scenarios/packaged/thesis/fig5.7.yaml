@@ -9,7 +9,7 @@ description: |
   x = 0.5 m, 0.3 <= y <= 0.7 m, with sigma(d_o) = 1 - exp(-gamma d_o). Listing A.7's
   constants: k_s = k_o = 0.1, k_theta = k_theta_o = 1, gamma = 0.2 /cm = 20 /m (the text says
   0.5 /cm), speed at most 0.2 m/s, 60 s. A 2 cm disc robot (the listing's is a point) with the
-  ideal nearest-point sensor; kinematic model, Euler steps of 10 ms (the listing's 0.1 s).
+  ideal nearest-point sensor, no approach guard (the thesis has none); kinematic model, Euler steps of 10 ms (the listing's 0.1 s).
   Listing A.7 squares d_o in the speed; we use the distance, as eq 5.9 does.
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
@@ -21,6 +21,7 @@ controller:
   k_o: 0.1
   k_theta_o: 1.0
   gamma: 20.0
+  guard_distance: 0.0
   v_max: 0.2
 obstacles:
   - {segment: [[0.5, 0.3], [0.5, 0.7]]}
