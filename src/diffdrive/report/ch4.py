@@ -762,6 +762,40 @@ _POST_CLAIM = (
 )
 
 
+#: The listing scenario that runs the thesis's own code for each packaged sweep.
+_LISTING = {_CART: "listing/A.4", _POST: "listing/A.5"}
+
+
+def _listing_comparison(
+    name: str, scenarios: Sequence[Scenario], trajs: Sequence[Trajectory]
+) -> str:
+    """Our runs against the listing's own code: the largest deviation and where it stalls."""
+    listing = _LISTING.get(name)
+    if listing is None:
+        return ""
+    _, ref, _ = _sweep(listing)
+    devs, ends = [], []
+    for ours, theirs in zip(trajs, ref, strict=True):
+        n = min(len(ours.time), len(theirs.time))
+        gap = np.hypot(*(ours.pose[:n, :2] - theirs.pose[:n, :2]).T)
+        devs.append(round(float(gap.max()) * 1e3, 1))
+        goal = np.asarray(theirs.goal[:2])
+        ends.append(round(float(np.hypot(*(np.asarray(theirs.final_pose[:2]) - goal))), 4))
+    gains = _fmt_list([float(sc.controller.config.k_s) for sc in scenarios])  # type: ignore[union-attr]
+    text = (
+        f" Against the listing's own code ({listing}: heading error not wrapped, no singular "
+        f"radius), our runs at k_s = {gains} depart by at most {_fmt_list(devs)} mm; the "
+        f"listing ends {_fmt_list(ends)} m from the goal."
+    )
+    if name == _CART:
+        text += (
+            " Where the listing stalls short of the goal its heading error has left "
+            "(-pi, pi]: the angle wrap, not instability, stops the thesis's runs at the larger "
+            "gains."
+        )
+    return text
+
+
 def _sweep_job(
     fig_id: str,
     system: str,
@@ -775,6 +809,7 @@ def _sweep_job(
     scenarios, trajs, caught = _sweep(name)
     rows = _sweep_rows(system, name)
     verdict, explanation = _sweep_verdict(rows, system)
+    explanation += _listing_comparison(name, scenarios, trajs)
     if focus in ("x", "y"):
         explanation += (
             f" {focus}(t): settling times (2 % of the move) "

@@ -73,6 +73,7 @@ def fig_5_4(out: Path) -> FigureResult:
     _, no_band = _run("thesis/fig5.4", d_clear=d_avoid)
     _, blend = _run("thesis/fig5.7")
     _, trap = _run("worlds/u_trap", "switching")
+    _, listing = _run("listing/A.6")  # the listing's own code: 0.1 s steps, unwrapped errors
     fig = mode_path_figure(
         [("switching, band 10-12 cm", band), ("switching, no band (10 cm)", no_band)],
         sc.world,
@@ -99,12 +100,16 @@ def fig_5_4(out: Path) -> FigureResult:
             "wall_without_band": m_none,
             "wall_blending_for_reference": m_blend,
             "u_trap_switching": m_trap,
+            "listing_a6": _numbers(listing),
         },
         verdict=verdict,
         explanation=(
             f"Past the wall it {'reaches' if works else 'does not reach'} the goal "
-            f"(min clearance {m_band['min_clearance_m']} m). With the listing's single "
-            f"threshold it switches {m_none['mode_switches']} times and reverses its turn "
+            f"(min clearance {m_band['min_clearance_m']} m). Listing A.6's own code (scenario "
+            f"listing/A.6: 0.1 s semi-implicit steps, unwrapped errors) switches "
+            f"{int(listing.mode_switches)} times. Our law with the same single 10 cm "
+            f"threshold, at 10 ms steps, switches {m_none['mode_switches']} times and "
+            f"reverses its turn "
             f"{m_none['heading_reversals']} times, against {m_blend['heading_reversals']} "
             f"reversals for blending on the same wall; the 10-12 cm band cuts that to "
             f"{m_band['mode_switches']} switches and {m_band['heading_reversals']} reversals. "

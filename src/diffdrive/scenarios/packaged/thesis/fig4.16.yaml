@@ -5,7 +5,11 @@ description: |
   the kinematic model with a 1 ms Euler step for 100 s, as listing A.4. The text says
   k_theta = 0.4; listing A.4 uses 0.5, which this scenario follows, so k_s = 0.5 sits on the
   boundary k_theta = k_s and k_s = 0.7 is outside the region k_theta > k_s > 0 (eq 4.33).
-  Our law wraps the heading error to (-pi, pi]; the listing does not (here it never needs to).
+  Our law wraps the heading error to (-pi, pi]; the listing does not, and at k_s = 0.5 and 0.7
+  its error leaves (-pi, pi] (near t = 12.1 s and 6.8 s) so that its robot stalls on the line
+  y = 1 m: the angle wrap, not instability, is why the thesis's runs at those gains do not
+  converge. listing/A.4 runs the listing's unwrapped law (these runs depart from it by up to
+  1.0, 9.7 and 82 mm at k_s = 0.3, 0.5, 0.7).
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
 controller: {type: cartesian, k_s: 0.1, k_theta: 0.5}
