@@ -387,6 +387,21 @@ class LimiterC(_Unit):
         return float(self._lib.ddc_limiter_step(self.config, self.state, target, dt))
 
 
+def _cartesian_floats(params: Iterable[float]) -> list[float]:
+    """The six numbers of ``CartesianConfig.pack()`` that the C law reads.
+
+    The seventh, ``wrap_heading_error``, must be on: the C law always wraps.
+    """
+    p = [float(v) for v in params]
+    if len(p) not in (6, 7):
+        raise ValueError(f"params must be CartesianConfig.pack() (6 or 7 values), got {len(p)}")
+    if len(p) == 7 and p[6] == 0.0:
+        raise ValueError(
+            "wrap_heading_error: false has no C twin (the C cartesian law always wraps)"
+        )
+    return p[:6]
+
+
 class CartesianC(_Unit):
     """The C cartesian law (``ddc_cartesian_step``) with its configuration held in C form.
 
@@ -396,11 +411,11 @@ class CartesianC(_Unit):
     Parameters
     ----------
     params : sequence of float
-        ``CartesianConfig(...).pack()`` (6 values).
+        ``CartesianConfig(...).pack()`` (the six numbers, optionally the wrap switch on).
     """
 
     def __init__(self, params: Iterable[float]) -> None:
-        p = _floats(params, 6, "CartesianConfig")
+        p = _cartesian_floats(params)
         super().__init__()
         self.config = _config(self._core, "cartesian", p)
 
