@@ -22,8 +22,10 @@ def approx(x: float) -> object:
 
 
 def test_cartesian_gains_limits_and_radii_reach_their_fields(fw):
-    # v = k_s d cos(e), omega = k_theta e (eqs 4.23-4.27); v = k_s d, omega = 0 inside the
-    # singular radius; zero inside the stop radius; then |v| <= v_max, |omega| <= omega_max
+    # v = k_s d cos(e), omega = k_theta e (eqs 4.23-4.27); at rest inside the singular radius
+    # (it no longer creeps there, issue 13) and inside the stop radius; then |v| <= v_max,
+    # |omega| <= omega_max. Inside either radius the command is the same zero, so a swap of
+    # those two fields is caught by the layout check (embedded/layout.py), not here.
     unlimited = CartesianConfig(k_s=0.3, k_theta=0.8, stop_radius=0.04, singular_radius=0.1)
     # from the origin facing +x to (1, 1): d = sqrt 2, e = pi / 4
     v, w = fw.c_cartesian_command(unlimited.pack(), 0.0, 0.0, 0.0, 1.0, 1.0)
@@ -35,11 +37,11 @@ def test_cartesian_gains_limits_and_radii_reach_their_fields(fw):
         approx(0.2),
         approx(0.5),
     )
-    # 7 cm away, between the radii, the goal behind: v = 0.3 * 0.07, omega = 0
-    assert fw.c_cartesian_command(unlimited.pack(), 0.0, 0.0, 0.0, -0.07, 0.0) == (
-        approx(0.021),
-        approx(0.0),
-    )
+    # 7 cm away, between the radii, the goal behind: at rest
+    assert fw.c_cartesian_command(unlimited.pack(), 0.0, 0.0, 0.0, -0.07, 0.0) == (0.0, 0.0)
+    # 12 cm away, beyond both radii, the goal behind: e = pi, v = -0.3 * 0.12, omega = 0.8 pi
+    v, w = fw.c_cartesian_command(unlimited.pack(), 0.0, 0.0, 0.0, -0.12, 0.0)
+    assert (v, abs(w)) == (approx(-0.036), approx(0.8 * math.pi))
     # 3 cm away, inside the stop radius: stopped
     assert fw.c_cartesian_command(unlimited.pack(), 0.0, 0.0, 0.0, 0.0, 0.03) == (0.0, 0.0)
     # the object form, from (0.1, -0.2) heading 0.3 rad to (1.0, 0.5): d = sqrt(0.9^2 + 0.7^2),
