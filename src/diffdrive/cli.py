@@ -397,13 +397,18 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 def cmd_analyze(args: argparse.Namespace) -> int:
     """Print the Chapter 4 analysis tables, or write them as JSON."""
-    from .analysis.report import analyze, format_text
+    from .analysis.report import analyze, analyze_scenario, format_robot_text, format_text
 
-    result = analyze()
+    if args.scenario is None:
+        if args.set:
+            raise UsageError("--set needs a SCENARIO")
+        result = analyze()
+    else:
+        result = analyze_scenario(args.scenario, args.set or [])
     if args.json:
         text = strict_json(result)
     else:
-        text = format_text(result)
+        text = format_text(result) if args.scenario is None else format_robot_text(result)
         text = text if text.endswith("\n") else text + "\n"
     _emit(text, args.out)
     return EXIT_OK
@@ -626,7 +631,11 @@ def _build_parser() -> argparse.ArgumentParser:
             "diffdrive run thesis/fig4.16 --json | jq '.[].status'",
         ],
         "scenarios": ["diffdrive scenarios", "diffdrive scenarios --out list.tsv"],
-        "analyze": ["diffdrive analyze", "diffdrive analyze --json --out analysis.json"],
+        "analyze": [
+            "diffdrive analyze",
+            "diffdrive analyze thesis/fig4.20 --set robot.wheel_loop.kp=30",
+            "diffdrive analyze my.yaml --json --out analysis.json",
+        ],
         "reproduce": ["diffdrive reproduce", "diffdrive reproduce --only fig4.16 --out out/r"],
         "compare": ["diffdrive compare", "diffdrive compare --json --quiet > compare.json"],
         "hil": ["diffdrive hil go_to_point", "diffdrive hil go_to_pose --duration 30"],
@@ -640,6 +649,10 @@ def _build_parser() -> argparse.ArgumentParser:
             "controller.k_theta=0.5:1:3 --json",
         ],
         "check": ["diffdrive check my.yaml", "diffdrive check my.yaml --json"],
+        "calibrate": [
+            "diffdrive calibrate cw.csv ccw.csv",
+            "diffdrive calibrate cw*.csv ccw*.csv --side 1.0 --json",
+        ],
     }
 
     def add(name: str, **kwargs: Any) -> argparse.ArgumentParser:
@@ -672,7 +685,16 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write the list to this file")
     p.set_defaults(func=cmd_scenarios)
 
-    p = add("analyze", help="Chapter 4 analysis: plants, Table 4.1, margins, stability")
+    p = add(
+        "analyze",
+        help="Chapter 4 analysis: plants, Table 4.1, margins, stability; or a scenario's robot",
+    )
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        help="analyse this scenario's motor, wheel loop and heading loop (default: the thesis)",
+    )
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.add_argument("--json", action="store_true", help="write JSON instead of text tables")
     p.add_argument("--out", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_analyze)

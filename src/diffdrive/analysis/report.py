@@ -19,8 +19,9 @@ import numpy as np
 
 from ..motors import MotorParams
 from . import controllability, heading, inner_loop, stability
+from .robot import analyze_robot
 
-__all__ = ["analyze", "format_text"]
+__all__ = ["analyze", "analyze_scenario", "format_robot_text", "format_text"]
 
 #: Gains used in the thesis's cartesian and posture simulations and hardware runs.
 _THESIS_GAIN_PAIRS = (
@@ -150,6 +151,94 @@ def analyze(params: MotorParams | None = None) -> dict[str, Any]:
         "controllability": _controllability_section(),
     }
     return dict(_clean(result))
+
+
+def analyze_scenario(scenario: Any, overrides: list[str] | None = None) -> dict[str, Any]:
+    """Analyse a scenario's own robot: motor plant, wheel loop and heading loop.
+
+    Parameters
+    ----------
+    scenario : str or Scenario
+        A scenario file or packaged name (loaded with ``overrides``), or a loaded
+        :class:`~diffdrive.sim.scenario.Scenario`.
+    overrides : list of str, optional
+        ``KEY.PATH=VALUE`` overrides, as ``--set`` takes them (only with a name).
+
+    Returns
+    -------
+    dict
+        JSON-serialisable: ``scenario`` (its name), ``model`` (the robot's plant model),
+        ``control_period_s`` and the sections of
+        :func:`diffdrive.analysis.robot.analyze_robot` (``motor``, ``wheel_loop``,
+        ``heading_loop``). Non-finite numbers are written as ``null``.
+
+    Raises
+    ------
+    ScenarioError
+        If the scenario cannot be loaded.
+    ParameterError
+        If ``scenario`` is neither a name nor a Scenario.
+    """
+    from ..params import ParameterError
+    from ..sim.scenario import Scenario
+
+    if isinstance(scenario, str):
+        from ..scenarios import load_scenario
+
+        sc = load_scenario(scenario, overrides or [])
+    elif isinstance(scenario, Scenario):
+        if overrides:
+            raise ParameterError("overrides apply to a scenario name, not a loaded Scenario")
+        sc = scenario
+    else:
+        raise ParameterError(
+            f"scenario must be a name, a path or a Scenario, got {type(scenario).__name__}"
+        )
+    period = sc.sim.control_period
+    result = {
+        "scenario": sc.name,
+        "model": sc.robot.model,
+        "control_period_s": period,
+        **analyze_robot(sc.robot, period),
+    }
+    return dict(_clean(result))
+
+
+def format_robot_text(result: dict[str, Any]) -> str:
+    """Render the result of :func:`analyze_scenario` as plain text (no trailing newline)."""
+    m = result["motor"]
+    w = result["wheel_loop"]
+    num = " ".join(f"{x:.6g}" for x in m["numerator"])
+    den = ", ".join(f"{x:.6g}" for x in m["denominator"])
+    lines = [f"Robot of {result['scenario']} ({result['model']} model)", "Motor (eq 3.15)"]
+    lines.append(f"  W(s) = {num} / poly[{den}]   [rad/s per V at the wheel]")
+    poles = ", ".join(_complex(re, im) for re, im in m["poles_rad_s"])
+    taus = ", ".join(f"{t * 1e3:.4g} ms" for t in m["time_constants_s"])
+    lines.append(f"  poles {poles} rad/s; time constants {taus}")
+    lines.append(
+        f"  DC gain {m['dc_gain']:.4g} rad/s/V; top speed at {m['params']['supply_voltage']:g} V "
+        f"{m['top_wheel_speed_rad_s']:.4g} rad/s = {m['top_speed_m_s']:.4g} m/s"
+    )
+    gains = ", ".join(f"{k} = {v:g}" for k, v in w["gains"].items())
+    at = "" if w["sample_time_s"] is None else f", sampled every {w['sample_time_s']:g} s"
+    lines.append("")
+    lines.append(f"Wheel loop: {w['kind']} ({gains}{at})")
+    lines.append(
+        f"  closed-loop poles {', '.join(_complex(re, im) for re, im in w['closed_loop_poles'])}"
+    )
+    lines.append(
+        f"  GM {_fmt(w['gain_margin'], '.3g')} ({_fmt(w['gain_margin_db'], '.1f')} dB), "
+        f"PM {_fmt(w['phase_margin_deg'], '.1f')} deg at {_fmt(w['gain_crossover_rad_s'], '.3g')}"
+        f" rad/s; step: Ts {_fmt(w['settling_time_s'], '.3f')} s, "
+        f"OS {_fmt(w['overshoot_pct'], '.2f')} %"
+    )
+    lines.append("")
+    lines += _heading_text("Heading loop, P = H/s (eqs 4.9-4.12)", result["heading_loop"])
+    return "\n".join(line.rstrip() for line in lines)
+
+
+def _complex(re: float, im: float) -> str:
+    return f"{re:.4g}" if im == 0 else f"{re:.4g}{im:+.4g}j"
 
 
 def _wrap(text: str) -> list[str]:
