@@ -1,3 +1,4 @@
+# PYTHON_ARGCOMPLETE_OK (argcomplete's global completion looks for this marker)
 """The ``diffdrive`` command: the only module that talks to the terminal.
 
 Exit codes: 0 success (for ``run`` and ``hil``: every run reached its goal), 3 a run timed
@@ -793,8 +794,19 @@ def main(argv: Sequence[str] | None = None) -> int:
             gc.freeze()
 
 
+def _complete(parser: argparse.ArgumentParser) -> None:
+    """Answer the shell's completion request and exit (argcomplete); without it, do nothing."""
+    try:
+        import argcomplete
+    except ImportError:  # the completion extra is not installed: nothing to offer
+        return
+    argcomplete.autocomplete(parser)
+
+
 def _main(argv: Sequence[str] | None) -> int:
     parser = _build_parser()
+    if "_ARGCOMPLETE" in os.environ:  # a shell asks for completions (diffdrive[completion])
+        _complete(parser)
     args = parser.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)
     func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
