@@ -14,11 +14,17 @@ from .controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from .motors import MotorParams
 from .params import ParameterError, check_nonnegative, check_positive
 
-__all__ = ["PLANT_MODELS", "PlantModel", "Robot"]
+__all__ = ["DT_FACTOR", "PLANT_MODELS", "PlantModel", "Robot"]
 
 PlantModel = Literal["kinematic", "dynamic"]
 #: Plant model names and the integer codes the compiled kernels use.
 PLANT_MODELS: dict[str, int] = {"kinematic": 0, "dynamic": 1}
+
+#: The dynamic model's plant step must be this many times shorter than the motor's mechanical
+#: (slowest) time constant: its wheel loop runs once a step, and a loop sampled at a tenth of
+#: the time constant or slower no longer follows the continuous motor. (The electrical pole
+#: need not be resolved: the motor is discretised exactly over the step.)
+DT_FACTOR = 10.0
 
 
 @dataclass(frozen=True)
@@ -86,6 +92,38 @@ class Robot:
             self.wheel_loop, FirmwarePIConfig | ContinuousPIConfig
         ):
             raise ParameterError("wheel_loop must be a FirmwarePIConfig or ContinuousPIConfig")
+
+    @property
+    def mechanical_time_constant(self) -> float:
+        """The motor's slowest time constant [s]: ``-1 / p`` of its slower pole (eq 3.15)."""
+        m = self.motor
+        j, b = m.shaft_inertia, m.shaft_damping
+        # (L s + R)(J s + B) + k_t k_b = 0: the slower root of a L J s^2 + (L B + R J) s + c
+        a2, a1 = m.inductance * j, m.inductance * b + m.resistance * j
+        a0 = m.resistance * b + m.k_t * m.k_b
+        disc = a1 * a1 - 4.0 * a2 * a0
+        if disc >= 0.0:  # two real poles; the slower one, written to avoid cancellation
+            slow = -2.0 * a0 / (a1 + math.sqrt(disc))
+        else:  # complex pair: its decay rate
+            slow = -a1 / (2.0 * a2)
+        return -1.0 / slow
+
+    @property
+    def max_dt(self) -> float:
+        """Longest plant step [s] the model resolves: ``inf`` kinematic, else tau / DT_FACTOR."""
+        if self.model == "kinematic":
+            return math.inf
+        return self.mechanical_time_constant / DT_FACTOR
+
+    def check_step(self, dt: float) -> None:
+        """Raise :class:`ParameterError` if the plant step ``dt`` [s] exceeds :attr:`max_dt`."""
+        if dt > self.max_dt:
+            raise ParameterError(
+                f"dt = {dt:g} s is too long for the dynamic model: it must be at most "
+                f"{self.max_dt:.3g} s, the motor's mechanical time constant "
+                f"({self.mechanical_time_constant:.3g} s) over {DT_FACTOR:g}",
+                field="dt",
+            )
 
     @property
     def footprint_radius(self) -> float:

@@ -9,10 +9,16 @@ from typing import Literal
 from ..kinematics import INTEGRATORS, Integrator
 from ..params import ParameterError, check_nonnegative, check_positive
 
-__all__ = ["MAX_STEPS", "Faults", "SimConfig"]
+__all__ = ["MAX_DT", "MAX_STEPS", "Faults", "SimConfig"]
 
 #: Most plant steps one run may take (a day of simulated time at 1 ms is 8.6e7).
 MAX_STEPS = 1e9
+
+#: Longest plant step [s]: the thesis firmware's control period (100 ms), the slowest sample
+#: the thesis robot runs at. The pose, the encoder edges and collisions are resolved once a
+#: plant step, and the controller at most once, so a longer step resolves nothing the robot
+#: does (at its 0.11 m/s top speed it crosses half its 6 cm footprint in 0.27 s).
+MAX_DT = 0.1
 
 
 @dataclass(frozen=True)
@@ -22,8 +28,10 @@ class SimConfig:
     Attributes
     ----------
     dt : float
-        Plant step [s], > 0 (default 1 ms). The motor model is discretised exactly, so the
-        step limits only how finely wheel speeds and encoder edges are resolved.
+        Plant step [s], > 0 and at most 0.1 (default 1 ms), and at most ``control_period``.
+        The motor model is discretised exactly, so the step limits only how finely wheel
+        speeds and encoder edges are resolved; the dynamic model also needs it ten times
+        below the motor's mechanical time constant (``Robot.max_dt``).
     duration : float
         Longest run [s], >= dt; a run that has not ended by then ends as a timeout.
     integrator : {"euler", "arc", "rk4"}
@@ -64,6 +72,12 @@ class SimConfig:
 
     def __post_init__(self) -> None:
         check_positive(self, "dt", "duration", "goal_tolerance")
+        if self.dt > MAX_DT:
+            raise ParameterError(
+                f"dt = {self.dt:g} s is longer than the longest plant step the model resolves, "
+                f"{MAX_DT:g} s (the thesis firmware's control period)",
+                field="dt",
+            )
         if self.duration < self.dt:
             raise ParameterError(
                 f"duration ({self.duration} s) must be at least one step dt ({self.dt} s)"
@@ -84,7 +98,14 @@ class SimConfig:
                 check_positive(self, name)
         if self.control_period is not None:
             ratio = self.control_period / self.dt
-            if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+            if ratio < 1.0 - 1e-9:
+                raise ParameterError(
+                    f"dt ({self.dt:g} s) must not exceed control_period "
+                    f"({self.control_period:g} s): the controller cannot sample faster than "
+                    "the plant steps",
+                    field="dt",
+                )
+            if abs(ratio - round(ratio)) > 1e-6:
                 raise ParameterError(
                     f"control_period ({self.control_period} s) must be a whole number of "
                     f"plant steps dt ({self.dt} s)"

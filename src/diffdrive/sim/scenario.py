@@ -88,6 +88,7 @@ class Scenario:
         for attr, kind in (("robot", Robot), ("sim", SimConfig), ("faults", Faults)):
             if not isinstance(getattr(self, attr), kind):
                 raise ParameterError(f"{attr} must be a {kind.__name__}")
+        self.robot.check_step(self.sim.dt)  # the dynamic model's step bound (robot.max_dt)
         if not math.isfinite(sum(self.start)):
             raise ParameterError("start must be finite")
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
