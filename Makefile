@@ -3,6 +3,8 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# the plain package: all `make demo` needs (STAMP adds the test toolchain on top)
+DEMO_STAMP := $(VENV)/.demo-installed
 OUT    ?= out
 
 FUZZ_SECONDS ?= 600
@@ -10,10 +12,15 @@ FUZZ_SECONDS ?= 600
 .PHONY: demo test lint typecheck native ffi pytest bench firmware docs fuzz clean
 
 # installing the package compiles the firmware's C core into diffdrive.embedded._ddc (setup.py)
-$(STAMP): pyproject.toml setup.py
+$(DEMO_STAMP): pyproject.toml setup.py
 	sh tools/install-build-deps.sh $(PYTHON)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e .
+	@touch $(DEMO_STAMP)
+
+# the test toolchain (pytest, ruff, mypy, ...) on top of the package
+$(STAMP): $(DEMO_STAMP)
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	@touch $(STAMP)
 
@@ -44,13 +51,13 @@ typecheck: $(STAMP)
 	$(BIN)/mypy
 
 # the firmware extension again, if firmware/src changed since the install compiled it
-ffi: $(STAMP)
+ffi: $(DEMO_STAMP)
 	$(BIN)/python src/diffdrive/embedded/_build_ffi.py --if-stale
 
 # what the tests need besides Python: the system packages (installed with apt-get as root,
 # otherwise each script says what to install and fails), the firmware extension (software in
 # the loop), the firmware's AVR programs and the simavr harness (hardware in the loop)
-native: ffi
+native: $(STAMP) ffi
 	sh firmware/install-deps.sh
 	sh hil/install-deps.sh
 	sh tools/install-report-deps.sh
