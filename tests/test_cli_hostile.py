@@ -119,10 +119,13 @@ def test_check_announces_the_memory_of_a_large_recording(tmp_path, capsys):
 
 
 def _peak_kib(argv: list[str]) -> int:
+    # VmHWM, the high-water mark of this process image's own memory: ru_maxrss would carry
+    # the forking parent's (a large pytest process) across exec
     code = (
-        "import resource, sys\nfrom diffdrive.cli import main\n"
+        "import sys\nfrom diffdrive.cli import main\n"
         f"rc = main({argv!r})\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\nsys.exit(rc)\n"
+        "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM:')][0]\n"
+        "print(hwm.split()[1])\nsys.exit(rc)\n"
     )
     done = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True

@@ -153,8 +153,12 @@ def test_cartesian_sweep_numbers(results):
     )
     assert not runs[0.7]["errors_converge"]
     assert runs[0.3]["errors_converge"]
-    # the spiral: far more turning outside the region than inside
-    assert runs[0.7]["heading_turned_rad"] > 10 * runs[0.1]["heading_turned_rad"]
+    # the spiral: outside the region the heading error holds at e* = 0.69 rad while the
+    # distance decays at k_s cos(e*): from 1.41 m to 1 cm the robot turns about
+    # k_theta e* ln(141) / (k_s cos e*) = 0.5 * 0.69 * 4.95 / (0.7 * 0.77) = 3.2 rad; inside
+    # it turns onto the goal once (pi/4 here) and then comes to rest
+    assert runs[0.7]["heading_turned_rad"] > 3.0
+    assert runs[0.1]["heading_turned_rad"] < 1.2
 
 
 def _step_metrics(g: float, z: float) -> tuple[float, float]:
