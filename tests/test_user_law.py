@@ -19,9 +19,11 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "examples" / "turn_then
 
 @pytest.fixture(scope="module")
 def example():
-    spec = importlib.util.spec_from_file_location("turn_then_drive_example", EXAMPLE)
+    spec = importlib.util.spec_from_file_location("turn_then_drive", EXAMPLE)
     module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # as an import would (dataclasses look the module up)
+    # under the file's own name, as an import would (dataclasses look the module up, and numba
+    # caches the step under the module that defined it)
+    sys.modules[spec.name] = module
     spec.loader.exec_module(module)
     register(module.TURN_THEN_DRIVE, replace=True)
     return module

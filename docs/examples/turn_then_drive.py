@@ -110,4 +110,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    # run through the module of this file's own name: numba caches the compiled step under
+    # the module that defined it, and a law is best defined under one name only
+    import turn_then_drive
+
+    turn_then_drive.main()
