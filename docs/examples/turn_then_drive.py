@@ -94,7 +94,8 @@ def main() -> None:
     goals = rng.uniform(-2.0, 2.0, size=(64, 2))
     batch = [one.replace(goal=tuple(g)) for g in goals]
     runs = simulate_batch(batch)
-    same = all(np.array_equal(r.to_array(), simulate(s).to_array()) for r, s in zip(runs, batch))
+    pairs = zip(runs, batch, strict=True)
+    same = all(np.array_equal(r.to_array(), simulate(s).to_array()) for r, s in pairs)
     reached = sum(r.reached_goal for r in runs)
     print(f"batch of {len(runs)}: {reached} reached; equal to single runs: {same}")
 
