@@ -70,7 +70,7 @@ def test_job_writes_png_and_svg_and_a_complete_result(results, fig_id):
     json.dumps(r.to_dict(), allow_nan=False)  # JSON-ready, no NaN
     if fig_id in SIMULATED:
         assert r.scenarios
-        assert all(s.startswith("thesis/fig4.") for s in r.scenarios)
+        assert all(s.startswith(("thesis/fig4.", "listing/A.")) for s in r.scenarios)
 
 
 # Eqs 4.33 and 4.53: the linearised errors are stable exactly when k_theta > k_s > 0. The

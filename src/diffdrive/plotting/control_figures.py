@@ -72,7 +72,12 @@ def _goal_marker(ax: Any, goal: Sequence[float]) -> None:
         )
 
 
-def sweep_path_figure(trajectories: Sequence[Trajectory], labels: Sequence[str], title: str) -> Any:
+def sweep_path_figure(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    title: str,
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
     """Paths in the plane of a gain sweep, one curve per run, positions in cm.
 
     Parameters
@@ -83,15 +88,29 @@ def sweep_path_figure(trajectories: Sequence[Trajectory], labels: Sequence[str],
         Legend entry of each run, e.g. ``"k_s = 0.1"``.
     title : str
         Figure title.
+    listing : sequence of Trajectory, optional
+        The thesis listing's own runs of the same gains, drawn dashed in each run's colour.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     _check_labels(trajectories, labels)
+    if listing is not None and len(listing) != len(trajectories):
+        raise ValueError("listing: one run per trajectory")
     fig, ax = _figure()
-    for traj, label in zip(trajectories, labels, strict=True):
-        ax.plot(traj.pose[:, 0] * _CM, traj.pose[:, 1] * _CM, label=label)
+    for i, (traj, label) in enumerate(zip(trajectories, labels, strict=True)):
+        (line,) = ax.plot(traj.pose[:, 0] * _CM, traj.pose[:, 1] * _CM, label=label)
+        if listing is not None:
+            ref = listing[i]
+            ax.plot(
+                ref.pose[:, 0] * _CM,
+                ref.pose[:, 1] * _CM,
+                ls="--",
+                lw=1.0,
+                color=line.get_color(),
+                label="listing" if i == 0 else None,
+            )
     ax.plot(trajectories[0].pose[0, 0] * _CM, trajectories[0].pose[0, 1] * _CM, "o", color="k")
     _goal_marker(ax, trajectories[0].goal)
     ax.set_xlabel("x [cm]")
@@ -139,9 +158,13 @@ def sweep_time_figure(
     return fig
 
 
-def fig_4_16(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
-    """Fig 4.16: cartesian stabilisation, paths for the four distance gains."""
-    return sweep_path_figure(trajectories, labels, "Cartesian stabilisation: path")
+def fig_4_16(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
+    """Fig 4.16: cartesian stabilisation, paths for the four distance gains (and listing A.4's)."""
+    return sweep_path_figure(trajectories, labels, "Cartesian stabilisation: path", listing)
 
 
 def fig_4_17(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
@@ -159,9 +182,13 @@ def fig_4_19(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
     return sweep_time_figure(trajectories, labels, "theta", "Cartesian stabilisation: theta(t)")
 
 
-def fig_4_24(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
-    """Fig 4.24: posture stabilisation, paths for the four distance gains."""
-    return sweep_path_figure(trajectories, labels, "Posture stabilisation: path")
+def fig_4_24(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
+    """Fig 4.24: posture stabilisation, paths for the four distance gains (and listing A.5's)."""
+    return sweep_path_figure(trajectories, labels, "Posture stabilisation: path", listing)
 
 
 def fig_4_25(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:

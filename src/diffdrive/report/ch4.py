@@ -45,7 +45,7 @@ from ..controllers.wheel_pi import ContinuousPIConfig
 from ..robot import Robot
 from ..scenarios import load_scenario, load_scenarios
 from ..sim import Scenario, SimConfig, Trajectory, simulate, simulate_batch
-from .jobs import Erratum, FigureResult, Row, Verdict, figure, save_figure_files
+from .jobs import Erratum, FigureResult, Row, Verdict, figure, listing_row, save_figure_files
 
 __all__ = [
     "ASYMPTOTIC_DURATION_S",
@@ -1051,6 +1051,8 @@ _POST_CLAIM = (
 
 #: The listing scenario that runs the thesis's own code for each packaged sweep.
 _LISTING = {_CART: "listing/A.4", _POST: "listing/A.5"}
+#: Paths closer than this [m] to the listing's are the same run (issue 13's 5 mm).
+LISTING_TOLERANCE_M = 0.005
 
 
 def _listing_comparison(
@@ -1097,6 +1099,22 @@ def _sweep_job(
     rows = _sweep_rows(system, name)
     _, explanation = _sweep_verdict(rows, system)
     explanation += _listing_comparison(name, scenarios, trajs)
+    table = _sweep_table(rows, system, focus)
+    listing_runs: tuple[Trajectory, ...] | None = None
+    if focus == "xy" and name in _LISTING:
+        # the listing's own runs in the same axes, and how far ours are from them
+        listing_runs = _sweep(_LISTING[name])[1]
+        for r, ours, theirs in zip(rows, trajs, listing_runs, strict=True):
+            n = min(len(ours.time), len(theirs.time))
+            gap = float(np.hypot(*(ours.pose[:n, :2] - theirs.pose[:n, :2]).T).max())
+            case = f"k_s = {r['k_s']:g}, k_theta = {r['k_theta']:g}"
+            table.append(listing_row(case, gap, LISTING_TOLERANCE_M))
+    labels = _labels(scenarios)
+    figure_ = (
+        draw(list(trajs), labels)
+        if listing_runs is None
+        else draw(list(trajs), labels, listing=list(listing_runs))
+    )
     if focus in ("x", "y"):
         explanation += (
             f" {focus}(t): settling times (2 % of the move) "
@@ -1112,8 +1130,8 @@ def _sweep_job(
     first = scenarios[0]
     return FigureResult(
         caption=caption,
-        files=save_figure_files(draw(list(trajs), _labels(scenarios)), out, fig_id),
-        scenarios=[name],
+        files=save_figure_files(figure_, out, fig_id),
+        scenarios=[name] if listing_runs is None else [name, _LISTING[name]],
         parameters={
             "k_s": [r["k_s"] for r in rows],
             "k_theta": rows[0]["k_theta"],
@@ -1125,7 +1143,7 @@ def _sweep_job(
         },
         claim=claim,
         measured={"runs": rows},
-        rows=_sweep_table(rows, system, focus),
+        rows=table,
         # the four figures of a sweep are the same runs: their errata are listed once
         errata=_sweep_errata(rows, system) if focus == "xy" else [],
         explanation=explanation,
