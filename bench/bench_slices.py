@@ -1,6 +1,6 @@
 """What running the compiled loop in slices (so that Ctrl-C is honoured) costs.
 
-The same runs go through the kernel whole (``kernel.run_one`` / ``kernel.run_batch``) and in
+The same runs go through the law's loop copy whole (``Loop.run_one`` / ``Loop.run_batch``) and in
 slices (``sim.slices``), alternating, best of several rounds; the ratio is sliced / whole
 wall time, and the results are checked equal bit for bit.
 
@@ -23,15 +23,25 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import RESULTS, write_section
 
 from diffdrive.controllers import make_controller
-from diffdrive.sim import Scenario, SimConfig, kernel, simulate, simulate_batch
+from diffdrive.sim import Scenario, SimConfig, simulate, simulate_batch
 
 _SIM = sys.modules["diffdrive.sim.simulate"]
+
+
+def _whole_one(loop, st, p, *rest):
+    """The law's loop copy run whole (``run_one``), in place of the sliced run."""
+    return loop.run_one(st, p, 1, *rest)
+
+
+def _whole_batch(loop, *rest):
+    """The law's loop copy run whole (``run_batch``), in place of the sliced batch."""
+    return loop.run_batch(*rest)
 
 
 def _timed(fn, whole: bool) -> tuple[float, object]:
     saved = _SIM.run_one_sliced, _SIM.run_batch_sliced
     if whole:
-        _SIM.run_one_sliced, _SIM.run_batch_sliced = kernel.run_one, kernel.run_batch
+        _SIM.run_one_sliced, _SIM.run_batch_sliced = _whole_one, _whole_batch
     try:
         t0 = time.perf_counter()
         out = fn()
