@@ -10,8 +10,9 @@ is reproducible bit for bit whether it runs alone, in a batch, or in pieces from
 
 The loop functions (``advance``, ``run_one``, ``run_batch``) are written once and compiled
 once per law (:func:`specialised`): their global ``law_step`` is bound to the law's compiled
-step, and ``law_sense`` / ``law_clearance`` to sensing and the world query or to stubs when a
-scenario has no sensors or no obstacles. Each copy is cached under its own name, so a run
+step, ``law_sense`` / ``law_clearance`` to sensing and the world query, and ``law_estimate``
+/ ``law_estimate_init`` / ``law_record_estimate`` to the pose filter, or each to a stub when a
+scenario has no sensors, no obstacles or no filter. Each copy is cached under its own name, so a run
 compiles only the law and the features it uses, and a law from outside the package is
 inlined like a built-in one.
 """
@@ -370,10 +371,46 @@ def world_clearance(w: WorldArrays, x: float, y: float) -> float:  # pragma: no 
     return world_distance_kernel(w, x, y)[0]
 
 
-# the loop copies' bindings (see ``specialised``): a law's step, sensing, the world query
+@njit(cache=True, inline="always", error_model="numpy")
+def no_estimate(
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    tl: float,
+    tr: float,
+    x: float,
+    y: float,
+    th: float,
+    key: np.uint64,
+    k: int,
+) -> None:  # pragma: no cover - compiled
+    """The filter step of a scenario without a pose filter: nothing."""
+    return
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def no_estimate_init(
+    est: NDArray[np.float64], ep: NDArray[np.float64], key: np.uint64
+) -> None:  # pragma: no cover - compiled
+    """The filter start of a scenario without a pose filter: nothing."""
+    return
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def no_record_estimate(
+    est: NDArray[np.float64], erec: NDArray[np.float64], row: int
+) -> None:  # pragma: no cover - compiled
+    """The filter record of a scenario without a pose filter: nothing."""
+    return
+
+
+# the loop copies' bindings (see ``specialised``): a law's step, sensing, the world query,
+# the pose filter
 law_step = null_step
 law_sense = sense_all
 law_clearance = world_clearance
+law_estimate = estimator_step
+law_estimate_init = estimator_init
+law_record_estimate = record_estimate
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -463,7 +500,7 @@ def advance(
                 )
             sample_odometry(st, p)
             if ep.shape[0] > 0:  # --- estimation: the filter steps on the sample's ticks
-                estimator_step(
+                law_estimate(
                     est, ep, st[S_SAMPLE_TL], st[S_SAMPLE_TR], st[S_X], st[S_Y], st[S_TH], key, k
                 )
             x, y, th = feedback_pose(st, p)
@@ -478,7 +515,7 @@ def advance(
             if row < n_rows:
                 record_row(st, rec, row, obs)
                 if ep.shape[0] > 0:
-                    record_estimate(est, erec, row)
+                    law_record_estimate(est, erec, row)
                 row += 1
         plant_step(st, p, k, key)
         k += 1
@@ -495,6 +532,63 @@ def advance(
             st[S_STATUS] = STATUS_GOAL
             break
     return k, row
+
+
+@njit(**_LOOP_OPTIONS)
+def python_sample(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    k0: int,
+    k1: int,
+    record_every: int,
+    key: np.uint64,
+    rec: NDArray[np.float64],
+    row: int,
+    events: NDArray[np.float64],
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    erec: NDArray[np.float64],
+    v: float,
+    omega: float,
+    mode: float,
+    pose: NDArray[np.float64],
+    n_steps: int,
+) -> tuple[int, int]:  # pragma: no cover - compiled
+    """One control period of a Python controller's run, in one compiled call.
+
+    Holds the command ``(v, omega, mode)`` the controller gave at step ``k0`` (the first call
+    passes ``k1 = k0`` and only samples), runs the plant to ``k1``, and, if the run goes on,
+    takes the next sample as :func:`advance` does with a law: sensing into the observation's
+    readings block, odometry, the filter; the pose the controller is fed goes into ``pose``.
+    Returns ``(next step, next record row)``.
+    """
+    dt = p[P_DT]
+    if k1 > k0:
+        set_command(st, p, v, omega)
+        note_mode(st, events, k0 * dt, mode)
+        k0, row = advance(
+            st, p, 0, pose, pose, goal, k0, k1, 1, record_every, key, rec, row, events,
+            w, sensors, obs, est, ep, erec,
+        )  # fmt: skip
+    if st[S_STATUS] != STATUS_RUNNING or k0 >= n_steps:
+        return k0, row
+    if sensors.shape[0] > 0:
+        block = obs[OBS_HEADER:]
+        law_sense(w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k0 * 128, block)
+    sample_odometry(st, p)
+    if ep.shape[0] > 0:
+        law_estimate(est, ep, st[S_SAMPLE_TL], st[S_SAMPLE_TR], st[S_X], st[S_Y], st[S_TH], key, k0)
+    x, y, th = feedback_pose(st, p)
+    if p[P_FEEDBACK] == 2.0:
+        x, y, th = est[0], est[1], est[2]
+    pose[0] = x
+    pose[1] = y
+    pose[2] = th
+    return k0, row
 
 
 @njit(cache=True, error_model="numpy")
@@ -530,7 +624,7 @@ def start_run(
     obs[OBS_HEADER] = 0.0
     cstate[:] = 0.0
     if ep.shape[0] > 0:
-        estimator_init(est, ep, key)
+        law_estimate_init(est, ep, key)
 
 
 @njit(**_LOOP_OPTIONS)
@@ -700,9 +794,11 @@ class Loop(NamedTuple):
     run_one: Any
     run_batch: Any
     advance_batch: Any
+    start_run: Any
 
 
 _LOOP_NAMES: dict[str, dict[str, Any]] = {
+    "start_run": {"cache": True, "error_model": "numpy"},
     "advance": _LOOP_OPTIONS,
     "run_one": _LOOP_OPTIONS,
     "run_batch": {"parallel": True, **_LOOP_OPTIONS},
@@ -720,16 +816,17 @@ def _source_tag(func: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
-def specialised(step: Any, sensing: bool, world: bool) -> Loop:
-    """The loop functions compiled for ``step``, with or without sensing and world query.
+def specialised(step: Any, sensing: bool, world: bool, estimating: bool = False) -> Loop:
+    """The loop functions compiled for ``step``, with or without sensing, world query and filter.
 
     Each copy is the same Python code with its own globals (``law_step``, ``law_sense``,
-    ``law_clearance`` and the copies of the loop functions it calls), compiled with the loop's
+    ``law_clearance``, the ``law_estimate*`` trio and the copies of the loop functions it
+    calls), compiled with the loop's
     options and cached under a name that holds the law's qualified name and a hash of the
     source file that defines it, so two laws never share a cache entry and an edited law is
     compiled again.
     """
-    key = (step, sensing, world)
+    key = (step, sensing, world, estimating)
     hit = _COPIES.get(key)
     if hit is not None:
         return hit
@@ -737,12 +834,16 @@ def specialised(step: Any, sensing: bool, world: bool) -> Loop:
     tag = (
         f"{py.__module__}.{py.__qualname__}".replace(".", "_").replace("<", "").replace(">", "")
         + f"_{_source_tag(py)}_{'s' if sensing else 'n'}{'w' if world else 'n'}"
+        + ("e" if estimating else "n")
     )
     g = dict(globals())
     g["law_step"] = step
     g["law_sense"] = sense_all if sensing else no_sense
     g["law_clearance"] = world_clearance if world else no_clearance
-    made = []
+    g["law_estimate"] = estimator_step if estimating else no_estimate
+    g["law_estimate_init"] = estimator_init if estimating else no_estimate_init
+    g["law_record_estimate"] = record_estimate if estimating else no_record_estimate
+    made = {}
     for name, options in _LOOP_NAMES.items():
         original = globals()[name]
         fn = types.FunctionType(original.py_func.__code__, g, name)
@@ -750,7 +851,7 @@ def specialised(step: Any, sensing: bool, world: bool) -> Loop:
         fn.__doc__ = original.py_func.__doc__
         dispatcher = njit(**options)(fn)
         g[name] = dispatcher
-        made.append(dispatcher)
-    out = Loop(*made)
+        made[name] = dispatcher
+    out = Loop(**made)
     _COPIES[key] = out
     return out

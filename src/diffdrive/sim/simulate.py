@@ -21,7 +21,7 @@ from ..params import ParameterError
 from ..robot import PLANT_MODELS
 from . import kernel as K
 from .scenario import Scenario
-from .sensing import pack_sensors, sense_all
+from .sensing import pack_sensors
 from .slices import run_batch_sliced, run_one_sliced
 from .trajectory import Trajectory
 
@@ -150,9 +150,10 @@ def _has_world(w: Any) -> bool:
     return bool(w.segments.shape[0] + w.circles.shape[0] > 0 or math.isfinite(w.bounds[0]))
 
 
-def _loop_for(law: Any, w: Any, sensors: NDArray[np.float64]) -> K.Loop:
+def _loop_for(law: Any, w: Any, sensors: NDArray[np.float64], ep: NDArray[np.float64]) -> K.Loop:
     """The compiled loop copy for ``law`` and the features the scenario has."""
-    return K.specialised(law.step, sensors.shape[0] > 0, _has_world(w))
+    # ``ep`` is 2-D in a batch (one row per robot); any filter parameters at all mean a filter
+    return K.specialised(law.step, sensors.shape[0] > 0, _has_world(w), ep.size > 0)
 
 
 def _trajectory(
@@ -229,7 +230,7 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     if isinstance(ctrl, CompiledController):
         ctrl.reset()
         rows = run_one_sliced(  # in slices: Ctrl-C is honoured between two
-            _loop_for(ctrl.law, w, sensors),
+            _loop_for(ctrl.law, w, sensors, ep),
             st,
             p,
             ctrl.params,
@@ -346,78 +347,58 @@ def _run_python(
     """
     controller = as_controller(ctrl)
     controller.reset()
-    empty = np.zeros(1)
     g_user = np.array(scenario.goal)
-    feedback_odom = scenario.sim.feedback == "odometry"
     dt = scenario.sim.dt
     dt_ctrl = dt * ce
     K.init_state(st, start)
-    k, row = 0, 0
-    lo = K.S_XO if feedback_odom else K.S_X
     est, ep, erec = estimation
     if ep.shape[0] > 0:  # estimation: a pose filter steps at each sample, as in the kernel
-        from ..estimation.filters import estimator_init, estimator_step
+        from ..estimation.filters import estimator_init
 
         estimator_init(est, ep, key)
-    on_estimate = scenario.sim.feedback == "estimate"
-    advance, sample, set_command, note_mode = (
-        K.advance,
-        K.sample_odometry,
-        K.set_command,
-        K.note_mode,
-    )
-    sensing = sensors.shape[0] > 0
     block = obs[OBS_HEADER:]
-    while k < n_steps:
-        if sensing:
-            sense_all(
-                w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, block
-            )
-        sample(st, p)
-        if ep.shape[0] > 0:
-            tl, tr = st[K.S_SAMPLE_TL], st[K.S_SAMPLE_TR]
-            estimator_step(est, ep, tl, tr, st[K.S_X], st[K.S_Y], st[K.S_TH], key, k)
-        pose = est[:3].copy() if on_estimate else st[lo : lo + 3].copy()
-        t = k * dt
-        out = controller(Observation(t, dt_ctrl, pose, g_user, block.copy()))
+    pose = np.zeros(3)
+    step = K.python_sample  # one compiled call a control period: plant, then the next sample
+    k, row = step(
+        st, p, goal, 0, 0, re, key, rec, 0, events, w, sensors, obs, est, ep, erec,
+        0.0, 0.0, 0.0, pose, n_steps,
+    )  # fmt: skip
+    step = _entry_point(step, (st, p, goal, k, k, re, key, rec, row, events, w, sensors, obs,
+                               est, ep, erec, 0.0, 0.0, 0.0, pose, n_steps))  # fmt: skip
+    while k < n_steps and st[K.S_STATUS] == K.STATUS_RUNNING:
+        out = controller(Observation(k * dt, dt_ctrl, pose.copy(), g_user, block.copy()))
         v, omega, mode = _command(out)
-        set_command(st, p, v, omega)
-        note_mode(st, events, t, float(mode))
-        k, row = advance(
-            st,
-            p,
-            0,
-            empty,
-            empty,
-            goal,
-            k,
-            min(k + ce, n_steps),
-            ce,
-            re,
-            key,
-            rec,
-            row,
-            events,
-            w,
-            sensors,
-            obs,
-            est,
-            ep,
-            erec,
-        )
-        if st[K.S_STATUS] != K.STATUS_RUNNING:
-            break
+        k, row = step(
+            st, p, goal, k, min(k + ce, n_steps), re, key, rec, row, events, w, sensors, obs,
+            est, ep, erec, v, omega, float(mode), pose, n_steps,
+        )  # fmt: skip
     return int(K.finish(st, n_steps, k, rec, row, obs))
+
+
+def _entry_point(dispatcher: Any, args: tuple[Any, ...]) -> Any:
+    """The machine code ``dispatcher`` runs for ``args``, without the per-call type dispatch.
+
+    A call through a numba dispatcher first works out the type of every argument (ten arrays
+    of the world among them) to pick the compiled version; a Python controller's loop calls
+    the same version many times with arguments of the same types, so it looks it up once.
+    Falls back to the dispatcher itself when the version cannot be found.
+    """
+    try:
+        sig = tuple(dispatcher.typeof_pyval(a) for a in args)
+        return dispatcher.overloads[sig].entry_point
+    except (KeyError, AttributeError):
+        return dispatcher
 
 
 def _command(out: Any) -> tuple[float, float, int]:
     """A controller's output as ``(v, omega, mode)``, or a clear error."""
-    if isinstance(out, Command):
-        return out.v, out.omega, out.mode
     try:
-        v, omega = float(out[0]), float(out[1])
-        mode = int(out[2]) if len(out) > 2 else 0
-    except (TypeError, IndexError, ValueError):
+        if isinstance(out, Command):
+            v, omega, mode = float(out.v), float(out.omega), int(out.mode)
+        else:
+            v, omega = float(out[0]), float(out[1])
+            mode = int(out[2]) if len(out) > 2 else 0
+    except (TypeError, IndexError, ValueError, OverflowError):
         text = repr(out)
         raise ParameterError(
             "the Python controller must return a Command (v, omega[, mode]), got "
@@ -486,7 +467,7 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     for i, sc in enumerate(items):
         groups.setdefault(sc.controller.law, []).append(i)  # type: ignore[union-attr]
     for law, idx in groups.items():
-        loop = _loop_for(law, w, sensors)
+        loop = _loop_for(law, w, sensors, ep)
         if len(idx) < SMALL_BATCH:
             # a few robots: one after another (the parallel loop's compile and thread start
             # cost more than they save); the same code per robot, so the same bits

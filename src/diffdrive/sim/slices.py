@@ -106,7 +106,7 @@ def run_one_sliced(
     erec: NDArray[np.float64],
 ) -> int:
     """``loop.run_one`` in slices (same arguments, same result): the law runs every sample."""
-    K.start_run(st, start, obs, cstate, est, ep, key)
+    loop.start_run(st, start, obs, cstate, est, ep, key)
     k, row = 0, 0
     slicer = _Slicer(n_steps)
     for k0, k1 in slicer.slices(lambda: st[K.S_STATUS] != K.STATUS_RUNNING):
@@ -160,7 +160,7 @@ def run_batch_sliced(
     """``loop.run_batch`` in slices (same arguments, same result)."""
     n = st.shape[0]
     for i in range(n):
-        K.start_run(st[i], starts[i], obs[i], cstate[i], est[i], ep[i], keys[i])
+        loop.start_run(st[i], starts[i], obs[i], cstate[i], est[i], ep[i], keys[i])
     rows[:] = 0
     ks = np.zeros(n, dtype=np.int64)
     running = [n]
