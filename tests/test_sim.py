@@ -393,3 +393,36 @@ def test_continuous_wheel_loop_must_suit_the_plant_step(cartesian):
     with pytest.raises(ParameterError, match=r"robot\.wheel_loop at the plant step"):
         Scenario(cartesian, robot=robot, sim=SimConfig(dt=0.01))
     assert Scenario(cartesian, robot=robot, sim=SimConfig(dt=0.001)).robot is robot
+
+
+def test_replacing_obstacles_builds_a_new_world(cartesian):
+    # a world is built from the obstacles; a copy with other obstacles must not keep the old one
+    sc = Scenario(cartesian, goal=(2.0, 0.0))
+    assert sc.world is not None
+    assert sc.world.arrays.circles.shape[0] == 0
+    one = sc.replace(obstacles=({"circle": {"center": [1.0, 0.5], "radius": 0.2}},))
+    assert one.world is not None
+    assert one.world.arrays.circles.shape[0] == 1
+    assert one.world.arrays.circles[0].tolist() == [1.0, 0.5, 0.2]
+    walled = sc.replace(bounds=(-1.0, -1.0, 3.0, 1.0))
+    assert walled.world is not None
+    assert walled.world.arrays.bounds.tolist() == [-1, -1, 3, 1]
+    # and back to free space: the shared empty world, which nothing can write to
+    free = one.replace(obstacles=())
+    assert free.world is not None
+    assert free.world.arrays.circles.shape[0] == 0
+    assert not free.world.arrays.segments.flags.writeable
+
+
+def test_batch_of_shared_defaults_keeps_its_own_parameters(cartesian):
+    # robots that share the default configs but not their own: packing is remembered per
+    # (robot, sim, faults), so a changed robot must still get its own numbers
+    from diffdrive.sim.simulate import pack_params
+
+    a = Scenario(cartesian)
+    b = Scenario(cartesian, robot=Robot(wheel_radius=0.05))
+    pa, pb = pack_params(a), pack_params(b)
+    assert pa is not pack_params(a)  # a fresh array each time: a caller may write to it
+    pa[:] = -1.0
+    assert pack_params(a)[0] != -1.0
+    assert pb.tolist() != pack_params(a).tolist()

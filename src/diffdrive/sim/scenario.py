@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -33,6 +34,27 @@ def _vector(name: str, value: Any, sizes: tuple[int, ...]) -> tuple[float, ...]:
     if not np.all(np.isfinite(arr)):
         raise ParameterError(f"{name} must be finite, got {value!r}")
     return tuple(float(v) for v in arr)
+
+
+@functools.lru_cache(maxsize=1)
+def _empty_world() -> World:
+    """The world of free space, built once (a :class:`World` is immutable)."""
+    return World.from_spec([])
+
+
+@functools.lru_cache(maxsize=1)
+def _default_robot() -> Robot:
+    return Robot()
+
+
+@functools.lru_cache(maxsize=1)
+def _default_sim() -> SimConfig:
+    return SimConfig()
+
+
+@functools.lru_cache(maxsize=1)
+def _default_faults() -> Faults:
+    return Faults()
 
 
 @dataclass(frozen=True)
@@ -69,9 +91,10 @@ class Scenario:
     controller: CompiledController | PythonController
     start: tuple[float, ...] = (0.0, 0.0, 0.0)
     goal: tuple[float, ...] = (1.0, 1.0)
-    robot: Robot = field(default_factory=Robot)
-    sim: SimConfig = field(default_factory=SimConfig)
-    faults: Faults = field(default_factory=Faults)
+    # the defaults are immutable, so every scenario shares one of each
+    robot: Robot = field(default_factory=_default_robot)
+    sim: SimConfig = field(default_factory=_default_sim)
+    faults: Faults = field(default_factory=_default_faults)
     name: str = "scenario"
     obstacles: tuple[Any, ...] = ()
     description: str = ""
@@ -121,6 +144,8 @@ class Scenario:
         check_sensors = getattr(getattr(self.controller, "config", None), "check_sensors", None)
         if callable(check_sensors):  # a law that needs particular sensors says so
             check_sensors(self.sensors)
+        if self.world is None and not self.obstacles and self.bounds is None:
+            object.__setattr__(self, "world", _empty_world())  # immutable: one for all
         if self.world is None:
             try:
                 world = World.from_spec(list(self.obstacles), bounds=self.bounds)
@@ -137,5 +162,10 @@ class Scenario:
                 raise ParameterError(str(exc)) from None
 
     def replace(self, **changes: Any) -> Scenario:
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again).
+
+        New ``obstacles`` or ``bounds`` build a new world (unless a ``world`` is given too).
+        """
+        if ("obstacles" in changes or "bounds" in changes) and "world" not in changes:
+            changes["world"] = None
         return replace(self, **changes)

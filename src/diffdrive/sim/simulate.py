@@ -18,8 +18,9 @@ from ..law import Command, Observation, as_controller, goal_vector, state_size
 from ..motors import MotorParams, motor_discrete
 from ..observation import OBS_HEADER, obs_size
 from ..params import ParameterError
-from ..robot import PLANT_MODELS
+from ..robot import PLANT_MODELS, Robot
 from . import kernel as K
+from .config import Faults, SimConfig
 from .scenario import Scenario
 from .sensing import pack_sensors
 from .slices import run_batch_sliced, run_one_sliced
@@ -36,8 +37,13 @@ _STATUS = {
 }
 
 
+@functools.lru_cache(maxsize=4096)
 def run_key(seed: int) -> np.uint64:
-    """The run's noise key, drawn from its ``numpy.random.Generator(seed)``."""
+    """The run's noise key, drawn from its ``numpy.random.Generator(seed)``.
+
+    A pure function of the seed, remembered for the last few thousand seeds (a batch's
+    robots often share one, and a generator costs tens of microseconds to make).
+    """
     rng = np.random.default_rng(seed)
     return np.uint64(rng.integers(0, 2**63 - 1, dtype=np.int64))
 
@@ -51,8 +57,21 @@ def _motor_discrete(
 
 
 def pack_params(scenario: Scenario) -> NDArray[np.float64]:
-    """The plant parameter vector (layout ``kernel.P_*``) of a scenario."""
+    """The plant parameter vector (layout ``kernel.P_*``) of a scenario (a new array)."""
     r, s, f = scenario.robot, scenario.sim, scenario.faults
+    try:
+        return _packed_params(r, s, f).copy()
+    except TypeError:  # a config holding something unhashable: pack it afresh
+        return _pack(r, s, f)
+
+
+@functools.lru_cache(maxsize=256)
+def _packed_params(r: Robot, s: SimConfig, f: Faults) -> NDArray[np.float64]:
+    # a pure function of three immutable configs: a batch's robots often share them
+    return _pack(r, s, f)
+
+
+def _pack(r: Robot, s: SimConfig, f: Faults) -> NDArray[np.float64]:
     p = np.zeros(K.PARAM_SIZE)
     p[K.P_R] = r.wheel_radius
     p[K.P_SEP] = r.wheel_separation
