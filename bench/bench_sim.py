@@ -5,7 +5,7 @@ Cases, all with ``stop_at_goal=False`` so every run takes exactly its step count
 1. one robot, kinematic model, 100,000 steps      target >= 0.3 of the C loop's steps/s
 2. one robot, dynamic model, 100,000 steps        ratio only
 3. 10,000 robots x 1,000 steps, one batch call    target >= 0.5 of the C loop's robot-steps/s
-4. a plain Python controller, one robot           target >= 50,000 steps/s
+4. a plain Python controller, one robot           target >= 300,000 steps/s (issue 14)
 
 The C loop (``bench/c_loop.c``, ``gcc -O2``) runs the same kinematic go-to-point law on Euler
 unicycles with nothing recorded and times itself with ``clock_gettime``. Every case is run
@@ -61,7 +61,7 @@ POSE_TOLERANCE = 1e-6  # m, C loop vs compiled simulate, case 1
 
 TARGET_SINGLE_RATIO = 0.3
 TARGET_BATCH_RATIO = 0.5
-TARGET_PYTHON_RATE = 50_000.0
+TARGET_PYTHON_RATE = 300_000.0
 
 
 # --- the C loop ---------------------------------------------------------------------------
@@ -384,7 +384,9 @@ def main(argv: list[str] | None = None) -> int:
     def check4(case: Case) -> bool:
         return case.rate >= TARGET_PYTHON_RATE
 
-    cases.append(make_case("4. Python controller", SINGLE_STEPS, run4, ">= 50,000 steps/s", check4))
+    cases.append(
+        make_case("4. Python controller", SINGLE_STEPS, run4, ">= 300,000 steps/s", check4)
+    )
     tr4 = run4.result
     py_err = math.hypot(
         tr4.final_pose[0] - tr1.final_pose[0], tr4.final_pose[1] - tr1.final_pose[1]
