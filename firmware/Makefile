@@ -21,7 +21,8 @@ CC        ?= gcc
 PYTHON    ?= python3
 
 CORE_SRC  := $(sort $(wildcard src/ddc_*.c))
-CORE_HDR  := $(wildcard src/*.h)
+LINK_SRC  := src/link/ddc_link.c
+CORE_HDR  := $(wildcard src/*.h src/link/*.h src/mavlink/*.h src/mavlink/*/*.h)
 TEST_SRC  := $(sort $(wildcard tests/*.c))
 TEST_HDR  := $(wildcard tests/*.h tests/vectors/*.h)
 
@@ -55,7 +56,7 @@ CORE_C_SRC    := $(wildcard $(ARDUINO_CORE)/*.c)
 CORE_CXX_SRC  := $(wildcard $(ARDUINO_CORE)/*.cpp)
 CORE_S_SRC    := $(wildcard $(ARDUINO_CORE)/*.S)
 CORE_OBJ      := $(patsubst $(ARDUINO_CORE)/%,$(AVR_DIR)/arduino/%.o,$(CORE_C_SRC) $(CORE_CXX_SRC) $(CORE_S_SRC))
-LIB_SRC       := $(CORE_SRC) $(wildcard src/port/*.c)
+LIB_SRC       := $(CORE_SRC) $(LINK_SRC) $(wildcard src/port/*.c)
 LIB_OBJ       := $(patsubst %,$(AVR_DIR)/lib/%.o,$(LIB_SRC))
 ELFS          := $(foreach e,$(EXAMPLES),$(AVR_DIR)/$(e)/$(e).elf)
 
@@ -77,13 +78,13 @@ host-plain: $(BUILD)/host/test_ddc
 host-san: $(BUILD)/host-san/test_ddc
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $<
 
-$(BUILD)/host/test_ddc: $(CORE_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
+$(BUILD)/host/test_ddc: $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) -o $@ $(CORE_SRC) $(TEST_SRC) -lm
+	$(CC) $(HOST_CFLAGS) -o $@ $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) -lm
 
-$(BUILD)/host-san/test_ddc: $(CORE_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
+$(BUILD)/host-san/test_ddc: $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $(SAN_FLAGS) -o $@ $(CORE_SRC) $(TEST_SRC) -lm
+	$(CC) $(HOST_CFLAGS) $(SAN_FLAGS) -o $@ $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) -lm
 
 # Regenerate the golden vectors from the Python implementations (needs the package).
 vectors:
@@ -130,6 +131,7 @@ VERSION   := $(shell sed -n 's/^version=//p' library.properties)
 DIST_DIR  := $(BUILD)/dist/diffdrive
 DIST_ZIP  := $(BUILD)/diffdrive-$(VERSION).zip
 DIST_FILES := library.properties README.md $(wildcard src/*.h src/*.c src/port/*.c) \
+              $(wildcard src/link/*.h src/link/*.c src/mavlink/*.h src/mavlink/*/*.h) \
               $(wildcard examples/*/*.ino)
 
 # The folder that "Add .ZIP Library" unpacks into libraries/: library.properties, src/,

@@ -47,7 +47,13 @@
     X(test_supervisor_encoder_glitch)                                                      \
     X(test_supervisor_stall_stops_motors)                                                  \
     X(test_supervisor_range_faults)                                                        \
-    X(test_supervisor_blocked)
+    X(test_supervisor_blocked)                                                             \
+    X(test_link_store_blank_and_roundtrip)                                                 \
+    X(test_link_store_corrupt_gives_defaults)                                              \
+    X(test_link_commands)                                                                  \
+    X(test_link_bad_input)                                                                 \
+    X(test_link_params)                                                                    \
+    X(test_link_telemetry_frames)
 
 #define DDC_DECLARE_TEST(name) void name(void);
 DDC_TEST_CASES(DDC_DECLARE_TEST)
