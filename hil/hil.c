@@ -9,6 +9,7 @@
 #include <avr_adc.h>
 #include <avr_extint.h>
 #include <avr_ioport.h>
+#include <avr_uart.h>
 #include <sim_avr.h>
 #include <sim_elf.h>
 #include <sim_interrupts.h>
@@ -70,6 +71,15 @@ struct hil {
     hil_burst_t burst;
     hil_burst_t bursts[BURST_CAP];
     uint32_t burst_head, burst_count;
+    /* UART0: what the firmware sent, and what waits for its receiver */
+    avr_irq_t *uart_in;
+    uint8_t uart_out[HIL_UART_QUEUE];
+    uint32_t out_head, out_count;
+    uint64_t out_dropped;
+    uint8_t uart_pending[HIL_UART_QUEUE];
+    uint32_t in_head, in_count;
+    int uart_xoff;
+    int feeding;
 };
 
 static char last_error[512];
@@ -139,6 +149,73 @@ static void drive_pin(struct hil *h, uint8_t pin, uint8_t level)
         }
     }
 }
+
+static void uart_feed(struct hil *h)
+{
+    if (h->feeding) {
+        return; /* raising a byte can signal XON/XOFF back at once */
+    }
+    h->feeding = 1;
+    while (!h->uart_xoff && h->in_count > 0) {
+        uint8_t c = h->uart_pending[h->in_head];
+        h->in_head = (h->in_head + 1u) % HIL_UART_QUEUE;
+        --h->in_count;
+        avr_raise_irq(h->uart_in, c);
+    }
+    h->feeding = 0;
+}
+
+static void on_uart_out(avr_irq_t *irq, uint32_t value, void *param)
+{
+    struct hil *h = (struct hil *)param;
+    (void)irq;
+    if (h->out_count == HIL_UART_QUEUE) {
+        ++h->out_dropped;
+        return;
+    }
+    h->uart_out[(h->out_head + h->out_count) % HIL_UART_QUEUE] = (uint8_t)value;
+    ++h->out_count;
+}
+
+static void on_uart_xon(avr_irq_t *irq, uint32_t value, void *param)
+{
+    struct hil *h = (struct hil *)param;
+    (void)irq;
+    (void)value;
+    h->uart_xoff = 0;
+    uart_feed(h);
+}
+
+static void on_uart_xoff(avr_irq_t *irq, uint32_t value, void *param)
+{
+    struct hil *h = (struct hil *)param;
+    (void)irq;
+    (void)value;
+    h->uart_xoff = 1;
+}
+
+uint32_t hil_uart_write(hil_t *h, const uint8_t *buf, uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n && h->in_count < HIL_UART_QUEUE; ++i) {
+        h->uart_pending[(h->in_head + h->in_count) % HIL_UART_QUEUE] = buf[i];
+        ++h->in_count;
+    }
+    return i;
+}
+
+uint32_t hil_uart_read(hil_t *h, uint8_t *buf, uint32_t max)
+{
+    uint32_t n = h->out_count < max ? h->out_count : max;
+    for (uint32_t i = 0; i < n; ++i) {
+        buf[i] = h->uart_out[(h->out_head + i) % HIL_UART_QUEUE];
+    }
+    h->out_head = (h->out_head + n) % HIL_UART_QUEUE;
+    h->out_count -= n;
+    return n;
+}
+
+uint64_t hil_uart_dropped(const hil_t *h) { return h->out_dropped; }
 
 static avr_cycle_count_t edge_timer(avr_t *avr, avr_cycle_count_t when, void *param)
 {
@@ -316,6 +393,25 @@ hil_t *hil_open(const char *elf_path, uint32_t freq_hz, uint32_t vcc_mv, uint32_
             avr_irq_register_notify(irq + AVR_INT_IRQ_RUNNING, on_vector_running, &h->vec_ctx[v]);
         }
     }
+    {
+        uint32_t flags = 0;
+        avr_irq_t *out = avr_io_getirq(h->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
+        h->uart_in = avr_io_getirq(h->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+        if (out == NULL || h->uart_in == NULL) {
+            set_error("simavr core lacks UART0");
+            hil_close(h);
+            return NULL;
+        }
+        /* no console echo, no host sleep while the firmware polls an empty receiver */
+        avr_ioctl(h->avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+        flags &= ~(uint32_t)(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+        avr_ioctl(h->avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+        avr_irq_register_notify(out, on_uart_out, h);
+        avr_irq_register_notify(
+            avr_io_getirq(h->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON), on_uart_xon, h);
+        avr_irq_register_notify(
+            avr_io_getirq(h->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF), on_uart_xoff, h);
+    }
     /* no repeated firing while a line is low in level mode; the lines idle high from reset */
     avr_extint_set_strict_lvl_trig(h->avr, 0, 0);
     avr_extint_set_strict_lvl_trig(h->avr, 1, 0);
@@ -363,6 +459,7 @@ int hil_step(hil_t *h, uint32_t counts_left, uint32_t counts_right, uint32_t adc
         h->adc3_mv = adc3_mv;
         avr_raise_irq(h->adc3_irq, adc3_mv);
     }
+    uart_feed(h);
     h->n_events = 0;
     h->next_event = 0;
     add_pulses(h, PIN_LEFT, counts_left, t0, h->cycles_per_ms);

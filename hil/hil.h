@@ -9,6 +9,11 @@
  * (asleep, in the main program, in each interrupt vector) and records the main-program
  * cycles of each awake burst, so a control step's cost is counted exactly.
  *
+ * The USART (UART0) is connected to two byte queues: what the firmware transmits is kept
+ * for hil_uart_read(), and what hil_uart_write() queues is fed to its receiver as simavr's
+ * flow control allows (at the line rate the firmware set). simavr's own console echo of the
+ * UART is switched off.
+ *
  * Encoder lines idle high (an open-collector sensor on the port's pull-up) from reset on,
  * before the firmware configures INT0/INT1: a line held low while the sense control is still
  * at its reset value (low level) would make simavr fire the interrupt continuously. A count
@@ -25,11 +30,13 @@
 extern "C" {
 #endif
 
-#define HIL_ABI_VERSION 1
+#define HIL_ABI_VERSION 2
 #define HIL_VECTORS 32
 /* Every SRAM byte (0x100..RAMEND) holds this at load: a stack high-water mark is the lowest
  * address above the static data that no longer does (hil_read_data). */
 #define HIL_PAINT 0xA5u
+
+#define HIL_UART_QUEUE 65536u
 
 typedef struct hil hil_t;
 
@@ -77,6 +84,16 @@ uint32_t hil_take_bursts(hil_t *h, hil_burst_t *out, uint32_t max);
 
 /* Read n bytes of data space (SRAM addresses from 0x100) into buf; -1 if out of range. */
 int hil_read_data(const hil_t *h, uint16_t addr, uint8_t *buf, uint16_t n);
+
+/* Queue n bytes for the firmware's receiver; returns how many were taken (the queue holds
+ * HIL_UART_QUEUE bytes). */
+uint32_t hil_uart_write(hil_t *h, const uint8_t *buf, uint32_t n);
+
+/* Move up to max bytes the firmware transmitted into buf; returns how many. */
+uint32_t hil_uart_read(hil_t *h, uint8_t *buf, uint32_t max);
+
+/* Bytes the firmware transmitted that were lost because nobody read them in time. */
+uint64_t hil_uart_dropped(const hil_t *h);
 
 /* Current CPU state (simavr's cpu_* enumeration). */
 int hil_cpu_state(const hil_t *h);

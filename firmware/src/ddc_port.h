@@ -9,6 +9,11 @@
  * the enable pin low and puts the PWM on the phase pin, reverse holds the phase pin low
  * and puts the PWM on the enable pin, zero holds both low.
  *
+ * The serial link runs on the USART (D0 RX, D1 TX, the USB serial of the Uno and Nano) at
+ * DDC_PORT_SERIAL_BAUD, interrupt-driven both ways (a 256-byte transmit queue, a 128-byte
+ * receive queue): sending never waits for the line. The port owns the USART's interrupts,
+ * so a sketch using the link must not use the core's Serial as well.
+ *
  * The control tick comes from Timer2 (compare-match interrupt every 1 ms, divided down to
  * the period asked for). Timer0 stays with the Arduino core (millis(), PWM on D5/D6) and
  * Timer1 drives the PWM on D9/D10. The interrupt handlers only count, in integers.
@@ -23,6 +28,8 @@
 #endif
 
 #include <stdint.h>
+
+#include "link/ddc_link.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -55,6 +62,32 @@ void ddc_port_read_encoders(uint16_t counts[2]);
 /* Drive the motors (left, right) with a signed duty in -255..255 (values outside are
  * clamped); positive is forward. */
 void ddc_port_set_pwm(int16_t left, int16_t right);
+
+#define DDC_PORT_SERIAL_BAUD 115200UL
+#define DDC_PORT_TX_QUEUE 256u
+#define DDC_PORT_RX_QUEUE 128u
+
+/* Start the USART at baud (8N1; 16 MHz, double speed: 115200 Bd is 117647, 2.1 % fast, as
+ * the Arduino core and its bootloader run it). */
+void ddc_port_serial_init(uint32_t baud);
+
+/* Move up to max received bytes into buf; returns how many (0: none waiting). Bytes that
+ * arrive while the receive queue is full are lost. */
+uint16_t ddc_port_serial_read(uint8_t *buf, uint16_t max);
+
+/* Queue n bytes for sending (as many as fit, see ddc_port_serial_room). */
+void ddc_port_serial_write(const uint8_t *buf, uint16_t n);
+
+/* Bytes that can be queued now. */
+uint16_t ddc_port_serial_room(void);
+
+/* One EEPROM byte; and start writing one without waiting (0: the EEPROM is still busy with
+ * the last write, about 3.4 ms, try later). */
+uint8_t ddc_port_eeprom_read(uint16_t addr);
+uint8_t ddc_port_eeprom_write(uint16_t addr, uint8_t value);
+
+/* The link's access to this board: the USART and the EEPROM above. */
+extern const ddc_link_io_t ddc_port_link_io;
 
 /* One 10-bit conversion of the range sensor on A3 (AVcc reference), 0..1023. */
 uint16_t ddc_port_read_range_adc(void);

@@ -11,7 +11,11 @@
  * follow heading is +-pi/2 from it, a turn with a steady sign, and in avoid the held turn
  * (HOLD_BAND) keeps the robot turning left, the way that leaves the wall on its right.
  *
- * Safety: nothing moves for START_DELAY_MS after reset; the obstacle guard (no approach
+ * The serial link (MAVLink 2 at 115200 Bd, see ddc_link.h) sends the telemetry every tick
+ * and takes a goal, start and stop, and the parameters in PARAMS (kept in EEPROM).
+ *
+ * Safety: nothing moves for START_DELAY_MS after reset (nor, once a command has come over
+ * the link, before a start command); the obstacle guard (no approach
  * inside GUARD_DISTANCE, the sensor's 20 cm minimum range, where it can still measure) is
  * applied to the twist the wheels will really make: after the limiter and after the twist
  * is scaled to what the wheels can reach, and after a wheel's backward request is clamped
@@ -34,35 +38,62 @@
 #include <diffdrive.h>
 
 /* ---- goal and gains ------------------------------------------------------------------- */
-static const float GOAL_X = 1.0f;         /* [m] */
-static const float GOAL_Y = 1.0f;         /* [m] */
-static const float K_S = 0.3f;            /* go-to-goal distance gain [1/s] (A.3: 0.3) */
-static const float K_THETA = 1.0f;        /* go-to-goal heading gain [1/s] (A.3: 1) */
-static const float K_O = 0.5f;            /* follow and avoid speed gain [1/s] */
-static const float K_THETA_O = 6.0f;      /* follow and avoid turn gain [1/s] */
-static const float D_AVOID = 0.35f;       /* avoid below this obstacle distance [m] */
-static const float D_FOLLOW = 0.60f;      /* follow a blocking obstacle below this [m] */
-static const float K_D = 20.0f;           /* distance-keeping gain [rad/m] */
-static const float PROGRESS = 0.01f;      /* leave when this much closer than on arrival [m] */
-static const float HOLD_BAND = 0.35f;     /* avoid keeps its turn within this of head-on [rad] */
-static const float GUARD_DISTANCE = 0.20f; /* no approach inside this [m]: the IR minimum */
-static const float GUARD_GAIN = 1.0f;     /* approach rate beyond it [1/s] */
-static const float V_MAX = 0.10f;         /* [m/s] */
-static const float OMEGA_MAX = 2.0f;      /* [rad/s] */
-static const float ACCEL_MAX = 0.25f;     /* [m/s^2] */
-static const float ALPHA_MAX = 5.0f;      /* [rad/s^2] */
-static const float STOP_RADIUS = 0.04f;   /* [m] */
-static const float RELEASE_RADIUS = 0.08f; /* [m] drive again only when pushed this far */
-static const uint8_t TICK_MS = 100;       /* control period [ms], 10..100 */
-static const uint16_t START_DELAY_MS = 2000; /* nothing moves before this [ms] */
-static const float IR_MOUNT_X = 0.0f;     /* [m] the sensor ahead of the wheel axle */
+static constexpr float GOAL_X = 1.0f;         /* [m] */
+static constexpr float GOAL_Y = 1.0f;         /* [m] */
+static constexpr float K_S = 0.3f;            /* go-to-goal distance gain [1/s] (A.3: 0.3) */
+static constexpr float K_THETA = 1.0f;        /* go-to-goal heading gain [1/s] (A.3: 1) */
+static constexpr float K_O = 0.5f;            /* follow and avoid speed gain [1/s] */
+static constexpr float K_THETA_O = 6.0f;      /* follow and avoid turn gain [1/s] */
+static constexpr float D_AVOID = 0.35f;       /* avoid below this obstacle distance [m] */
+static constexpr float D_FOLLOW = 0.60f;      /* follow a blocking obstacle below this [m] */
+static constexpr float K_D = 20.0f;           /* distance-keeping gain [rad/m] */
+static constexpr float PROGRESS = 0.01f;      /* leave when this much closer than on arrival [m] */
+static constexpr float HOLD_BAND = 0.35f;     /* avoid keeps its turn within this of head-on [rad] */
+static constexpr float GUARD_DISTANCE = 0.20f; /* no approach inside this [m]: the IR minimum */
+static constexpr float GUARD_GAIN = 1.0f;     /* approach rate beyond it [1/s] */
+static constexpr float V_MAX = 0.10f;         /* [m/s] */
+static constexpr float OMEGA_MAX = 2.0f;      /* [rad/s] */
+static constexpr float ACCEL_MAX = 0.25f;     /* [m/s^2] */
+static constexpr float ALPHA_MAX = 5.0f;      /* [rad/s^2] */
+static constexpr float STOP_RADIUS = 0.04f;   /* [m] */
+static constexpr float RELEASE_RADIUS = 0.08f; /* [m] drive again only when pushed this far */
+static constexpr uint8_t TICK_MS = 100;       /* control period [ms], 10..100 */
+static constexpr uint16_t START_DELAY_MS = 2000; /* nothing moves before this [ms] */
+static constexpr float IR_MOUNT_X = 0.0f;     /* [m] the sensor ahead of the wheel axle */
 
 /* ---- the robot ------------------------------------------------------------------------ */
-static const float WHEEL_RADIUS = 0.019f;
-static const float WHEEL_SEPARATION = 0.099f;
-static const uint16_t TICKS_PER_REV = 20;
-static const float WHEEL_SPEED_MAX = 4.5f;    /* [rad/s] a wheel reaches under load */
-static const uint8_t SIGNED_PWM = 0; /* forward only: its pivots carry it round the wall */
+static constexpr float WHEEL_RADIUS = 0.019f;
+static constexpr float WHEEL_SEPARATION = 0.099f;
+static constexpr uint16_t TICKS_PER_REV = 20;
+static constexpr float WHEEL_SPEED_MAX = 4.5f;    /* [rad/s] a wheel reaches under load */
+static constexpr uint8_t SIGNED_PWM = 0; /* forward only: its pivots carry it round the wall */
+
+/* ---- parameters: defaults above, set over the link, kept in EEPROM ------------------- */
+enum {
+    P_K_S, P_K_THETA, P_K_O, P_K_THETA_O, P_D_AVOID, P_D_FOLLOW, P_GUARD_DISTANCE, P_V_MAX,
+    P_OMEGA_MAX, P_ACCEL_MAX, P_ALPHA_MAX, P_STOP_RADIUS, P_RELEASE_RADIUS, P_WHEEL_RADIUS,
+    P_WHEEL_SEPARATION, P_WHEEL_SPEED_MAX, P_COUNT
+};
+static const ddc_param_def_t PARAMS[P_COUNT] DDC_FLASH = {
+    {"K_S", K_S, 0.0f, 5.0f},
+    {"K_THETA", K_THETA, 0.0f, 10.0f},
+    {"K_O", K_O, 0.0f, 5.0f},
+    {"K_THETA_O", K_THETA_O, 0.0f, 50.0f},
+    {"D_AVOID", D_AVOID, 0.05f, 1.5f},
+    {"D_FOLLOW", D_FOLLOW, 0.05f, 1.5f},
+    {"GUARD_DISTANCE", GUARD_DISTANCE, 0.0f, 1.0f},
+    {"V_MAX", V_MAX, 0.0f, 0.5f},
+    {"OMEGA_MAX", OMEGA_MAX, 0.0f, 10.0f},
+    {"ACCEL_MAX", ACCEL_MAX, 0.01f, 5.0f},
+    {"ALPHA_MAX", ALPHA_MAX, 0.1f, 50.0f},
+    {"STOP_RADIUS", STOP_RADIUS, 0.005f, 0.5f},
+    {"RELEASE_RADIUS", RELEASE_RADIUS, 0.005f, 1.0f},
+    {"WHEEL_RADIUS", WHEEL_RADIUS, 0.005f, 0.1f},
+    {"WHEEL_SEPARATION", WHEEL_SEPARATION, 0.02f, 0.5f},
+    {"WHEEL_SPEED_MAX", WHEEL_SPEED_MAX, 0.5f, 50.0f},
+};
+static float param[P_COUNT];
+static ddc_link_t mav;
 
 static ddc_odometry_config_t odometry;
 static ddc_boundary_config_t behaviour;
@@ -78,45 +109,50 @@ static ddc_twist_limiter_t limiter;
 static ddc_drive_t wheels;
 static ddc_arrival_t arrival;
 static ddc_supervisor_t supervisor;
-static const ddc_point_t goal = {GOAL_X, GOAL_Y};
+static ddc_point_t goal = {GOAL_X, GOAL_Y};
 static float tick_s;
 static uint16_t wait_ms; /* left of the start delay [ms] */
+static uint8_t started;  /* driving allowed: the delay ran out, or a start command */
+static uint8_t held;     /* a command came over the link: only a start command starts */
+static int32_t total_ticks[2];
+static uint32_t time_ms;
 
-void setup()
+/* The configuration from the parameters (at start-up and after each change). */
+static void configure()
 {
-    ddc_odometry_config_init(&odometry, WHEEL_RADIUS, WHEEL_SEPARATION, TICKS_PER_REV,
-                             DDC_ODOMETRY_ARC);
-    behaviour.limits.v_max = V_MAX;
-    behaviour.limits.omega_max = OMEGA_MAX;
-    behaviour.limits.stop_radius = STOP_RADIUS;
-    behaviour.limits.guard_distance = GUARD_DISTANCE;
+    ddc_odometry_config_init(&odometry, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION],
+                             TICKS_PER_REV, DDC_ODOMETRY_ARC);
+    behaviour.limits.v_max = param[P_V_MAX];
+    behaviour.limits.omega_max = param[P_OMEGA_MAX];
+    behaviour.limits.stop_radius = param[P_STOP_RADIUS];
+    behaviour.limits.guard_distance = param[P_GUARD_DISTANCE];
     behaviour.limits.guard_gain = GUARD_GAIN;
-    behaviour.goal_law.k_s = K_S;
-    behaviour.goal_law.k_theta = K_THETA;
+    behaviour.goal_law.k_s = param[P_K_S];
+    behaviour.goal_law.k_theta = param[P_K_THETA];
     behaviour.goal_law.v_max = INFINITY; /* the behaviour's limits apply */
     behaviour.goal_law.omega_max = INFINITY;
     behaviour.goal_law.stop_radius = 0.0f;
     behaviour.goal_law.singular_radius = 0.001f;
-    behaviour.k_o = K_O;
-    behaviour.k_theta_o = K_THETA_O;
-    behaviour.d_avoid = D_AVOID;
-    behaviour.d_follow = D_FOLLOW;
+    behaviour.k_o = param[P_K_O];
+    behaviour.k_theta_o = param[P_K_THETA_O];
+    behaviour.d_avoid = param[P_D_AVOID];
+    behaviour.d_follow = param[P_D_FOLLOW];
     behaviour.k_d = K_D;
     behaviour.progress = PROGRESS;
     behaviour.mline_tolerance = 0.0f;
     behaviour.hold_band = HOLD_BAND;
     behaviour.direction = DDC_BOUNDARY_CW;
     ddc_ir_config_sharp(&ir);
-    limits.v.max_value = V_MAX;
-    limits.v.max_rate = ACCEL_MAX;
-    limits.omega.max_value = OMEGA_MAX;
-    limits.omega.max_rate = ALPHA_MAX;
-    drive.wheel_radius = WHEEL_RADIUS;
-    drive.wheel_separation = WHEEL_SEPARATION;
+    limits.v.max_value = param[P_V_MAX];
+    limits.v.max_rate = param[P_ACCEL_MAX];
+    limits.omega.max_value = param[P_OMEGA_MAX];
+    limits.omega.max_rate = param[P_ALPHA_MAX];
+    drive.wheel_radius = param[P_WHEEL_RADIUS];
+    drive.wheel_separation = param[P_WHEEL_SEPARATION];
     drive.ticks_per_rev = TICKS_PER_REV;
     ddc_wheel_pi_config_thesis(&drive.pi, SIGNED_PWM);
-    arrive.radius = STOP_RADIUS;
-    arrive.release = RELEASE_RADIUS;
+    arrive.radius = param[P_STOP_RADIUS];
+    arrive.release = fmaxf(param[P_RELEASE_RADIUS], param[P_STOP_RADIUS]);
     arrive.heading_tol = 0.0f; /* no goal heading */
     arrive.k_theta = 0.0f;
     arrive.omega_max = 0.0f;
@@ -125,6 +161,12 @@ void setup()
     arrive.rest_samples = 1;
     arrive.max_turns = 1;
     ddc_supervisor_config_default(&safety);
+}
+
+void setup()
+{
+    ddc_link_init(&mav, &ddc_port_link_io, PARAMS, P_COUNT, param);
+    configure();
 
     pose.x = 0.0f;
     pose.y = 0.0f;
@@ -136,6 +178,7 @@ void setup()
     tick_s = 0.001f * (float)ddc_port_init(TICK_MS);
     ddc_supervisor_reset(&supervisor, ddc_port_watchdog_reset() ? DDC_FAULT_WATCHDOG : 0);
     wait_ms = START_DELAY_MS;
+    ddc_port_serial_init(DDC_PORT_SERIAL_BAUD);
 }
 
 void loop()
@@ -153,6 +196,31 @@ void loop()
     ddc_twist_t cmd;
     uint8_t elapsed = ddc_port_tick_wait();
     float dt = tick_s * (float)elapsed;
+    uint8_t rx[16];
+    uint16_t n;
+    uint8_t ev;
+    ddc_link_telemetry_t tm;
+
+    while ((n = ddc_port_serial_read(rx, sizeof rx)) > 0) {
+        ddc_link_input(&mav, rx, n);
+    }
+    ev = ddc_link_take_events(&mav);
+    if (ev & DDC_LINK_EV_PARAMS) {
+        configure();
+    }
+    if (ev & DDC_LINK_EV_GOAL) {
+        goal.x = mav.goal[0];
+        goal.y = mav.goal[1];
+        ddc_arrival_reset(&arrival);
+    }
+    held |= (uint8_t)((ev & DDC_LINK_EV_COMMAND) != 0);
+    if (ev & DDC_LINK_EV_STOP) {
+        started = 0;
+    }
+    if (ev & DDC_LINK_EV_START) {
+        started = 1;
+        wait_ms = 0;
+    }
 
     ddc_port_read_encoders(counts);
     ddc_supervisor_encoders(&safety, &supervisor, counts, dt, ticks);
@@ -169,6 +237,10 @@ void loop()
     if (wait_ms > 0) {
         uint16_t step = (uint16_t)(elapsed * (uint16_t)(tick_s * 1000.0f + 0.5f));
         wait_ms = step >= wait_ms ? 0 : (uint16_t)(wait_ms - step);
+        started = (uint8_t)(wait_ms == 0 && !held); /* from the next step on */
+        cmd.v = 0.0f;
+        cmd.omega = 0.0f;
+    } else if (!started) {
         cmd.v = 0.0f;
         cmd.omega = 0.0f;
     }
@@ -176,17 +248,18 @@ void loop()
         ddc_twist_limiter_reset(&limiter);
     } else {
         ddc_twist_limiter_step(&limits, &limiter, &cmd, dt, &cmd);
-        ddc_drive_reachable(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, WHEEL_SPEED_MAX);
+        ddc_drive_reachable(&cmd, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION],
+                            param[P_WHEEL_SPEED_MAX]);
         /* the guard on what the wheels will do (a backward request clamped to 0 when
          * unsigned); the limiter carries on from there */
         ddc_twist_t actual;
         float allowed;
-        ddc_twist_to_wheels(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, speeds);
+        ddc_twist_to_wheels(&cmd, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION], speeds);
         if (!SIGNED_PWM) {
             speeds[DDC_LEFT] = fmaxf(speeds[DDC_LEFT], 0.0f);
             speeds[DDC_RIGHT] = fmaxf(speeds[DDC_RIGHT], 0.0f);
         }
-        ddc_wheels_to_twist(speeds, WHEEL_RADIUS, WHEEL_SEPARATION, &actual);
+        ddc_wheels_to_twist(speeds, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION], &actual);
         allowed = ddc_avoid_guard_speed(&behaviour.limits, &ahead, 1, &pose, actual.v);
         ddc_supervisor_guard(&safety, &supervisor, (uint8_t)(allowed <= 0.0f && actual.v > 0.0f));
         if (actual.v > 0.0f && allowed < actual.v) {
@@ -198,7 +271,7 @@ void loop()
         }
     }
     ddc_drive_step(&drive, &wheels, &cmd, ticks, dt, pwm);
-    ddc_twist_to_wheels(&cmd, WHEEL_RADIUS, WHEEL_SEPARATION, speeds);
+    ddc_twist_to_wheels(&cmd, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION], speeds);
     if (!SIGNED_PWM) { /* what the wheels are asked for after the clamp */
         speeds[DDC_LEFT] = fmaxf(speeds[DDC_LEFT], 0.0f);
         speeds[DDC_RIGHT] = fmaxf(speeds[DDC_RIGHT], 0.0f);
@@ -210,4 +283,25 @@ void loop()
         ddc_drive_reset(&wheels);
     }
     ddc_port_set_pwm(duty[DDC_LEFT], duty[DDC_RIGHT]);
+
+    time_ms += (uint32_t)elapsed * TICK_MS;
+    total_ticks[DDC_LEFT] += (int32_t)ticks[DDC_LEFT];
+    total_ticks[DDC_RIGHT] += (int32_t)ticks[DDC_RIGHT];
+    tm.time_ms = time_ms;
+    tm.x = pose.x;
+    tm.y = pose.y;
+    tm.theta = pose.theta;
+    tm.v = cmd.v;
+    tm.omega = cmd.omega;
+    tm.ticks[DDC_LEFT] = total_ticks[DDC_LEFT];
+    tm.ticks[DDC_RIGHT] = total_ticks[DDC_RIGHT];
+    tm.pwm[DDC_LEFT] = duty[DDC_LEFT];
+    tm.pwm[DDC_RIGHT] = duty[DDC_RIGHT];
+    tm.ir_mv = (uint16_t)(((uint32_t)adc * 5000u + 511u) / 1023u);
+    tm.faults = supervisor.faults;
+    tm.mode = boundary.mode;
+    tm.state = supervisor.faults ? DDC_LINK_FAULT
+               : !started        ? DDC_LINK_WAITING
+               : arrival.state == DDC_ARRIVAL_DRIVING ? DDC_LINK_DRIVING : DDC_LINK_ARRIVED;
+    ddc_link_telemetry(&mav, &tm);
 }

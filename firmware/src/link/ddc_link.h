@@ -59,7 +59,7 @@ extern "C" {
 
 /* One parameter: its MAVLink name (up to 16 characters), default and range (inclusive). */
 typedef struct ddc_param_def {
-    char name[DDC_LINK_NAME_LEN];
+    char name[DDC_LINK_NAME_LEN + 1]; /* NUL-terminated here, not on the wire */
     float def;
     float min;
     float max;

@@ -3,6 +3,7 @@
 
 #include "../ddc_port.h"
 
+#include <avr/eeprom.h>
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
@@ -197,6 +198,104 @@ void ddc_port_set_pwm(int16_t left, int16_t right)
     drive_motor(9, 10, left);
     drive_motor(5, 6, right);
 }
+
+/* ---- serial: interrupt-driven queues; the index each side owns is written by it alone --- */
+static uint8_t tx_queue[DDC_PORT_TX_QUEUE];
+static volatile uint8_t tx_head; /* written by the main program */
+static volatile uint8_t tx_tail; /* written by the handler */
+static uint8_t rx_queue[DDC_PORT_RX_QUEUE];
+static volatile uint8_t rx_head; /* written by the handler */
+static volatile uint8_t rx_tail; /* written by the main program */
+
+#define RX_MASK (DDC_PORT_RX_QUEUE - 1u)
+
+ISR(USART_RX_vect)
+{
+    uint8_t c = UDR0;
+    uint8_t next = (uint8_t)((rx_head + 1u) & RX_MASK);
+    if (next != rx_tail) {
+        rx_queue[rx_head] = c;
+        rx_head = next;
+    }
+}
+
+ISR(USART_UDRE_vect)
+{
+    uint8_t t = tx_tail;
+    if (t == tx_head) {
+        UCSR0B &= (uint8_t)~_BV(UDRIE0);
+        return;
+    }
+    UDR0 = tx_queue[t];
+    tx_tail = (uint8_t)(t + 1u); /* the queue is 256 long: the index wraps by itself */
+}
+
+void ddc_port_serial_init(uint32_t baud)
+{
+    uint16_t ubrr = (uint16_t)((F_CPU / 4u / baud - 1u) / 2u);
+    UCSR0A = _BV(U2X0);
+    UBRR0H = (uint8_t)(ubrr >> 8);
+    UBRR0L = (uint8_t)ubrr;
+    UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+    tx_head = tx_tail = 0;
+    rx_head = rx_tail = 0;
+    UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
+}
+
+uint16_t ddc_port_serial_read(uint8_t *buf, uint16_t max)
+{
+    uint16_t n = 0;
+    uint8_t t = rx_tail;
+    while (n < max && t != rx_head) {
+        buf[n++] = rx_queue[t];
+        t = (uint8_t)((t + 1u) & RX_MASK);
+    }
+    rx_tail = t;
+    return n;
+}
+
+uint16_t ddc_port_serial_room(void)
+{
+    return (uint16_t)(DDC_PORT_TX_QUEUE - 1u - (uint8_t)(tx_head - tx_tail));
+}
+
+void ddc_port_serial_write(const uint8_t *buf, uint16_t n)
+{
+    uint16_t room = ddc_port_serial_room();
+    uint8_t h = tx_head;
+    uint16_t i;
+    if (n > room) {
+        n = room;
+    }
+    for (i = 0; i < n; ++i) {
+        tx_queue[h] = buf[i];
+        h = (uint8_t)(h + 1u);
+    }
+    tx_head = h;
+    if (n > 0) {
+        ATOMIC_BLOCK(ATOMIC_RESTORESTATE)
+        {
+            UCSR0B |= _BV(UDRIE0);
+        }
+    }
+}
+
+uint8_t ddc_port_eeprom_read(uint16_t addr)
+{
+    return eeprom_read_byte((const uint8_t *)(uintptr_t)addr);
+}
+
+uint8_t ddc_port_eeprom_write(uint16_t addr, uint8_t value)
+{
+    if (!eeprom_is_ready()) {
+        return 0;
+    }
+    eeprom_write_byte((uint8_t *)(uintptr_t)addr, value);
+    return 1;
+}
+
+const ddc_link_io_t ddc_port_link_io = {ddc_port_serial_write, ddc_port_serial_room,
+                                        ddc_port_eeprom_read, ddc_port_eeprom_write};
 
 uint16_t ddc_port_read_range_adc(void)
 {

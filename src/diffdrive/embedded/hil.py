@@ -89,7 +89,7 @@ SOURCE_ENV = "DIFFDRIVE_SOURCE"
 ELF_ENV = "DIFFDRIVE_HIL_ELF_DIR"
 _BUILD_HINT = "build it with `make -C hil` (simavr: `hil/install-deps.sh`)"
 _ELF_HINT = "build the examples with `make -C firmware avr`"
-_ABI_VERSION = 1
+_ABI_VERSION = 2
 _N_VECTORS = 32
 # ATmega328P interrupt vectors
 VEC_INT0, VEC_INT1, VEC_TIMER2_COMPA, VEC_TIMER0_OVF = 1, 2, 7, 16
@@ -227,6 +227,9 @@ def _load(path: str) -> ctypes.CDLL:
         "hil_take_bursts": (u32, [ctypes.c_void_p, P(_Burst), u32]),
         "hil_read_data": (ctypes.c_int, [ctypes.c_void_p, u16, P(ctypes.c_uint8), u16]),
         "hil_cpu_state": (ctypes.c_int, [ctypes.c_void_p]),
+        "hil_uart_write": (u32, [ctypes.c_void_p, P(ctypes.c_uint8), u32]),
+        "hil_uart_read": (u32, [ctypes.c_void_p, P(ctypes.c_uint8), u32]),
+        "hil_uart_dropped": (ctypes.c_uint64, [ctypes.c_void_p]),
     }
     for name, (restype, argtypes) in sigs.items():
         try:
@@ -272,6 +275,7 @@ class Emulator:
         self._h = h
         self._duty = (ctypes.c_int16 * 2)()
         self._bursts = (_Burst * 256)()
+        self._uart = (ctypes.c_uint8 * 4096)()
         self.symbols = elf_symbols(elf)
 
     def close(self) -> None:
@@ -331,6 +335,22 @@ class Emulator:
             out.extend((b.start, b.end, b.main_cycles) for b in self._bursts[:n])
             if n < len(self._bursts):
                 return out
+
+    def uart_write(self, data: bytes) -> int:
+        """Queue bytes for the firmware's serial receiver; returns how many were taken."""
+        if not data:
+            return 0
+        buf = (ctypes.c_uint8 * len(data)).from_buffer_copy(data)
+        return int(self._lib.hil_uart_write(self.handle, buf, len(data)))
+
+    def uart_read(self) -> bytes:
+        """The bytes the firmware transmitted since the last call."""
+        out = bytearray()
+        while True:
+            n = self._lib.hil_uart_read(self.handle, self._uart, len(self._uart))
+            out += bytes(self._uart[:n])
+            if n < len(self._uart):
+                return bytes(out)
 
     def read(self, symbol: str, size: int | None = None, offset: int = 0) -> bytes:
         """Bytes of a static variable of the program (``size`` defaults to its own)."""
@@ -453,7 +473,7 @@ def read_sketch(example: str) -> SketchConstants:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise HILError(f"cannot read the sketch {path}: {exc}") from None
-    pattern = r"static\s+const\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    pattern = r"static\s+(?:const|constexpr)\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
     values = {m.group(1): float(m.group(2)) for m in re.finditer(pattern, text)}
     need = ("GOAL_X", "GOAL_Y", "STOP_RADIUS", "TICK_MS")
     missing = [k for k in need if k not in values]
