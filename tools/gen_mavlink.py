@@ -74,9 +74,7 @@ def differences(a: Path, b: Path) -> list[str]:
     fa = {p.relative_to(a) for p in a.rglob("*") if p.is_file()}
     fb = {p.relative_to(b) for p in b.rglob("*") if p.is_file()}
     out = sorted(str(p) for p in fa ^ fb)
-    out += sorted(
-        str(p) for p in fa & fb if not filecmp.cmp(a / p, b / p, shallow=False)
-    )
+    out += sorted(str(p) for p in fa & fb if not filecmp.cmp(a / p, b / p, shallow=False))
     return out
 
 

@@ -548,7 +548,8 @@ void test_link_telemetry_frames(void)
     m = parse_tx(f, 16);
     CHECK(m == 6); /* heartbeat, position, attitude, two vectors, faults */
     q = find(f, m, 0); /* HEARTBEAT: custom_mode 0, type 4, autopilot 5, base 6, status 7 */
-    CHECK(q != NULL && q->payload[0] == 2 && q->payload[4] == 10 && q->payload[5] == 0);
+    CHECK(q != NULL && q->payload[0] == 2 && q->payload[1] == DDC_LINK_DRIVING);
+    CHECK(q != NULL && q->payload[4] == 10 && q->payload[5] == 0);
     CHECK(q != NULL && q->payload[6] == (128 | 1) && q->payload[7] == 4);
     q = find(f, m, 32); /* LOCAL_POSITION_NED: time, x, y, z, vx, vy, vz */
     CHECK(q != NULL);

@@ -488,7 +488,18 @@ def cmd_hil(args: argparse.Namespace) -> int:
         scenario = load_scenarios(args.scenario, args.set or [])[0]
     out = _check_out(Path(args.out) if args.out else _default_out(f"hil-{args.example}"))
     try:
-        summary = run_hil(args.example, scenario, out, duration=args.duration)
+        if args.serial:
+            from .embedded.hil_serial import serve_serial
+
+            summary = serve_serial(
+                args.example,
+                scenario,
+                out,
+                args.duration,
+                announce=lambda path: print(f"serial: {path}", flush=True),
+            )
+        else:
+            summary = run_hil(args.example, scenario, out, duration=args.duration)
     except HILError as exc:
         raise UsageError(str(exc)) from None
     except ValueError as exc:  # e.g. a kinematic robot: the firmware needs the dynamic model
@@ -724,6 +735,11 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="output folder (default out/hil-<example>/)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.add_argument("--duration", type=float, help="emulated seconds (default: the scenario's)")
+    p.add_argument(
+        "--serial",
+        action="store_true",
+        help="the board's UART on a pseudo-terminal (path printed) for diffdrive connect",
+    )
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_hil)
 
@@ -775,6 +791,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write the verdict to this file")
     json_flag(p)
     p.set_defaults(func=cmd_check)
+
+    from .embedded.link import register_cli  # diffdrive connect: the robot over MAVLink
+
+    register_cli(sub, EXIT_CODES_HELP)
     return parser
 
 

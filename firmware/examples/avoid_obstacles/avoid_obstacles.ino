@@ -201,27 +201,6 @@ void loop()
     uint8_t ev;
     ddc_link_telemetry_t tm;
 
-    while ((n = ddc_port_serial_read(rx, sizeof rx)) > 0) {
-        ddc_link_input(&mav, rx, n);
-    }
-    ev = ddc_link_take_events(&mav);
-    if (ev & DDC_LINK_EV_PARAMS) {
-        configure();
-    }
-    if (ev & DDC_LINK_EV_GOAL) {
-        goal.x = mav.goal[0];
-        goal.y = mav.goal[1];
-        ddc_arrival_reset(&arrival);
-    }
-    held |= (uint8_t)((ev & DDC_LINK_EV_COMMAND) != 0);
-    if (ev & DDC_LINK_EV_STOP) {
-        started = 0;
-    }
-    if (ev & DDC_LINK_EV_START) {
-        started = 1;
-        wait_ms = 0;
-    }
-
     ddc_port_read_encoders(counts);
     ddc_supervisor_encoders(&safety, &supervisor, counts, dt, ticks);
     heading = pose.theta;
@@ -304,4 +283,30 @@ void loop()
                : !started        ? DDC_LINK_WAITING
                : arrival.state == DDC_ARRIVAL_DRIVING ? DDC_LINK_DRIVING : DDC_LINK_ARRIVED;
     ddc_link_telemetry(&mav, &tm);
+
+    /* what came over the link: acted on from the next step (the control path above keeps
+     * its timing) */
+    while ((n = ddc_port_serial_read(rx, sizeof rx)) > 0) {
+        ddc_link_input(&mav, rx, n);
+    }
+    ev = ddc_link_take_events(&mav);
+    if (ev & DDC_LINK_EV_PARAMS) {
+        configure();
+    }
+    if (ev & DDC_LINK_EV_GOAL) {
+        goal.x = mav.goal[0];
+        goal.y = mav.goal[1];
+        ddc_arrival_reset(&arrival);
+    }
+    held |= (uint8_t)((ev & DDC_LINK_EV_COMMAND) != 0);
+    if (ev & DDC_LINK_EV_STOP) { /* at once */
+        started = 0;
+        ddc_port_set_pwm(0, 0);
+        ddc_twist_limiter_reset(&limiter);
+        ddc_drive_reset(&wheels);
+    }
+    if (ev & DDC_LINK_EV_START) {
+        started = 1;
+        wait_ms = 0;
+    }
 }

@@ -36,10 +36,10 @@ static constexpr float ACCEL_MAX = 0.25f;            /* [m/s^2] */
 static constexpr float ALPHA_MAX = 5.0f;             /* [rad/s^2] */
 static constexpr float STOP_RADIUS = 0.04f;          /* [m] */
 static constexpr float RELEASE_RADIUS = 0.08f;       /* [m] drive again only when pushed this far */
-static constexpr float HEADING_TOL = 0.035f;         /* [rad] final heading within 2 degrees */
+static constexpr float HEADING_TOL = 0.05f;         /* [rad] 2.9 deg: one count turns it 3.45 deg */
 static constexpr float TURN_GAIN = 1.0f;             /* final turn [1/s] */
 static constexpr float TURN_RATE_MAX = 1.0f;         /* [rad/s] */
-static constexpr float TURN_RATE_MIN = 0.4f;         /* [rad/s] */
+static constexpr float TURN_RATE_MIN = 0.5f;         /* [rad/s] past the motors' dead band */
 static constexpr uint8_t REST_SAMPLES = 10;          /* turn after this long without a count */
 static constexpr float COAST_S = 1.0f;               /* [s] coast-down time of the robot */
 static constexpr uint8_t TICK_MS = 100;              /* control period [ms], 10..100 */
@@ -163,33 +163,6 @@ void loop()
     uint8_t ev;
     ddc_link_telemetry_t tm;
 
-    while ((n = ddc_port_serial_read(rx, sizeof rx)) > 0) {
-        ddc_link_input(&mav, rx, n);
-    }
-    ev = ddc_link_take_events(&mav);
-    if (ev & DDC_LINK_EV_PARAMS) {
-        configure();
-    }
-    if (ev & DDC_LINK_EV_GOAL) {
-        goal.x = mav.goal[0];
-        goal.y = mav.goal[1];
-        goal_pose.x = goal.x;
-        goal_pose.y = goal.y;
-        if (!isnan(mav.goal[2])) {
-            goal_pose.theta = mav.goal[2];
-        }
-        ddc_posture_reset(&posture);
-        ddc_arrival_reset(&arrival);
-    }
-    held |= (uint8_t)((ev & DDC_LINK_EV_COMMAND) != 0);
-    if (ev & DDC_LINK_EV_STOP) {
-        started = 0;
-    }
-    if (ev & DDC_LINK_EV_START) {
-        started = 1;
-        wait_ms = 0;
-    }
-
     ddc_port_read_encoders(counts);
     ddc_supervisor_encoders(&safety, &supervisor, counts, dt, ticks);
     heading = pose.theta;
@@ -250,4 +223,36 @@ void loop()
                : !started        ? DDC_LINK_WAITING
                : arrival.state == DDC_ARRIVAL_DRIVING ? DDC_LINK_DRIVING : DDC_LINK_ARRIVED;
     ddc_link_telemetry(&mav, &tm);
+
+    /* what came over the link: acted on from the next step (the control path above keeps
+     * its timing) */
+    while ((n = ddc_port_serial_read(rx, sizeof rx)) > 0) {
+        ddc_link_input(&mav, rx, n);
+    }
+    ev = ddc_link_take_events(&mav);
+    if (ev & DDC_LINK_EV_PARAMS) {
+        configure();
+    }
+    if (ev & DDC_LINK_EV_GOAL) {
+        goal.x = mav.goal[0];
+        goal.y = mav.goal[1];
+        goal_pose.x = goal.x;
+        goal_pose.y = goal.y;
+        if (!isnan(mav.goal[2])) {
+            goal_pose.theta = mav.goal[2];
+        }
+        ddc_posture_reset(&posture);
+        ddc_arrival_reset(&arrival);
+    }
+    held |= (uint8_t)((ev & DDC_LINK_EV_COMMAND) != 0);
+    if (ev & DDC_LINK_EV_STOP) { /* at once */
+        started = 0;
+        ddc_port_set_pwm(0, 0);
+        ddc_twist_limiter_reset(&limiter);
+        ddc_drive_reset(&wheels);
+    }
+    if (ev & DDC_LINK_EV_START) {
+        started = 1;
+        wait_ms = 0;
+    }
 }

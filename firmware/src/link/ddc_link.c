@@ -429,7 +429,8 @@ void ddc_link_telemetry(ddc_link_t *link, const ddc_link_telemetry_t *t)
                 base |= MAV_MODE_FLAG_SAFETY_ARMED;
             }
             mavlink_msg_heartbeat_send(MAVLINK_COMM_0, MAV_TYPE_GROUND_ROVER,
-                                       MAV_AUTOPILOT_GENERIC, base, t->mode,
+                                       MAV_AUTOPILOT_GENERIC, base,
+                                       (uint32_t)t->mode | ((uint32_t)t->state << 8),
                                        status[t->state & 3u]);
             link->beat = 0;
             link->last_state = t->state;

@@ -12,7 +12,8 @@
  *   DEBUG_VECT "pwm"     x, y = signed PWM duty (left, right), z = the sketch's mode
  *   NAMED_VALUE_INT "faults"  the supervisor's fault bits (ddc_supervisor.h)
  *   HEARTBEAT            every 10th step and on every change of state: ground rover,
- *                        custom_mode = mode, base_mode armed while driving, system_status
+ *                        custom_mode = mode | state << 8 (DDC_LINK_WAITING ...), base_mode
+ *                        armed while driving, system_status
  *                        STANDBY (waiting, arrived), ACTIVE (driving), CRITICAL (fault)
  * Commands (COMMAND_LONG, answered with COMMAND_ACK):
  *   MAV_CMD_COMPONENT_ARM_DISARM  param1 1: start, 0: stop

@@ -35,7 +35,7 @@ import math
 import os
 import re
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -473,7 +473,9 @@ def read_sketch(example: str) -> SketchConstants:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise HILError(f"cannot read the sketch {path}: {exc}") from None
-    pattern = r"static\s+(?:const|constexpr)\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    pattern = (
+        r"static\s+(?:const|constexpr)\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    )
     values = {m.group(1): float(m.group(2)) for m in re.finditer(pattern, text)}
     need = ("GOAL_X", "GOAL_Y", "STOP_RADIUS", "TICK_MS")
     missing = [k for k in need if k not in values]
@@ -736,6 +738,7 @@ def simulate_hil(
     plant_options: HILPlant | None = None,
     faults: Sequence[HILFault] = (),
     library: str | os.PathLike[str] | None = None,
+    uart: Callable[[float, bytes], bytes | None] | None = None,
 ) -> HILResult:
     """Run an example's AVR program in the loop with the scenario's robot and world.
 
@@ -759,6 +762,11 @@ def simulate_hil(
         Faults injected during the run.
     library : path-like, optional
         The harness library; default :func:`library_path`.
+    uart : callable, optional
+        The board's serial line: called after every emulated millisecond as
+        ``uart(t, sent)`` with the time [s] and the bytes the firmware transmitted in it;
+        returns the bytes for the firmware to receive (``b""``: none), or None to end the
+        run there.
 
     Returns
     -------
@@ -874,6 +882,12 @@ def simulate_hil(
                     plant.hold_wheel(1)
             emu.step(el, er, max(0, min(mv, vcc_mv)))
             t = (ms + 1) * 0.001
+            if uart is not None:
+                reply = uart(t, emu.uart_read())
+                if reply is None:
+                    break
+                if reply:
+                    emu.uart_write(reply)
             bursts = emu.take_bursts()
             if first and bursts:  # reset to the first sleep: start-up, not a control step
                 bursts = bursts[1:]
@@ -1079,6 +1093,9 @@ def run_hil(
     scenario: Scenario | str | os.PathLike[str] | None,
     out_dir: str | os.PathLike[str],
     duration: float | None = None,
+    *,
+    settle: float = 1.0,
+    uart: Callable[[float, bytes], bytes | None] | None = None,
 ) -> dict[str, Any]:
     """Run :func:`simulate_hil` and write its results under ``out_dir``.
 
@@ -1091,7 +1108,7 @@ def run_hil(
     dict
         The summary as written, with ``written`` (the paths, as strings) added.
     """
-    res = simulate_hil(example, scenario, duration)
+    res = simulate_hil(example, scenario, duration, settle=settle, uart=uart)
     out = Path(out_dir)
     written = [res.trajectory.to_csv(out / "trajectory.csv")]
     summary = res.trajectory.summary()
