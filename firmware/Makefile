@@ -4,7 +4,8 @@
 #   make host-test   core + tests with gcc -std=c99 -Wall -Wextra -Werror -pedantic,
 #                    once plain and once with -fsanitize=address,undefined
 #   make avr         every example for the ATmega328P at 16 MHz, Arduino core included
-#   make budget      flash and SRAM per example; fails above 24 KB flash or 1 KB static SRAM
+#   make budget      flash and SRAM per example; fails above 24 KB flash or 1.375 KB static
+#                    SRAM (1.75 KB less a stack reserve)
 #   make arduino     every example with Debian's arduino-builder for the Uno and the Nano,
 #                    as the IDE builds them from the installed library (the dist folder);
 #                    fails on any warning from the library's or a sketch's own files, and
@@ -123,8 +124,12 @@ $(AVR_DIR)/%.ino.o: examples/%.ino $(CORE_HDR) $(wildcard src/port/*.h)
 $(AVR_DIR)/%.elf: $(AVR_DIR)/%.ino.o $(LIB_OBJ) $(AVR_DIR)/core.a
 	$(AVR_CC) $(AVR_LDFLAGS) -o $@ $< $(LIB_OBJ) $(AVR_DIR)/core.a -lm
 
+# 24 KB of flash; 1.75 KB of RAM for the static data and the stack together: the static
+# data may take 1.75 KB less a 384-byte stack reserve (the deepest stack measured in the
+# HIL, tests/hil/test_faults.py::test_memory_fits_the_budget, is about 250 B, and that test
+# checks static + measured peak <= 1792 B on the emulated board)
 budget: avr
-	$(PYTHON) ../tools/avr_size.py --flash-max 24576 --sram-max 1024 $(ELFS)
+	$(PYTHON) ../tools/avr_size.py --flash-max 24576 --sram-max 1408 $(ELFS)
 
 # ---- the library as a user installs it -------------------------------------------------
 VERSION   := $(shell sed -n 's/^version=//p' library.properties)

@@ -5,7 +5,9 @@
 Prints the `<!-- bench_hil -->` section of bench/RESULTS.md: per example, the main-program
 cycles of one control step (exact: the emulator is deterministic), its share of the control
 period, the interrupt load over the run, the encoder interrupt load at top speed, and the
-memory: flash, static RAM and the stack's high-water mark over the run.
+memory: flash, static RAM and the stack's high-water mark over the run. Each run has the
+MAVLink telemetry on and its receive paths worked once (``hil.exercise_link``: parameter list,
+read and set, an unknown command, a broken frame), and writes the EEPROM (blank at load).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ def main() -> None:
     rows = []
     mem = []
     for ex in hil.EXAMPLES:
-        res = hil.simulate_hil(ex, duration=60.0)
+        res = hil.simulate_hil(ex, duration=60.0, uart=hil.exercise_link(ex))
         st = res.stats
         c = st["control_step_cycles"]
         size = section_sizes(hil.elf_path(ex))
@@ -51,11 +53,14 @@ def main() -> None:
     print(
         "simavr 1.6, atmega328p at 16 MHz, the ELFs of `make -C firmware avr` "
         f"({gcc.stdout.splitlines()[0] if gcc.stdout else 'avr-gcc'}, -Os, LTO), closed "
-        "with the dynamic plant (`python hil/bench_hil.py`). A control step is the "
+        "with the dynamic plant (`python hil/bench_hil.py`; MAVLink telemetry every step, "
+        "parameters in EEPROM, the link's receive paths worked once at 3 s: "
+        "`hil.exercise_link`). A control step is the "
         "main-program cycles from the wake-up at a control tick to the next sleep "
         "(interrupt handlers excluded); statistics over the steps while driving. Control "
         "period 100 ms = 1 600 000 cycles. Interrupt load: all handlers (Timer2 1 ms tick, "
-        "Timer0 millis(), INT0/INT1 encoders) over all emulated cycles of the run.\n"
+        "Timer0 millis(), INT0/INT1 encoders, the USART's receive and transmit) over all "
+        "emulated cycles of the run.\n"
     )
     print(
         "| example | steps | min | mean | max [cycles] | max [time] | of period "

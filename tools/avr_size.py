@@ -2,8 +2,8 @@
 
 Flash is ``.text + .data`` (the initialised data is stored in flash and copied to RAM at
 start-up); static SRAM is ``.data + .bss``, read from ``avr-size`` on each ELF. The stack
-comes on top of the static SRAM; the budget of half the ATmega328P's 2 KB leaves the other
-half for it.
+comes on top of the static SRAM: ``--sram-max`` is the RAM budget less a stack reserve (the
+firmware's Makefile: 1.75 KB less 384 B; the HIL measures the real peak).
 
 Usage::
 

@@ -118,10 +118,21 @@ def test_wall_of_1_2_m_ends_blocked_and_reported():
 
 
 def test_memory_fits_the_budget():
-    # 1.75 KB of the 2 KB for static data and the deepest stack of a whole run
+    # 1.75 KB of the 2 KB for static data and the deepest stack of a whole run, with the
+    # MAVLink link's every receive path worked once (parameter list, read and set, an
+    # unknown command, a broken frame) and the EEPROM written; and the longest control
+    # step, that one included, under 10 % of the period
+    from pymavlink.dialects.v20 import common
+
     for ex in hil.EXAMPLES:
-        res = hil.simulate_hil(ex, duration=60.0)
+        line = hil.exercise_link(ex)
+        res = hil.simulate_hil(ex, duration=60.0, uart=line)
         st = res.stats
+        answers = [m.get_type() for m in common.MAVLink(None).parse_buffer(bytes(line.received))]
+        assert answers.count("COMMAND_ACK") == 1  # the unknown command; the broken one dropped
+        assert "PARAM_VALUE" in answers
+        assert res.trajectory.status == "goal"
+        assert st["control_step_share"] < 0.10
         # main's frame, the control step's locals and an interrupt's saved registers at the
         # least: the paint was overwritten, so the measure works
         assert st["peak_stack_bytes"] > 40

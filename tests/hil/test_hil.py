@@ -173,7 +173,9 @@ def test_cycle_budget(point_run, pose_run):
             "right": st["encoder_edges"]["right"],
         }
         assert st["cycles_per_encoder_interrupt"] is not None
-        assert st["interrupt_share"] < 0.01
+        # the 1 ms tick and millis() take about 0.84 %; the telemetry's ~200 bytes a step
+        # are one transmit interrupt each (2000/s at about 40 cycles: 0.5 % of 16 MHz)
+        assert st["interrupt_share"] < 0.02
 
 
 def test_encoder_interrupts_at_top_speed():
@@ -181,7 +183,7 @@ def test_encoder_interrupts_at_top_speed():
     assert load["top_speed"] > 0.09  # full duty on both wheels
     assert load["encoder_interrupts"] == load["edges"] > 0
     assert load["encoder_interrupt_share"] < 0.01
-    assert load["interrupt_share"] < 0.01  # with the 1 ms tick and millis() too
+    assert load["interrupt_share"] < 0.02  # with the 1 ms tick, millis() and the telemetry
 
 
 def test_avoid_obstacles_passes_the_wall():

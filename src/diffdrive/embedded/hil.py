@@ -64,6 +64,7 @@ __all__ = [
     "elf_path",
     "elf_symbols",
     "encoder_interrupt_load",
+    "exercise_link",
     "fault_names",
     "library_path",
     "path_deviation",
@@ -1023,6 +1024,52 @@ def _cycle_stats(
         "timer0_interrupts": entries[VEC_TIMER0_OVF],
         "firmware_stopped_at": stopped_at,
     }
+
+
+def exercise_link(example: str, at: float = 3.0) -> Callable[[float, bytes], bytes]:
+    """A serial line for :func:`simulate_hil` that works every receive path of the link.
+
+    At ``at`` [s] it sends (MAVLink 2, pymavlink's ``common``) a heartbeat, a
+    PARAM_REQUEST_LIST, a PARAM_REQUEST_READ by name, a PARAM_SET of ``K_S`` to its own
+    default (answered, nothing changes), a command the firmware does not know (answered
+    UNSUPPORTED) and a frame with a broken CRC: the parser, the parameter answers and the
+    command path run, and the deepest stack and the longest step count them, while the run
+    itself stays the one without a link. What the firmware sends is collected in the
+    returned callable's ``received`` attribute.
+    """
+    from pymavlink.dialects.v20 import common
+
+    class _Sink:
+        def __init__(self) -> None:
+            self.data = bytearray()
+
+        def write(self, b: bytes) -> None:
+            self.data += b
+
+    sink = _Sink()
+    mav = common.MAVLink(sink, srcSystem=255, srcComponent=190)
+    mav.heartbeat_send(6, 8, 0, 0, 0)
+    mav.param_request_list_send(1, 1)
+    mav.param_request_read_send(1, 1, b"K_S", -1)
+    mav.param_set_send(1, 1, b"K_S", read_sketch(example).values["K_S"], 9)  # its default
+    frames = bytes(sink.data)
+    sink.data.clear()
+    mav.command_long_send(1, 1, 511, 0, 0, 0, 0, 0, 0, 0, 0)
+    bad = bytearray(sink.data)
+    bad[12] ^= 0xFF  # the same frame with a payload byte broken: dropped on its CRC
+    frames += bytes(sink.data) + bytes(bad)
+    sent = [False]
+    received = bytearray()
+
+    def uart(t: float, data: bytes) -> bytes:
+        received.extend(data)
+        if sent[0] or t < at:
+            return b""
+        sent[0] = True
+        return frames
+
+    uart.received = received  # type: ignore[attr-defined]
+    return uart
 
 
 def encoder_interrupt_load(
