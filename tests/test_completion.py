@@ -16,6 +16,7 @@ SUBCOMMANDS = {
     "reproduce",
     "compare",
     "hil",
+    "connect",
     "animate",
     "sweep",
     "calibrate",
