@@ -11,6 +11,7 @@ The table of cases and outcomes is in ``firmware/README.md``.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -161,3 +162,44 @@ def test_rough_plant_still_reaches_the_goals():
         if ex == "go_to_pose":  # still within 5 degrees of its goal heading
             err = math.remainder(res.trajectory.final_pose[2] - math.pi / 2, 2.0 * math.pi)
             assert abs(err) < math.radians(5.0)
+
+
+_ROUGH_YAML = """
+name: rough-robot
+robot:
+  model: dynamic
+  ticks_per_rev: 20
+  encoder: single
+  wheel_loop: {type: firmware_pi, kp: 50, ki: 5, signed: true}
+controller: {type: cartesian}
+simulation: {dt: 0.001, duration: 40.0, control_period: 0.1, feedback: odometry}
+"""
+
+
+def test_rough_plant_from_the_scenario(tmp_path):
+    # the same options as a scenario's hil block or as keyword arguments: the same run, cycle
+    # for cycle (the emulator and the plant are deterministic), and not the ideal plant's
+    from diffdrive.scenarios import ScenarioError, load_scenario
+
+    block = "hil: {deadband: 20, l293d_drop: 1.4, supply: 4.8}\n"
+    (tmp_path / "plain.yaml").write_text(_ROUGH_YAML)
+    (tmp_path / "rough.yaml").write_text(_ROUGH_YAML + block)
+    plain = load_scenario(str(tmp_path / "plain.yaml"))
+    rough = load_scenario(str(tmp_path / "rough.yaml"))
+    assert plain.hil is None
+    assert rough.hil == HILPlant(deadband=20, l293d_drop=1.4, supply=4.8)
+    from_block = hil.simulate_hil("go_to_point", rough, duration=8.0)
+    by_keyword = hil.simulate_hil("go_to_point", plain, duration=8.0, plant_options=rough.hil)
+    ideal = hil.simulate_hil("go_to_point", plain, duration=8.0)
+    np.testing.assert_array_equal(from_block.trajectory.pose, by_keyword.trajectory.pose)
+    assert not np.array_equal(from_block.trajectory.pose, ideal.trajectory.pose)
+    # validated like the rest of the file: the key's path, the allowed keys, the range
+    for bad, message in (
+        ("hil: {dead_band: 20}\n", "hil.dead_band: unknown key (did you mean 'deadband'?)"),
+        ("hil: {supply: 9}\n", "hil.supply: supply must be 3.0..5.5 V"),
+        ("hil: {ir_period: -1}\n", "hil.ir_period"),
+        ("hil: 3\n", "hil: expected a mapping"),
+    ):
+        (tmp_path / "bad.yaml").write_text(_ROUGH_YAML + bad)
+        with pytest.raises(ScenarioError, match=re.escape(message)):
+            load_scenario(str(tmp_path / "bad.yaml"))

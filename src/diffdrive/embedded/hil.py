@@ -757,8 +757,8 @@ def simulate_hil(
         The run ends once the firmware has held both motors off for this long [s] after
         driving, with the wheels at rest.
     plant_options : HILPlant, optional
-        Dead band, L293D drop, supply, IR mount, update period, noise and floor; ideal
-        (but for the IR floor) when omitted.
+        Dead band, L293D drop, supply, IR mount, update period, noise and floor; when
+        omitted, the scenario's ``hil`` block, else ideal (but for the IR floor).
     faults : sequence of HILFault
         Faults injected during the run.
     library : path-like, optional
@@ -814,7 +814,7 @@ def simulate_hil(
     heading_tol = sc.sim.heading_tolerance
     mode_sym = _mode_symbol(example)
 
-    opts = plant_options or HILPlant()
+    opts = plant_options or sc.hil or HILPlant()
     for f in faults:
         if not isinstance(f, HILFault):
             raise ParameterError(f"faults must be HILFault objects, got {f!r}")

@@ -64,6 +64,7 @@ TOP_LEVEL_KEYS = (
     "beacons",
     "beacon_sensor",
     "estimator",
+    "hil",
     "sweep",
 )
 _PACKAGED = "packaged"
@@ -357,6 +358,11 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
         except (ParameterError, ValueError, TypeError) as exc:
             raise _fail(source, f"sensors[{i}]", str(exc)) from None
     estimation = _estimation(data, source)
+    hil_plant = None
+    if data.get("hil") is not None:  # the emulated robot's roughness (diffdrive hil)
+        from ..embedded.hil import HILPlant
+
+        hil_plant = build_config(HILPlant, data["hil"], source, "hil", {})
     try:
         return Scenario(
             controller=controller,
@@ -371,6 +377,7 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
             bounds=bounds,
             sensors=tuple(sensors),
             estimation=estimation,
+            hil=hil_plant,
         )
     except ParameterError as exc:
         msg = str(exc)

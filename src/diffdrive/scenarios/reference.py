@@ -150,6 +150,17 @@ def scenario_reference() -> str:
         summary = (inspect.getdoc(cls) or "").split("\n", 1)[0]
         out += [f"#### `type: {name}`: {summary.replace('``', '`')}", "", *_table(cls), ""]
     out += _estimation_reference()
+    from ..embedded.hil import HILPlant
+
+    out += [
+        "### `hil`",
+        "",
+        "How rough the emulated robot is when `diffdrive hil` runs a firmware example on the "
+        "scenario (every option off by default); other commands ignore it.",
+        "",
+        *_table(HILPlant),
+        "",
+    ]
     return "\n".join(out).rstrip() + "\n"
 
 

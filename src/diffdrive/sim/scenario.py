@@ -64,6 +64,11 @@ class Scenario:
         the controller at each control sample.
     world : World
         Built from ``obstacles`` and ``bounds`` (pass one to skip the build).
+    estimation : Estimation or None
+        Localisation (beacons, their sensor, the estimator), or none.
+    hil : HILPlant or None
+        How rough the emulated robot is in hardware in the loop
+        (:class:`diffdrive.embedded.hil.HILPlant`); only ``diffdrive hil`` reads it.
     """
 
     controller: CompiledController | PythonController
@@ -79,6 +84,7 @@ class Scenario:
     sensors: tuple[Any, ...] = ()
     world: World | None = None
     estimation: Any = None
+    hil: Any = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", _vector("start", self.start, (3,)))
