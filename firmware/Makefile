@@ -4,7 +4,8 @@
 #   make host-test   core + tests with gcc -std=c99 -Wall -Wextra -Werror -pedantic,
 #                    once plain and once with -fsanitize=address,undefined
 #   make avr         every example for the ATmega328P at 16 MHz, Arduino core included
-#   make budget      flash and SRAM per example; fails above 24 KB flash or 1 KB static SRAM
+#   make budget      flash and SRAM per example; fails above 24 KB flash or 1.375 KB static
+#                    SRAM (1.75 KB less a stack reserve)
 #   make arduino     every example with Debian's arduino-builder for the Uno and the Nano,
 #                    as the IDE builds them from the installed library (the dist folder);
 #                    fails on any warning from the library's or a sketch's own files, and
@@ -21,7 +22,8 @@ CC        ?= gcc
 PYTHON    ?= python3
 
 CORE_SRC  := $(sort $(wildcard src/ddc_*.c))
-CORE_HDR  := $(wildcard src/*.h)
+LINK_SRC  := src/link/ddc_link.c
+CORE_HDR  := $(wildcard src/*.h src/link/*.h src/mavlink/*.h src/mavlink/*/*.h)
 TEST_SRC  := $(sort $(wildcard tests/*.c))
 TEST_HDR  := $(wildcard tests/*.h tests/vectors/*.h)
 
@@ -55,7 +57,7 @@ CORE_C_SRC    := $(wildcard $(ARDUINO_CORE)/*.c)
 CORE_CXX_SRC  := $(wildcard $(ARDUINO_CORE)/*.cpp)
 CORE_S_SRC    := $(wildcard $(ARDUINO_CORE)/*.S)
 CORE_OBJ      := $(patsubst $(ARDUINO_CORE)/%,$(AVR_DIR)/arduino/%.o,$(CORE_C_SRC) $(CORE_CXX_SRC) $(CORE_S_SRC))
-LIB_SRC       := $(CORE_SRC) $(wildcard src/port/*.c)
+LIB_SRC       := $(CORE_SRC) $(LINK_SRC) $(wildcard src/port/*.c)
 LIB_OBJ       := $(patsubst %,$(AVR_DIR)/lib/%.o,$(LIB_SRC))
 ELFS          := $(foreach e,$(EXAMPLES),$(AVR_DIR)/$(e)/$(e).elf)
 
@@ -77,13 +79,13 @@ host-plain: $(BUILD)/host/test_ddc
 host-san: $(BUILD)/host-san/test_ddc
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $<
 
-$(BUILD)/host/test_ddc: $(CORE_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
+$(BUILD)/host/test_ddc: $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) -o $@ $(CORE_SRC) $(TEST_SRC) -lm
+	$(CC) $(HOST_CFLAGS) -o $@ $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) -lm
 
-$(BUILD)/host-san/test_ddc: $(CORE_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
+$(BUILD)/host-san/test_ddc: $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) $(CORE_HDR) $(TEST_HDR)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $(SAN_FLAGS) -o $@ $(CORE_SRC) $(TEST_SRC) -lm
+	$(CC) $(HOST_CFLAGS) $(SAN_FLAGS) -o $@ $(CORE_SRC) $(LINK_SRC) $(TEST_SRC) -lm
 
 # Regenerate the golden vectors from the Python implementations (needs the package).
 vectors:
@@ -122,14 +124,19 @@ $(AVR_DIR)/%.ino.o: examples/%.ino $(CORE_HDR) $(wildcard src/port/*.h)
 $(AVR_DIR)/%.elf: $(AVR_DIR)/%.ino.o $(LIB_OBJ) $(AVR_DIR)/core.a
 	$(AVR_CC) $(AVR_LDFLAGS) -o $@ $< $(LIB_OBJ) $(AVR_DIR)/core.a -lm
 
+# 24 KB of flash; 1.75 KB of RAM for the static data and the stack together: the static
+# data may take 1.75 KB less a 384-byte stack reserve (the deepest stack measured in the
+# HIL, tests/hil/test_faults.py::test_memory_fits_the_budget, is about 250 B, and that test
+# checks static + measured peak <= 1792 B on the emulated board)
 budget: avr
-	$(PYTHON) ../tools/avr_size.py --flash-max 24576 --sram-max 1024 $(ELFS)
+	$(PYTHON) ../tools/avr_size.py --flash-max 24576 --sram-max 1408 $(ELFS)
 
 # ---- the library as a user installs it -------------------------------------------------
 VERSION   := $(shell sed -n 's/^version=//p' library.properties)
 DIST_DIR  := $(BUILD)/dist/diffdrive
 DIST_ZIP  := $(BUILD)/diffdrive-$(VERSION).zip
 DIST_FILES := library.properties README.md $(wildcard src/*.h src/*.c src/port/*.c) \
+              $(wildcard src/link/*.h src/link/*.c src/mavlink/*.h src/mavlink/*/*.h) \
               $(wildcard examples/*/*.ino)
 
 # The folder that "Add .ZIP Library" unpacks into libraries/: library.properties, src/,
