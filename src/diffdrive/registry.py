@@ -98,6 +98,24 @@ def make_controller(name: str, **params: Any) -> Any:
 
     Returns a :class:`~diffdrive.controllers.base.CompiledController` for a compiled law, or
     what the law's factory builds (a controller with ``reset()``) for a Python-side one.
+    Every parameter is checked against the law's declaration; a wrong name or value is a
+    :class:`~diffdrive.params.ParameterError` that says what is allowed.
+
+    Examples
+    --------
+    >>> c = make_controller("cartesian", k_s=0.4, k_theta=0.5)
+    >>> c.spec.name, c.config.k_s, c.config.k_theta
+    ('cartesian', 0.4, 0.5)
+    >>> from diffdrive.params import ParameterError
+    >>> for bad in ({"name": "cartesain"}, {"name": "cartesian", "ks": 0.4},
+    ...             {"name": "cartesian", "k_s": -1.0}):
+    ...     try:
+    ...         make_controller(**bad)
+    ...     except ParameterError as e:
+    ...         print(str(e).split(";")[0])
+    unknown controller type 'cartesain' (did you mean 'cartesian'?)
+    unknown parameter 'ks' (did you mean 'k_s'?)
+    k_s must be > 0 [1/s], got -1
     """
     load_builtins()
     return build_controller(get_controller(name), params)

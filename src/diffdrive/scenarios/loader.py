@@ -633,9 +633,19 @@ def load_scenario(name_or_path: str, overrides: list[str] | None = None) -> Scen
 
     Examples
     --------
+    The packaged ``go-to-point`` runs the cartesian law with ``k_s = 0.4`` from the origin to
+    ``(1, 1)`` m; an override replaces one value and keeps the rest:
+
     >>> sc = load_scenario("go-to-point", ["controller.k_s=0.3"])
-    >>> sc.controller.config.k_s
-    0.3
+    >>> sc.controller.spec.name, sc.controller.config.k_s, sc.controller.config.k_theta
+    ('cartesian', 0.3, 0.5)
+    >>> sc.start, sc.goal
+    ((0.0, 0.0, 0.0), (1.0, 1.0))
+    >>> try:
+    ...     load_scenario("go-to-point", ["controller.k_ss=0.3"])
+    ... except ScenarioError as e:
+    ...     print(str(e).split(";")[0])
+    go-to-point (packaged): controller.k_ss: unknown key (did you mean 'k_s'?)
     """
     scenarios = load_scenarios(name_or_path, overrides)
     if len(scenarios) != 1:

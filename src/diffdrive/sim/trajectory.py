@@ -74,6 +74,24 @@ class Trajectory:
     ``status`` is ``"goal"``, ``"collided"``, ``"timeout"`` or ``"invalid"`` (the controller
     returned a non-finite command). Goal reached, collision and timeout are fields, never
     exceptions.
+
+    Examples
+    --------
+    Driving straight at ``v = 0.1`` m/s for 2 s, recorded every 0.5 s: five samples, both ends
+    included, with ``x = v t``; the goal 5 m away is not reached, which is a status:
+
+    >>> from diffdrive.controllers import make_controller
+    >>> from diffdrive.sim import Scenario, SimConfig, simulate
+    >>> sim = SimConfig(duration=2.0, record_dt=0.5)
+    >>> traj = simulate(Scenario(make_controller("constant", v=0.1), goal=(5.0, 0.0), sim=sim))
+    >>> traj.time.tolist()
+    [0.0, 0.5, 1.0, 1.5, 2.0]
+    >>> traj.pose[:, 0].round(3).tolist()
+    [0.0, 0.05, 0.1, 0.15, 0.2]
+    >>> traj.status, traj.reached_goal, round(traj.summary()["final_distance"], 3)
+    ('timeout', False, 4.8)
+    >>> traj.pose.flags.writeable
+    False
     """
 
     time: NDArray[np.float64]
