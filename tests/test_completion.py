@@ -59,6 +59,6 @@ def test_completer_completes_a_prefix_and_options(tmp_path: Path) -> None:
 
 
 def test_register_script_names_the_command() -> None:
-    # what README tells bash and zsh users to eval
+    # what docs/cli.md tells bash and zsh users to eval
     script = argcomplete.shellcode(["diffdrive"], shell="zsh")
     assert "diffdrive" in script

@@ -1,9 +1,13 @@
+"""The README is the first page a newcomer reads: the two commands, a first run and script,
+and links to the site for the rest (the reference pages are checked in tests/docs/)."""
+
+import re
 from pathlib import Path
 
-from diffdrive.scenarios.reference import MARKERS, attribute_docs, scenario_reference
-from diffdrive.sim import SimConfig
+from diffdrive.scenarios.reference import MARKERS
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
 
 
 def test_readme_opens_with_the_two_commands():
@@ -13,18 +17,19 @@ def test_readme_opens_with_the_two_commands():
     assert "make test" in first_block
 
 
-def test_scenario_reference_in_readme_is_current():
-    # regenerate with: python -m diffdrive.scenarios.reference --write README.md
+def test_readme_links_to_the_site_pages_and_every_link_resolves():
     text = README.read_text()
-    start, end = MARKERS
-    section = text.split(start, 1)[1].split(end, 1)[0]
-    assert section.strip() == scenario_reference().strip()
+    links = re.findall(r"\]\(([^)\s]+)\)", text)
+    local = [link for link in links if not re.match(r"[a-z]+:", link)]
+    for link in local:
+        assert (ROOT / link.split("#", 1)[0]).is_file(), link
+    for page in ("getting-started", "tutorials/index", "scenarios", "cli", "firmware", "errata",
+                 "benchmarks", "api/index"):  # fmt: skip
+        assert f"docs/{page}.md" in local, page
 
 
-def test_reference_documents_every_field():
-    docs = attribute_docs(SimConfig)
-    assert set(docs) == {f for f in SimConfig.__dataclass_fields__}
-    assert "Plant step" in docs["dt"]
-    ref = scenario_reference()
-    assert "| `k_theta` |" in ref
-    assert "### `simulation.faults`" in ref
+def test_readme_is_short_and_leaves_the_references_to_the_site():
+    text = README.read_text()
+    assert len(text) < 8000, len(text)
+    assert MARKERS[0] not in text  # the scenario reference lives on docs/scenarios.md
+    assert "#### `type:" not in text

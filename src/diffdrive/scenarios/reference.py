@@ -1,8 +1,9 @@
 """The scenario-file reference, generated from the parameter classes' docstrings.
 
-``python -m diffdrive.scenarios.reference`` prints it as Markdown;
-``--write README.md`` replaces the README's section between the markers
-``<!-- scenario-reference:start -->`` and ``<!-- scenario-reference:end -->``.
+``python -m diffdrive.scenarios.reference`` prints it as Markdown; the documentation site's
+scenario page is generated from it on every build (``docs/_pages.py``). ``--write FILE``
+replaces a file's section between the markers ``<!-- scenario-reference:start -->`` and
+``<!-- scenario-reference:end -->``.
 """
 
 from __future__ import annotations
