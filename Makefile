@@ -40,8 +40,22 @@ docs: $(DOCS_STAMP) ffi
 		$(MAKE) -C firmware avr && $(MAKE) -C hil all; \
 	else echo "docs: no simavr/gcc-avr here: the HIL part of the firmware tutorial says so"; fi
 	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
+	$(BIN)/python tools/check_site_links.py docs/_build/html
 
-test: lint typecheck pytest firmware
+test: lint typecheck pytest firmware docs-check
+
+# the site checked as code, part of `make test`: a fresh build (-E: every tutorial executed,
+# none taken from a cache) with warnings as errors and tracebacks shown, into build/docs-check
+# (not the site `make docs` keeps), then every internal link and anchor of the built pages.
+# Serial on purpose (a parallel build gains nothing on two cores). The doctests of the
+# docstrings' examples run in `pytest` (--doctest-modules over src/diffdrive).
+DOCS_CHECK := build/docs-check
+.PHONY: docs-check
+docs-check: $(DOCS_STAMP) native
+	rm -rf $(DOCS_CHECK)
+	$(BIN)/sphinx-build -E -W --keep-going -T -q -b html -d $(DOCS_CHECK)/doctrees \
+		docs $(DOCS_CHECK)/html
+	$(BIN)/python tools/check_site_links.py $(DOCS_CHECK)/html
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench tools
