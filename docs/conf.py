@@ -23,6 +23,7 @@ import diffdrive  # noqa: E402
 
 sys.path.insert(0, str(DOCS))
 from _pages import generate  # noqa: E402
+from _refs import resolve_reexported  # noqa: E402
 
 project = "diffdrive"
 author = "the diffdrive authors"
@@ -52,6 +53,9 @@ numpydoc_xref_param_type = False
 autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
 autodoc_typehints = "none"
 autodoc_member_order = "bysource"
+
+# every cross-reference must name something that exists (see _refs.resolve_reexported)
+nitpicky = True
 
 # myst-nb: run every tutorial on every build; a failing cell fails the build
 nb_execution_mode = "force"
@@ -96,6 +100,7 @@ def _tidy_docstring(app, what, name, obj, options, lines) -> None:  # noqa: ANN0
 def setup(app) -> None:  # noqa: ANN001
     """Hook the docstring tidy-up in before numpydoc reads the docstrings."""
     app.connect("autodoc-process-docstring", _tidy_docstring, priority=100)
+    app.connect("missing-reference", resolve_reexported)
 
 
 generate(DOCS / "_generated")

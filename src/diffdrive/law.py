@@ -6,7 +6,7 @@ A law (a controller or a behaviour) is declared once, as a :class:`Law`:
   :func:`declare`, each made with :func:`param` (type, unit, default, allowed range and a
   one-line meaning). From those fields alone come the config's validation (a
   :class:`~diffdrive.params.ParameterError` that names the field), its packing into the float
-  array the compiled step reads (:meth:`pack`), named index constants for the step
+  array the compiled step reads (``pack()``), named index constants for the step
   (``Config.index.k_s``: a module-level constant costs nothing in numba), the
   ``Attributes`` section of the class docstring and so the scenario reference;
 - its **state** is a tuple of named floats the step may keep between samples

@@ -2,7 +2,7 @@
 
 A built-in controller is three parts (DESIGN.md): a frozen ``Config`` (validated in
 ``__post_init__``), a state (a small float array the compiled kernel owns) and a compiled
-step. :class:`Controller` wraps them with ``reset()`` and ``__call__``; the simulator runs
+step. :class:`CompiledController` wraps them with ``reset()`` and ``__call__``; the simulator runs
 the same compiled step inside its loop.
 """
 

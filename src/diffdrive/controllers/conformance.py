@@ -99,7 +99,7 @@ def check_controller(name: str, /, **params: Any) -> None:
     name : str
         A registered controller name.
     **params
-        Its parameters, as for :func:`~diffdrive.controllers.base.make_controller`.
+        Its parameters, as for :func:`~diffdrive.registry.make_controller`.
 
     Raises
     ------
