@@ -50,8 +50,18 @@ html_static_path: list[str] = []
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
-autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
+autodoc_default_options = {
+    "members": True,
+    "undoc-members": False,
+    "show-inheritance": False,
+    # each object once, in the module that defines it: a package's or a module's re-exports
+    # (names in its __all__ imported from elsewhere) are not documented again under its name
+    "ignore-module-all": True,
+}
 autodoc_typehints = "none"
+# [source] links to the documenting module's own code only: following an alias such as
+# registry.ControllerSpec = law.Law would send law's source links to the registry's names
+viewcode_follow_imported_members = False
 autodoc_member_order = "bysource"
 
 # every cross-reference must name something that exists (see _refs.resolve_reexported)
