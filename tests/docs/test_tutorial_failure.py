@@ -25,8 +25,8 @@ INJECTED = '\n```{code-cell} ipython3\nassert 0.1 + 0.2 == 0.3, "injected: a wro
 def _site(root: Path, tutorial_text: str) -> Path:
     docs = root / "docs"
     (docs / "tutorials").mkdir(parents=True)
-    for name in ("conf.py", "_pages.py"):
-        shutil.copy(DOCS / name, docs / name)
+    for path in [DOCS / "conf.py", *DOCS.glob("_*.py")]:  # the configuration and its helpers
+        shutil.copy(path, docs / path.name)
     (docs / "index.md").write_text(f"# A site\n\n```{{toctree}}\ntutorials/{TUTORIAL}\n```\n")
     (docs / "tutorials" / f"{TUTORIAL}.md").write_text(tutorial_text)
     return docs
@@ -52,6 +52,7 @@ def test_a_failing_assertion_in_a_tutorial_fails_the_build(tmp_path):
     bad = _build(_site(tmp_path / "bad", text.rstrip("\n") + "\n" + INJECTED))
     assert bad.returncode != 0
     report = bad.stdout + bad.stderr
+    assert "Configuration error" not in report, report[-3000:]
     assert f"tutorials/{TUTORIAL}.md" in report
     assert "AssertionError" in report
     assert "injected: a wrong result" in report
