@@ -242,3 +242,37 @@ def test_watchdog_is_armed():
     assert wdtcsr & 0x08  # WDE
     assert not wdtcsr & 0x40  # WDIE: reset, not interrupt
     assert wdtcsr & 0x27 == 0x05  # WDP2 | WDP0
+
+
+def test_the_run_is_closed_as_the_simulator_closes_its_runs(point_run):
+    # the record, the goal test and the trajectory are the simulator's: same columns, the start
+    # at rest at t = 0, the first goal time the first millisecond the true position came
+    # within the sketch's stop radius (<=, as check_goal), and the law's mode names
+    from diffdrive.registry import get_controller
+    from diffdrive.sim import simulate
+
+    traj = point_run.trajectory
+    ref = simulate(hil.default_scenario("go_to_point").replace(controller=lambda t, p, g: (0, 0)))
+    assert traj.columns == ref.columns
+    assert traj.time[0] == 0.0
+    assert tuple(traj.pose[0]) == tuple(hil.default_scenario("go_to_point").start)
+    assert traj.status == "goal"
+    stop = hil.read_sketch("go_to_point").stop_radius
+    goal = np.array(traj.goal[:2])
+    before = traj.time < traj.time_to_goal - 1e-9
+    assert np.all(np.hypot(*(traj.pose[before, :2] - goal).T) > stop)
+    assert traj.mode_names == get_controller("cartesian").modes
+    pose_modes = hil.simulate_hil("go_to_pose", duration=1.0).trajectory.mode_names
+    assert pose_modes == get_controller("posture").modes
+
+
+def test_another_plant_step_is_refused():
+    # the emulated board runs a millisecond a call: any other dt is an error, not ignored
+    from dataclasses import replace
+
+    from diffdrive.params import ParameterError
+
+    sc = hil.default_scenario("go_to_point")
+    sc = sc.replace(sim=replace(sc.sim, dt=0.002))
+    with pytest.raises(ParameterError, match="1 ms"):
+        hil.simulate_hil("go_to_point", sc, duration=1.0)

@@ -80,6 +80,8 @@ __all__ = [
 EXAMPLES = ("go_to_point", "go_to_pose", "avoid_obstacles")
 #: Clock of the emulated ATmega328P [Hz].
 F_CPU = 16_000_000
+#: The emulated board's step [s]: the harness runs the CPU a millisecond a call.
+_DT = 0.001
 #: Supply and ADC reference [mV].
 VCC_MV = 5000
 #: An awake burst with at least this many main-program cycles is a control step.
@@ -94,10 +96,11 @@ _ABI_VERSION = 2
 _N_VECTORS = 32
 # ATmega328P interrupt vectors
 VEC_INT0, VEC_INT1, VEC_TIMER2_COMPA, VEC_TIMER0_OVF = 1, 2, 7, 16
-_MODE_NAMES = {
-    "go_to_point": ("go-to-goal", "", "stopped"),
-    "go_to_pose": ("forward", "reverse", "final-turn", "stopped"),
-    "avoid_obstacles": ("go-to-goal", "follow", "avoid"),
+#: The law each sketch runs, as the simulator declares it: its modes name the recorded ones.
+_TWIN_LAW = {
+    "go_to_point": "cartesian",
+    "go_to_pose": "posture",
+    "avoid_obstacles": "boundary_following",
 }
 # where each sketch keeps its mode: (symbol, its C type); the byte offset of ``mode`` in it
 # comes from the headers (binding.mode_offset)
@@ -128,6 +131,13 @@ def fault_names(faults: int) -> list[str]:
 
 class HILError(RuntimeError):
     """The harness, an ELF or a sketch is missing or unusable; the message names the fix."""
+
+
+def _twin_modes(example: str) -> tuple[str, ...]:
+    """The mode names of the law the sketch runs, from its declaration."""
+    from ..registry import get_controller
+
+    return tuple(get_controller(_TWIN_LAW[example]).modes)
 
 
 def _mode_symbol(example: str) -> tuple[str, int] | None:
@@ -784,8 +794,8 @@ def simulate_hil(
         high-water mark over the run, :func:`peak_stack`) and ``static_ram_bytes``
         (``.data`` + ``.bss``).
     """
+    from ..sim.kernel import N_REC
     from ..sim.stepper import PlantStepper
-    from ..world.queries import world_distance_kernel
 
     _check_example(example)
     sc = _scenario(example, scenario)
@@ -798,7 +808,12 @@ def simulate_hil(
     dur = float(sc.sim.duration if duration is None else duration)
     if not (math.isfinite(dur) and dur > 0.0):
         raise ParameterError(f"duration must be a positive number of seconds, got {duration!r}")
-    n_ms = round(dur * 1000.0)
+    if abs(sc.sim.dt - _DT) > 1e-12:
+        raise ParameterError(
+            f"{sc.name}: hardware in the loop steps the plant with the emulated board's 1 ms "
+            f"tick, so simulation.dt must be {_DT} s (got {sc.sim.dt:g} s)"
+        )
+    n_ms = round(dur / _DT)
     start = sc.start
     goal = _world_goal(start, k.goal)
     world = sc.world
@@ -807,10 +822,9 @@ def simulate_hil(
     obstacles = world.n_segments + world.n_circles + len(world.polygons) > 0 or (
         world.bounds is not None
     )
-    radius = sc.robot.footprint_radius
     sensor = _sensor(sc)
     rng = np.random.default_rng(sc.sim.seed)
-    record_every = max(1, round((sc.sim.record_dt or 0.01) / 0.001))
+    record_every = max(1, round((sc.sim.record_dt or 0.01) / _DT))
     heading_tol = sc.sim.heading_tolerance
     mode_sym = _mode_symbol(example)
 
@@ -829,19 +843,28 @@ def simulate_hil(
     vcc_mv = round(opts.supply * 1000.0)
     held_mv = 0
 
-    plant = PlantStepper(sc.robot, list(start), dt=0.001, faults=sc.faults, seed=sc.sim.seed)
+    # the simulator's goal test (the sketch's stop radius), collision test, record and
+    # trajectory, around the emulated board instead of a compiled law
+    plant = PlantStepper(
+        sc.robot,
+        list(start),
+        dt=_DT,
+        faults=sc.faults,
+        seed=sc.sim.seed,
+        goal_tolerance=k.stop_radius,
+        heading_tolerance=heading_tol,
+    )
     emu = Emulator(elf_path(example), library=library, vcc_mv=vcc_mv)
-    rows: list[list[float]] = []
+    rec = np.zeros((n_ms // record_every + 2, N_REC))
+    row = 0
     odo_rows: list[list[float]] = []
     steps: list[list[float]] = []
-    events: list[tuple[float, int, int]] = []
     fw_pose: tuple[float, ...] = (0.0, 0.0, 0.0)
     cmd: tuple[float, ...] = (0.0, 0.0)
     mode = 0
     duty = (0, 0)
-    t_goal: float | None = None
-    min_clear = math.inf
-    status = "timeout"
+    status = "running"
+    odo_th = float(start[2])
     driven = False
     idle_ms = 0
     stopped_at: float | None = None
@@ -853,6 +876,8 @@ def simulate_hil(
     first = True
     try:
         for ms in range(n_ms):
+            if ms % record_every == 0:  # the state at t = ms, before the step, as simulate
+                row = plant.record(rec, row)
             duty = emu.duty()
             pose_before = plant.pose
             if sensor is not None and ms % ir_every == 0:
@@ -882,7 +907,7 @@ def simulate_hil(
                 elif f.kind == "stall-right":
                     plant.hold_wheel(1)
             emu.step(el, er, max(0, min(mv, vcc_mv)))
-            t = (ms + 1) * 0.001
+            t = (ms + 1) * _DT
             if uart is not None:
                 reply = uart(t, emu.uart_read())
                 if reply is None:
@@ -899,10 +924,7 @@ def simulate_hil(
                 fw_pose = emu.read_floats("pose", 3)
                 cmd = emu.read_floats("limiter", 2)
                 if mode_sym is not None:
-                    new_mode = emu.read(mode_sym[0], 1, mode_sym[1])[0]
-                    if new_mode != mode:
-                        events.append((t, mode, new_mode))
-                    mode = new_mode
+                    mode = emu.read(mode_sym[0], 1, mode_sym[1])[0]
                 odo_rows.append([t, *fw_pose])
                 if has_arrival and arrived_at is None and emu.read("arrival", 1)[0] != 0:
                     arrived_at = t
@@ -911,24 +933,10 @@ def simulate_hil(
                     if now and not fw_faults:
                         fault_at = t
                     fw_faults = now
-            pose = plant.pose
-            if obstacles:  # as collides(): the disc touches or overlaps an obstacle
-                d_obs = world_distance_kernel(wa, float(pose[0]), float(pose[1]))[0]
-                min_clear = min(min_clear, d_obs - radius)
-                if d_obs <= radius:
-                    status = "collided"
-            d = math.hypot(pose[0] - goal[0], pose[1] - goal[1])
-            ok = d < k.stop_radius
-            if ok and len(goal) > 2 and heading_tol is not None:
-                ok = abs(float(wrap_to_pi(pose[2] - goal[2]))) <= heading_tol
-            if ok and t_goal is None:
-                t_goal = t
-            if (ms + 1) % record_every == 0 or status == "collided":
-                odo_world = _compose(start, fw_pose)
-                ws = plant.wheel_speed
-                rows.append(
-                    [t, *pose, *odo_world, *cmd, ws[0], ws[1], duty[0], duty[1], float(mode)]
-                )
+            ox, oy, oth = _compose(start, fw_pose)
+            odo_th += float(wrap_to_pi(oth - odo_th))  # unwrapped, as the simulator records
+            plant.observe((ox, oy, odo_th), cmd, mode, duty)
+            status = plant.check(wa if obstacles else None, goal)
             if status == "collided":
                 break
             if duty != (0, 0):
@@ -936,40 +944,20 @@ def simulate_hil(
             elif driven:
                 idle_ms += 1
                 if idle_ms >= settle * 1000.0 and float(np.abs(plant.wheel_speed).max()) < 1e-3:
-                    stopped_at = t - idle_ms * 0.001
+                    stopped_at = t - idle_ms * _DT
                     break
         stats = emu.stats()
         stack = peak_stack(emu, elf_path(example))
     finally:
         emu.close()
 
-    if status != "collided" and t_goal is not None:
-        status = "goal"
-    rec = np.array(rows, dtype=float).reshape(-1, 14)
-    if len(rec):
-        rec[:, 6] = np.unwrap(rec[:, 6])
-    final = plant.pose
-    last_odo = _compose(start, fw_pose)
-    traj = Trajectory(
-        time=rec[:, 0].copy(),
-        pose=rec[:, 1:4].copy(),
-        pose_odom=rec[:, 4:7].copy(),
-        command=rec[:, 7:9].copy(),
-        wheel_speed=rec[:, 9:11].copy(),
-        pwm=rec[:, 11:13].copy(),
-        mode=rec[:, 13].copy(),
-        events=tuple(events),
-        status=status,
-        time_to_goal=t_goal,
-        path_length=plant.path_length,
-        min_clearance=None if math.isinf(min_clear) else min_clear,
-        final_pose=(float(final[0]), float(final[1]), float(final[2])),
-        final_pose_odom=last_odo,
+    traj = plant.trajectory(
+        rec,
+        row,
         goal=goal,
         seed=sc.sim.seed,
-        scenario=f"{sc.name} (hil {example})",
-        mode_names=_MODE_NAMES[example],
-        ranges=np.zeros((len(rec), 0)),
+        name=f"{sc.name} (hil {example})",
+        mode_names=_twin_modes(example),
     )
     ctrl = np.array(steps, dtype=float).reshape(-1, 3)
     return HILResult(

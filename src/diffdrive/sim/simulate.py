@@ -26,7 +26,7 @@ from .sensing import pack_sensors
 from .slices import run_batch_sliced, run_one_sliced
 from .trajectory import Trajectory
 
-__all__ = ["pack_params", "run_key", "simulate", "simulate_batch"]
+__all__ = ["pack_params", "run_key", "simulate", "simulate_batch", "trajectory_from_state"]
 
 _STATUS = {
     K.STATUS_GOAL: "goal",
@@ -183,6 +183,37 @@ def _trajectory(
     events: NDArray[np.float64],
     erec: NDArray[np.float64] | None = None,
 ) -> Trajectory:
+    return trajectory_from_state(
+        st,
+        rec,
+        rows,
+        events,
+        goal=scenario.goal,
+        seed=scenario.sim.seed,
+        name=scenario.name,
+        mode_names=_mode_names(scenario),
+        erec=erec,
+    )
+
+
+def trajectory_from_state(
+    st: NDArray[np.float64],
+    rec: NDArray[np.float64],
+    rows: int,
+    events: NDArray[np.float64],
+    *,
+    goal: tuple[float, ...],
+    seed: int,
+    name: str,
+    mode_names: tuple[str, ...],
+    erec: NDArray[np.float64] | None = None,
+) -> Trajectory:
+    """The :class:`Trajectory` of a run from the kernel's state, record and events.
+
+    The one place a run's status, goal time, clearance and final poses are read from the
+    state (``kernel.S_*``): the simulator's runs and the hardware-in-the-loop runs
+    (:mod:`diffdrive.embedded.hil`) both end here.
+    """
     tg = st[K.S_TGOAL]
     mc = st[K.S_MINCLR]
     return Trajectory.from_record(
@@ -195,10 +226,10 @@ def _trajectory(
         min_clearance=None if math.isinf(mc) else float(mc),
         final_pose=(float(st[K.S_X]), float(st[K.S_Y]), float(st[K.S_TH])),
         final_pose_odom=(float(st[K.S_XO]), float(st[K.S_YO]), float(st[K.S_THO])),
-        goal=scenario.goal,
-        seed=scenario.sim.seed,
-        scenario=scenario.name,
-        mode_names=_mode_names(scenario),
+        goal=goal,
+        seed=seed,
+        scenario=name,
+        mode_names=mode_names,
         estimate=None if erec is None or erec.shape[0] == 0 else erec[:rows].copy(),
     )
 

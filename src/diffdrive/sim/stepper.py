@@ -11,12 +11,16 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..law import goal_vector
+from ..observation import obs_size
 from ..params import ParameterError
 from ..robot import Robot
+from ..world.world import WorldArrays
 from . import kernel as K
 from .config import Faults, SimConfig
 from .scenario import Scenario
-from .simulate import pack_params, run_key
+from .simulate import pack_params, run_key, trajectory_from_state
+from .trajectory import Trajectory
 
 __all__ = ["PlantStepper"]
 
@@ -53,6 +57,8 @@ class PlantStepper:
         dt: float = 0.001,
         faults: Faults | None = None,
         seed: int = 0,
+        goal_tolerance: float = 0.01,
+        heading_tolerance: float | None = None,
     ) -> None:
         if robot.model != "dynamic":
             raise ParameterError("PlantStepper needs robot.model = 'dynamic' (PWM drives it)")
@@ -65,7 +71,12 @@ class PlantStepper:
             start=tuple(start),
             goal=(0.0, 0.0),
             robot=robot,
-            sim=SimConfig(dt=dt, seed=seed),
+            sim=SimConfig(
+                dt=dt,
+                seed=seed,
+                goal_tolerance=goal_tolerance,
+                heading_tolerance=heading_tolerance,
+            ),
             faults=faults or Faults(),
         )
         self.dt = dt
@@ -74,6 +85,8 @@ class PlantStepper:
         K.init_state(self._st, np.asarray(sc.start, dtype=float))
         self._key = run_key(seed)
         self._k = 0
+        self._events = np.zeros((K.MAX_EVENTS, 3))
+        self._obs = np.zeros(obs_size(0))
 
     def step(self, pwm_left: float, pwm_right: float) -> tuple[int, int]:
         """Apply signed PWM duties (-255..255) for one step; return the encoder edges.
@@ -113,3 +126,70 @@ class PlantStepper:
     def path_length(self) -> float:
         """Distance driven [m]."""
         return float(self._st[K.S_PATH])
+
+    # ---- what the simulator's loop does around the plant step, for an outside controller
+    def observe(
+        self,
+        odometry: tuple[float, ...],
+        command: tuple[float, ...],
+        mode: int,
+        pwm: tuple[int, int] | None = None,
+    ) -> None:
+        """Note what the controller holds: its odometry pose (world frame), command, mode.
+
+        A change of mode is an event ``(t, from, to)`` as in the simulator's runs; ``pwm``
+        (the duties the controller set, before any roughness of the plant) replaces the
+        applied duties in the record.
+        """
+        st = self._st
+        st[K.S_XO], st[K.S_YO], st[K.S_THO] = (float(v) for v in odometry[:3])
+        st[K.S_V], st[K.S_OM] = float(command[0]), float(command[1])
+        K.note_mode(st, self._events, float(st[K.S_T]), float(mode))
+        if pwm is not None:
+            st[K.S_PWL], st[K.S_PWR] = float(pwm[0]), float(pwm[1])
+
+    def check(self, world: WorldArrays | None, goal: tuple[float, ...]) -> str:
+        """The simulator's collision and goal tests after a step; returns the run's status.
+
+        ``world``: the obstacles' arrays (``None``: free space). The footprint touching an
+        obstacle ends the run ``"collided"``; the goal test is the simulator's (position
+        within the goal tolerance, heading within the heading tolerance for a pose goal)
+        and records the first time it holds. Returns ``"collided"`` or ``"running"``.
+        """
+        st, p = self._st, self._p
+        if world is not None:
+            clearance = K.world_clearance(world, st[K.S_X], st[K.S_Y]) - p[K.P_RADIUS]
+            st[K.S_MINCLR] = min(st[K.S_MINCLR], clearance)
+            if clearance <= 0.0:
+                st[K.S_STATUS] = K.STATUS_COLLIDED
+                return "collided"
+        K.check_goal(st, p, goal_vector(goal))
+        return "running"
+
+    def record(self, rec: np.ndarray, row: int) -> int:
+        """Write the state as the simulator records it into ``rec[row]``; the next row."""
+        if row < rec.shape[0]:
+            K.record_row(self._st, rec, row, self._obs)
+            row += 1
+        return row
+
+    def trajectory(
+        self,
+        rec: np.ndarray,
+        row: int,
+        *,
+        goal: tuple[float, ...],
+        seed: int,
+        name: str,
+        mode_names: tuple[str, ...],
+    ) -> Trajectory:
+        """End the run here as the simulator ends a run and return its trajectory.
+
+        The status is ``"collided"`` after a contact, else ``"goal"`` if the goal test held at
+        some step, else ``"timeout"``; a last row is recorded if the last step was not.
+        """
+        rows = int(K.finish(self._st, self._k, self._k, rec, row, self._obs))
+        return trajectory_from_state(
+            self._st, rec, rows, self._events, goal=goal, seed=seed, name=name,
+            mode_names=mode_names,
+        )  # fmt: skip
