@@ -227,7 +227,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     import time
 
     from .controllers.base import CompiledController
-    from .provenance import MANIFEST, provenance, remove_stale
+    from .provenance import claim, record
     from .scenarios import load_scenarios
     from .sim import simulate, simulate_batch
     from .sim.budget import SHOW_ABOVE_BYTES
@@ -239,6 +239,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     scenarios = load_scenarios(args.scenario, args.set or [])
     base_name = scenarios[0].name.split("[", 1)[0]
     out = _check_out(Path(args.out) if args.out else _default_out(base_name))
+    claim(out, "run", force=args.force)
     budget = _budget(args.scenario, scenarios)  # refused here, before the run, when too large
     if budget.peak_bytes > SHOW_ABOVE_BYTES and not args.quiet:
         print(f"diffdrive: {budget.describe()}", file=sys.stderr)
@@ -275,19 +276,18 @@ def cmd_run(args: argparse.Namespace) -> int:
             ax.legend(fontsize="small")
             ax.set_title(base_name)
             written.append(save_figure(ax.figure, out / "trajectory.png"))
-    remove_stale(out, [*written, out / MANIFEST])  # this command's own files of a former run
-    source_text = _source_text(args.scenario)
-    record = provenance(
-        scenarios,
-        command=["diffdrive", *(args.argv or [])],
-        source=args.scenario,
-        source_text=source_text,
-        overrides=args.set or [],
-        wall_time=time.monotonic() - t0,
-        files=[*written, out / MANIFEST],
-        out=out,
+    written.append(
+        record(
+            out,
+            written,
+            scenarios=scenarios,
+            command=["diffdrive", *(args.argv or [])],
+            source=args.scenario,
+            source_text=_source_text(args.scenario),
+            overrides=args.set or [],
+            wall_time=time.monotonic() - t0,
+        )
     )
-    written.append(atomic_write_text(out / MANIFEST, strict_json(record)))
     if args.json:
         sys.stdout.write(strict_json(summaries[0] if len(trajs) == 1 else summaries))
     elif not args.quiet:
@@ -421,15 +421,16 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
     out = _check_out(Path(args.out))
     quiet = args.quiet or not sys.stderr.isatty()
+    how = {"only": args.only, "n_jobs": args.jobs, "force": args.force, "command": args.argv}
     if quiet:
-        result = reproduce(out, only=args.only, n_jobs=args.jobs)
+        result = reproduce(out, **how)
     else:
         with _progress_bar("reproducing") as update:
 
             def tick(fig: str, done: int, total: int) -> None:
                 update(done, total, f"done {fig}")
 
-            result = reproduce(out, only=args.only, n_jobs=args.jobs, progress=tick)
+            result = reproduce(out, progress=tick, **how)
     if not args.quiet:
         from rich.console import Console
 
@@ -447,10 +448,22 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     """Run every behaviour on every packaged world; write compare.csv and compare.md."""
-    from .compare import run_compare
+    import time
 
+    from .compare import compare_scenarios, run_compare
+    from .provenance import claim, record
+
+    t0 = time.monotonic()
     out = _check_out(Path(args.out))
+    claim(out, "compare", force=args.force)
     rows = run_compare(out, quiet=True)
+    record(
+        out,
+        [out / "compare.csv", out / "compare.md"],
+        scenarios=compare_scenarios(),
+        command=["diffdrive", *(args.argv or [])],
+        wall_time=time.monotonic() - t0,
+    )
     if args.json:
         sys.stdout.write(strict_json(rows))
     elif not args.quiet:
@@ -479,20 +492,37 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 def cmd_hil(args: argparse.Namespace) -> int:
     """Run a firmware example on the emulated ATmega328P against the simulated robot."""
-    from .embedded.hil import HILError, run_hil
+    import time
 
+    from .embedded.hil import HILError, default_scenario, run_hil
+    from .provenance import claim, record
+
+    t0 = time.monotonic()
     scenario: Any = None
     if args.scenario:
         from .scenarios import load_scenarios
 
         scenario = load_scenarios(args.scenario, args.set or [])[0]
     out = _check_out(Path(args.out) if args.out else _default_out(f"hil-{args.example}"))
+    claim(out, "hil", force=args.force)
     try:
         summary = run_hil(args.example, scenario, out, duration=args.duration)
+        used = scenario if scenario is not None else default_scenario(args.example)
     except HILError as exc:
         raise UsageError(str(exc)) from None
     except ValueError as exc:  # e.g. a kinematic robot: the firmware needs the dynamic model
         raise UsageError(str(exc)) from None
+    record(
+        out,
+        [Path(p) for p in summary.get("written", [])],
+        scenarios=[used],
+        command=["diffdrive", *(args.argv or [])],
+        source=args.scenario,
+        source_text=_source_text(args.scenario) if args.scenario else None,
+        overrides=args.set or [],
+        wall_time=time.monotonic() - t0,
+        extra={"example": args.example, "duration_s": args.duration},
+    )
     if not args.quiet:
         hil = summary.get("hil", {})
         print(
@@ -507,17 +537,32 @@ def cmd_hil(args: argparse.Namespace) -> int:
 
 def cmd_animate(args: argparse.Namespace) -> int:
     """Animate a scenario's run into a GIF (or an MP4 with ffmpeg)."""
-    from .plotting.animate import animate
+    import time
 
+    from .plotting.animate import animate
+    from .provenance import manifest_for_file, record
+    from .scenarios import load_scenarios
+
+    t0 = time.monotonic()
     if args.out:
         out = _check_out(Path(args.out), folder=False)
-    else:
-        from .scenarios import load_scenarios
-
-        name = load_scenarios(args.scenario, args.set or [])[0].name.split("[", 1)[0]
-        out = _check_out(_default_out(name)) / "animation.gif"
+    scenario = load_scenarios(args.scenario, args.set or [])[0]
+    if not args.out:
+        out = _check_out(_default_out(scenario.name.split("[", 1)[0])) / "animation.gif"
     path = animate(
         args.scenario, out, fps=args.fps, max_frames=args.max_frames, overrides=args.set or []
+    )
+    record(  # one file: its record beside it (animation.run.json), not the folder's run.json
+        path.parent,
+        [path],
+        scenarios=[scenario],
+        command=["diffdrive", *(args.argv or [])],
+        source=args.scenario,
+        source_text=_source_text(args.scenario),
+        overrides=args.set or [],
+        wall_time=time.monotonic() - t0,
+        extra={"fps": args.fps, "max_frames": args.max_frames},
+        manifest=manifest_for_file(path),
     )
     if not args.quiet:
         print(f"wrote {path}")
@@ -538,8 +583,15 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                 f"--scheduler {args.scheduler[:60]!r}: expected a Dask scheduler address "
                 "HOST:PORT or tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786"
             )
+    import time
+
+    from .provenance import claim, record
+    from .scenarios import load_scenarios
+
+    t0 = time.monotonic()
     base = args.scenario.replace("/", "-").removesuffix(".yaml")
     out = _check_out(Path(args.out) if args.out else _default_out(f"sweep-{Path(base).name}"))
+    claim(out, "sweep", force=args.force)
     quiet = args.quiet or not sys.stderr.isatty()
 
     def run(progress: Any = None) -> Path:
@@ -558,6 +610,18 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     else:
         with _progress_bar("sweeping") as update:
             csv_path = run(lambda done, total: update(done, total, "sweeping"))
+    figure = csv_path.with_name("sweep.png")
+    record(
+        out,
+        [csv_path, *([figure] if figure.is_file() else [])],
+        scenarios=load_scenarios(args.scenario, args.set or [])[:1],  # before the axes
+        command=["diffdrive", *(args.argv or [])],
+        source=args.scenario,
+        source_text=_source_text(args.scenario),
+        overrides=args.set or [],
+        wall_time=time.monotonic() - t0,
+        extra={"axes": list(args.param), "chunk_size": args.chunk_size},
+    )
     if args.json or not args.quiet:
         import csv
 
@@ -668,6 +732,13 @@ def _build_parser() -> argparse.ArgumentParser:
     def json_flag(p: argparse.ArgumentParser) -> None:
         p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
 
+    def force_flag(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--force",
+            action="store_true",
+            help="write into a folder holding another command's output (replacing its files)",
+        )
+
     p = add("run", help="run a scenario and write trajectory.csv, summary.json, .png")
     p.add_argument("scenario", help="scenario file or packaged scenario name")
     p.add_argument("--out", help="output folder (default out/<scenario name>/)")
@@ -680,6 +751,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="do not draw trajectory.png")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
     json_flag(p)
+    force_flag(p)
     p.set_defaults(func=cmd_run)
 
     p = add("scenarios", help="list the packaged scenarios")
@@ -710,12 +782,14 @@ def _build_parser() -> argparse.ArgumentParser:
         help="worker processes (default: the CPU count, at most 4)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    force_flag(p)
     p.set_defaults(func=cmd_reproduce)
 
     p = add("compare", help="every behaviour on every world: compare.csv, compare.md")
     p.add_argument("--out", default="out/compare", help="output folder (default out/compare/)")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
     json_flag(p)
+    force_flag(p)
     p.set_defaults(func=cmd_compare)
 
     p = add("hil", help="a firmware example on an emulated ATmega328P against the simulated robot")
@@ -725,6 +799,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.add_argument("--duration", type=float, help="emulated seconds (default: the scenario's)")
     p.add_argument("--quiet", action="store_true")
+    force_flag(p)
     p.set_defaults(func=cmd_hil)
 
     p = add("animate", help="animate a scenario's run (GIF, or MP4 with ffmpeg)")
@@ -754,6 +829,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--chunk-size", type=int, help="grid points per batch (default: all)")
     p.add_argument("--quiet", action="store_true")
     json_flag(p)
+    force_flag(p)
     p.set_defaults(func=cmd_sweep)
 
     p = add("calibrate", help="UMBmark odometry calibration from recorded cw and ccw square runs")

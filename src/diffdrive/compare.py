@@ -28,6 +28,7 @@ __all__ = [
     "COMPARE_WORLDS",
     "REVERSAL_DEADBAND",
     "clutter_world",
+    "compare_scenarios",
     "has_free_path",
     "heading_reversals",
     "run_compare",
@@ -219,6 +220,41 @@ def _fmt(value: Any) -> str:
     return str(value)
 
 
+def _names(behaviours: Sequence[str] | None) -> tuple[str, ...]:
+    from .behaviours import BEHAVIOURS
+
+    return tuple(BEHAVIOURS if behaviours is None else behaviours)
+
+
+def _runs(worlds: Sequence[str], behaviours: Sequence[str] | None) -> list[list[Any]]:
+    from .registry import make_controller
+    from .robot import Robot
+    from .scenarios import load_scenario
+
+    out = []
+    for world in worlds:
+        base = load_scenario(world)
+        out.append(
+            [
+                base.replace(
+                    controller=make_controller(b),
+                    robot=Robot(),
+                    name=f"{world}:{b}",
+                    world=base.world,
+                )
+                for b in _names(behaviours)
+            ]
+        )
+    return out
+
+
+def compare_scenarios(
+    worlds: Sequence[str] = COMPARE_WORLDS, behaviours: Sequence[str] | None = None
+) -> list[Any]:
+    """The scenarios :func:`run_compare` runs, world by world (one per behaviour)."""
+    return [sc for runs in _runs(worlds, behaviours) for sc in runs]
+
+
 def run_compare(
     out_dir: str | Path,
     quiet: bool = True,
@@ -242,23 +278,12 @@ def run_compare(
     list of dict
         One row per (world, behaviour), keys :data:`COLUMNS`.
     """
-    from .behaviours import BEHAVIOURS
-    from .registry import make_controller
-    from .robot import Robot
-    from .scenarios import load_scenario
     from .sim import simulate_batch
     from .sim.trajectory import atomic_write_text
 
-    names = tuple(BEHAVIOURS if behaviours is None else behaviours)
+    names, runs_of = _names(behaviours), _runs(worlds, behaviours)
     rows: list[dict[str, Any]] = []
-    for world in worlds:
-        base = load_scenario(world)
-        runs = [
-            base.replace(
-                controller=make_controller(b), robot=Robot(), name=f"{world}:{b}", world=base.world
-            )
-            for b in names
-        ]
+    for world, runs in zip(worlds, runs_of, strict=True):
         trajs = simulate_batch(runs)
         for b, traj in zip(names, trajs, strict=True):
             rows.append(trajectory_row(world, b, traj))

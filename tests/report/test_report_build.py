@@ -47,7 +47,9 @@ def test_a_failing_job_does_not_stop_the_others(fake_jobs, tmp_path):
     data = json.loads((tmp_path / "results.json").read_text())
     assert list(data) == ["fig9.1", "fig9.2"]
     assert data["fig9.1"]["verdict"] == "agrees"
-    assert data["fig9.1"]["measured"]["nan"] == "nan"  # strict JSON: no NaN literals
+    # strict JSON: no NaN literals, null with the reason
+    assert data["fig9.1"]["measured"]["nan"] is None
+    assert data["fig9.1"]["null_reasons"]["measured.nan"] == "not a finite number (nan)"
     assert data["fig9.2"]["verdict"] == "error"
     assert "the wall moved" in data["fig9.2"]["explanation"]
     page = (tmp_path / "index.html").read_text()
@@ -80,6 +82,8 @@ def test_html_escapes_text():
 def test_json_safe():
     import numpy as np
 
+    reasons: dict = {}
     assert json_safe(
-        {"a": np.float64(1.5), "b": [float("inf"), np.int64(2)], "c": np.arange(2)}
-    ) == {"a": 1.5, "b": ["inf", 2], "c": [0, 1]}
+        {"a": np.float64(1.5), "b": [float("inf"), np.int64(2)], "c": np.arange(2)}, reasons
+    ) == {"a": 1.5, "b": [None, 2], "c": [0, 1]}
+    assert reasons == {"b[0]": "not a finite number (inf)"}

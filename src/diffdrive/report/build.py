@@ -67,26 +67,71 @@ def run_job(fig_id: str, out: str) -> dict[str, Any]:
             explanation=f"{type(exc).__name__}: {exc}\n\n{tb}",
         )
     result.seconds = round(time.perf_counter() - start, 3)
-    return json_safe(result.to_dict())
+    reasons: dict[str, str] = {}
+    data = json_safe(result.to_dict(), reasons)
+    if reasons:
+        data["null_reasons"] = reasons
+    return data
 
 
-def json_safe(obj: Any) -> Any:
-    """Turn numpy scalars and arrays into plain values, and NaN or infinity into strings."""
+def json_safe(obj: Any, reasons: dict[str, str] | None = None, path: str = "") -> Any:
+    """Turn numpy scalars and arrays into plain values, and NaN or infinity into ``None``.
+
+    Strict JSON (RFC 8259) has no NaN or Infinity. Each one replaced is listed in ``reasons``
+    (when given) under its key path, e.g. ``{"rows[2].ours": "not a finite number (inf)"}``.
+    """
     import math
 
     import numpy as np
 
+    def at(key: Any) -> str:
+        return f"{path}.{key}" if path else str(key)
+
     if isinstance(obj, dict):
-        return {str(k): json_safe(v) for k, v in obj.items()}
+        return {str(k): json_safe(v, reasons, at(k)) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
-        return [json_safe(v) for v in obj]
+        return [json_safe(v, reasons, f"{path}[{i}]") for i, v in enumerate(obj)]
     if isinstance(obj, np.ndarray):
-        return json_safe(obj.tolist())
+        return json_safe(obj.tolist(), reasons, path)
     if isinstance(obj, np.generic):
-        return json_safe(obj.item())
+        return json_safe(obj.item(), reasons, path)
     if isinstance(obj, float) and not math.isfinite(obj):
-        return "nan" if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+        if reasons is not None:
+            reasons[path or "(value)"] = f"not a finite number ({obj!r})"
+        return None
     return obj
+
+
+def _written(target: Path, before: dict[Path, int]) -> list[Path]:
+    """Files under ``target`` that are new or changed since ``before`` (path -> mtime_ns)."""
+    out = []
+    for path in sorted(target.rglob("*")):
+        try:
+            if (
+                path.is_file()
+                and not path.is_symlink()
+                and before.get(path) != path.stat().st_mtime_ns
+            ):
+                out.append(path)
+        except OSError:  # pragma: no cover - removed while we looked
+            continue
+    return out
+
+
+def _snapshot(target: Path) -> dict[Path, int]:
+    snap = {}
+    for path in target.rglob("*"):
+        try:
+            if path.is_file():
+                snap[path] = path.stat().st_mtime_ns
+        except OSError:  # pragma: no cover
+            continue
+    return snap
+
+
+#: Keys of a figure's result kept out of ``results.json`` (they change from run to run); they
+#: are in the folder's ``run.json``.
+VOLATILE_KEYS = ("seconds",)
 
 
 def reproduce(
@@ -95,6 +140,8 @@ def reproduce(
     only: Sequence[str] | None = None,
     n_jobs: int = 1,
     progress: Callable[[str, int, int], None] | None = None,
+    force: bool = False,
+    command: Sequence[str] | None = None,
 ) -> ReproduceResult:
     """Regenerate the thesis's figures and tables into ``out``.
 
@@ -108,7 +155,21 @@ def reproduce(
         Worker processes, >= 1.
     progress : callable, optional
         ``progress(fig_id, done, total)`` after each job.
+    force : bool
+        Write into a folder holding another command's output (its files are replaced).
+    command : sequence of str, optional
+        The command line to record in ``run.json`` (after ``diffdrive``).
+
+    Notes
+    -----
+    ``results.json`` and ``index.html`` hold no date and no timings, so two reproductions
+    are the same byte for byte; ``run.json`` records the wall times, the platform and the
+    files written (see :mod:`diffdrive.provenance`). A full reproduction into a folder it
+    wrote before removes the files of the earlier one it did not write again; ``only`` keeps
+    them (the other figures' files stay).
     """
+    from ..provenance import claim, record
+
     if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1:
         raise ReproduceError(f"--jobs must be a whole number >= 1, got {n_jobs!r}")
     registry = jobs()
@@ -121,7 +182,9 @@ def reproduce(
                 )
         ids = [i for i in ids if i in set(only)]
     target = Path(out)
+    claim(target, "reproduce", force=force)
     target.mkdir(parents=True, exist_ok=True)
+    before = _snapshot(target)
     start = time.perf_counter()
     results: dict[str, dict[str, Any]] = {}
     total = len(ids)
@@ -148,8 +211,24 @@ def reproduce(
     ordered = {fig: results[fig] for fig in ids}
     seconds = time.perf_counter() - start
     merged = _merge_previous(target / "results.json", ordered) if only else ordered
-    atomic_write_text(target / "results.json", json.dumps(merged, indent=2, allow_nan=False) + "\n")
-    atomic_write_text(target / "index.html", render_index(merged, seconds=seconds))
+    stable = {k: {f: v for f, v in r.items() if f not in VOLATILE_KEYS} for k, r in merged.items()}
+    atomic_write_text(target / "results.json", json.dumps(stable, indent=2, allow_nan=False) + "\n")
+    atomic_write_text(target / "index.html", render_index(stable))
+    argv = ["reproduce", *(["--only", *only] if only else [])] if command is None else command
+    record(
+        target,
+        _written(target, before),
+        command=["diffdrive", *argv],
+        wall_time=seconds,
+        extra={
+            "figures": {
+                k: {"verdict": r.get("verdict"), "seconds": r.get("seconds")}
+                for k, r in ordered.items()
+            },
+            "interrupted": interrupted,
+        },
+        keep_earlier=bool(only),
+    )
     if interrupted:
         raise KeyboardInterrupt
     return ReproduceResult(out=target, results=ordered, seconds=seconds)
