@@ -144,19 +144,90 @@ def _repo_root() -> Path:
     """The source tree the harness, the sketches and their builds live in.
 
     ``$DIFFDRIVE_SOURCE`` if set, else the checkout this module lives in (an editable
-    install). An installed package carries no ``firmware/`` or ``hil/``: the HIL then needs
-    the variable.
+    install), else, for an installed package, its own copy of ``firmware/`` and ``hil/``
+    built once into a cache folder (:func:`_installed_tree`).
     """
     env = os.environ.get(SOURCE_ENV)
     root = Path(env) if env else Path(__file__).resolve().parents[3]
-    if not (root / "firmware" / "examples").is_dir() or not (root / "hil").is_dir():
-        where = f"${SOURCE_ENV}={env}" if env else f"{root} (the installed package)"
+    if (root / "firmware" / "examples").is_dir() and (root / "hil").is_dir():
+        return root
+    if env:
         raise HILError(
             f"hardware in the loop needs the diffdrive source tree (firmware/, hil/), not "
-            f"found at {where}: set ${SOURCE_ENV} to a checkout where `make -C firmware avr` "
+            f"found at ${SOURCE_ENV}={env}: set it to a checkout where `make -C firmware avr` "
             "and `make -C hil` have been run"
         )
-    return root
+    return _installed_tree()
+
+
+#: The installed package's copy of the firmware and harness sources (setup.py puts it there).
+NATIVE_DIR = Path(__file__).resolve().parents[1] / "_native"
+_NATIVE_NEEDS = (
+    "make, gcc, gcc-avr, avr-libc, the Arduino AVR core (arduino-core-avr) and simavr's "
+    "library and headers (libsimavr-dev, libelf-dev)"
+)
+
+
+@functools.lru_cache(maxsize=1)
+def _installed_tree() -> Path:
+    """The packaged ``firmware/`` and ``hil/`` with the ELFs and the harness built.
+
+    The build runs once per source version into ``$XDG_CACHE_HOME/diffdrive/native-HASH``
+    (``~/.cache`` by default): a copy of :data:`NATIVE_DIR` where ``make -C firmware avr``
+    and ``make -C hil build/libhil.so`` have been run, renamed into place when complete.
+    """
+    import hashlib
+    import shutil
+    import subprocess
+    import tempfile
+
+    src = NATIVE_DIR
+    if not (src / "firmware" / "examples").is_dir() or not (src / "hil" / "hil.c").is_file():
+        raise HILError(
+            f"hardware in the loop needs the diffdrive source tree (firmware/, hil/): not in "
+            f"the installed package ({src}) nor in a checkout; reinstall diffdrive from a "
+            f"wheel or an sdist, or set ${SOURCE_ENV} to a checkout"
+        )
+    digest = hashlib.sha256()
+    for path in sorted(p for p in src.rglob("*") if p.is_file()):
+        digest.update(path.relative_to(src).as_posix().encode() + b"\0" + path.read_bytes())
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "diffdrive"
+    target = base / f"native-{digest.hexdigest()[:16]}"
+    if (target / ".built").is_file():
+        return target
+    base.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=".native-", dir=base))
+    try:
+        tree = work / "tree"
+        shutil.copytree(src, tree)
+        for args in (["-C", "firmware", "avr"], ["-C", "hil", "build/libhil.so"]):
+            try:
+                done = subprocess.run(
+                    ["make", "--no-print-directory", *args],
+                    cwd=tree,
+                    capture_output=True,
+                    text=True,
+                    check=False,
+                )
+            except OSError as exc:
+                raise HILError(
+                    f"cannot run make ({exc}); hardware in the loop needs {_NATIVE_NEEDS}"
+                ) from None
+            if done.returncode != 0:
+                last = (done.stderr or done.stdout).strip().splitlines()[-3:]
+                raise HILError(
+                    f"building the firmware for hardware in the loop failed (make {' '.join(args)}:"
+                    f" {' / '.join(last)[:300]}); it needs {_NATIVE_NEEDS}"
+                )
+        (tree / ".built").write_text("ok\n")
+        try:
+            tree.rename(target)
+        except OSError:  # another process finished first: use its build
+            if not (target / ".built").is_file():
+                raise
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return target
 
 
 def library_path() -> Path:
