@@ -23,7 +23,7 @@ from diffdrive.sweep import (
 # k_s < k_theta throughout (inside the stability region, so no warnings); 20 s is too short
 # for k_s = 0.1 to reach (1, 1), long enough for the others: the grid mixes both outcomes
 PARAMS = ["controller.k_s=0.1:0.4:4", "controller.k_theta=0.5,1.0"]
-SETS = ["simulation.duration=20"]
+SETS = ["simulation.duration=30"]  # k_s = 0.4 arrives (19 s at the top speed), 0.1 not
 
 
 def _read(path):

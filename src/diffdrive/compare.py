@@ -238,7 +238,8 @@ def _runs(worlds: Sequence[str], behaviours: Sequence[str] | None) -> list[list[
             [
                 base.replace(
                     controller=make_controller(b),
-                    robot=Robot(),
+                    # Chapter 5's kinematic robot, no wheel-speed limit (as its figures)
+                    robot=Robot(max_wheel_speed=math.inf),
                     name=f"{world}:{b}",
                     world=base.world,
                 )

@@ -40,7 +40,8 @@ class Robot:
         Distance between the wheels' contact points L [m], > 0 (thesis: 0.099). Too small a
         value makes odometry over-estimate every turn.
     model : {"kinematic", "dynamic"}
-        ``kinematic``: the commanded (v, omega) become the wheel speeds at once.
+        ``kinematic``: the commanded (v, omega) become the wheel speeds at once, each clipped
+        to ``max_wheel_speed``.
         ``dynamic``: wheel-speed references go through a proportional wheel loop, PWM and the
         DC motor model, so the wheels lag and saturate.
     ticks_per_rev : int
@@ -62,6 +63,12 @@ class Robot:
         sample, its PWM held between samples (unsigned on single-channel encoders, so the
         wheels never reverse). ``{type: continuous_pi, g, z}``: eq 4.2 discretised at the
         plant step, volts out, limited to the supply.
+    max_wheel_speed : float or None
+        The kinematic model's wheel-speed limit [rad/s], > 0 (``.inf``: none): each wheel's
+        speed is clipped to it, as a motor cannot turn faster than its no-load speed.
+        ``None`` (the default): the motor's top speed, ``motor.dc_gain`` times its supply
+        voltage (Table 3.1: 5.95 rad/s, 0.113 m/s on 1.9 cm wheels). The dynamic model's
+        wheels are limited by the motor model itself and ignore it.
     """
 
     wheel_radius: float = 0.019
@@ -73,6 +80,7 @@ class Robot:
     wheel_kp: float = 2.0
     motor: MotorParams = field(default_factory=MotorParams)
     wheel_loop: FirmwarePIConfig | ContinuousPIConfig | None = None
+    max_wheel_speed: float | None = None
 
     def __post_init__(self) -> None:
         check_positive(self, "wheel_radius", "wheel_separation")
@@ -92,6 +100,20 @@ class Robot:
             self.wheel_loop, FirmwarePIConfig | ContinuousPIConfig
         ):
             raise ParameterError("wheel_loop must be a FirmwarePIConfig or ContinuousPIConfig")
+        if self.max_wheel_speed is not None:
+            w = self.max_wheel_speed
+            if isinstance(w, bool) or not isinstance(w, int | float) or not w > 0:
+                raise ParameterError(
+                    f"max_wheel_speed must be a number > 0 [rad/s] (.inf for none), got {w!r}",
+                    field="max_wheel_speed",
+                )
+
+    @property
+    def wheel_speed_limit(self) -> float:
+        """The kinematic model's wheel-speed limit [rad/s]: ``max_wheel_speed`` or the motor's."""
+        if self.max_wheel_speed is not None:
+            return float(self.max_wheel_speed)
+        return self.motor.dc_gain * self.motor.supply_voltage
 
     @property
     def mechanical_time_constant(self) -> float:

@@ -193,6 +193,7 @@ def asymptotic_check(
                 make_controller(system, k_s=a, k_theta=b, singular_radius=0.0, **extra),
                 start=(-1.0, -1.0, 0.0),
                 goal=goal,
+                robot=Robot(max_wheel_speed=math.inf),  # the analysis's ideal unicycle
                 sim=sim,
                 name=f"{system} asymptotic k_s={a:g} k_theta={b:g}",
             )
@@ -1257,6 +1258,7 @@ def _ideal(sc: Scenario) -> Scenario:
         wheel_separation=sc.robot.wheel_separation,
         model="kinematic",
         ticks_per_rev=sc.robot.ticks_per_rev,
+        max_wheel_speed=math.inf,  # ideal: no motor limit either
     )
     sim = replace(sc.sim, feedback="truth", control_period=None, stop_at_goal=True)
     return sc.replace(robot=robot, sim=sim, name=f"{sc.name} (ideal)")

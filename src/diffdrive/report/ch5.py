@@ -63,7 +63,9 @@ def _run(name: str, controller: str | None = None, **params: Any) -> tuple[Any, 
 
     sc = load_scenario(name)
     if controller is not None:
-        sc = sc.replace(controller=make_controller(controller, **params), robot=Robot())
+        # the thesis's kinematic robot: no wheel-speed limit (as the packaged scenarios say)
+        robot = Robot(max_wheel_speed=math.inf)
+        sc = sc.replace(controller=make_controller(controller, **params), robot=robot)
     elif params:
         ctrl: Any = sc.controller
         cfg = replace(ctrl.config, **params)

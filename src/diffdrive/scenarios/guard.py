@@ -70,6 +70,8 @@ _POSITION_KEYS = frozenset({"start", "goal", "bounds", "obstacles", "waypoints"}
 _LARGE_INT_KEYS = frozenset({"seed"})
 #: Keys whose text values are free text, never numbers.
 _TEXT_KEYS = frozenset({"name", "description"})
+#: Keys whose value may be ``.inf`` ("no limit"): the robot's wheel-speed limit.
+_UNLIMITED_KEYS = frozenset({"max_wheel_speed"})
 
 _NUMBER_TEXT = re.compile(r"\s*[-+]?(\d[\d_]*\.?\d*|\.\d+)([eE][-+]?\d+)?\s*")
 
@@ -245,6 +247,8 @@ def _walk(value: Any, path: str, depth: int, position: bool, key: str) -> None:
             raise GuardError(f"{where}: {short(value)} is beyond the bound +-{limit:.3g}")
         return
     if isinstance(value, float):
+        if value == math.inf and key in _UNLIMITED_KEYS:
+            return
         if not math.isfinite(value):
             raise GuardError(f"{where}: {value!r} is not a finite number")
         if position and abs(value) > POSITION_BOUND:

@@ -84,7 +84,8 @@ P_WLOOP = 27  # wheel loop: 0 feed-forward + P, 1 firmware PI (per sample), 2 eq
 P_CTRL_DT = 28  # controller sample time [s]
 P_TICKS_PER_RAD, P_INV_R, P_INV_SEP = 29, 30, 31  # derived: N / (2 pi), 1 / R, 1 / L
 P_WPARAMS = 32  # 32..63: the wheel loop's packed parameters (``wheel_pi.wheel_pi_step``)
-PARAM_SIZE = 64
+P_WMAX = 64  # the kinematic model's wheel-speed limit [rad/s] (inf: none)
+PARAM_SIZE = 65
 WHEEL_P, WHEEL_FIRMWARE, WHEEL_CONTINUOUS = 0, 1, 2
 
 STATUS_RUNNING, STATUS_GOAL, STATUS_COLLIDED, STATUS_TIMEOUT, STATUS_INVALID = 0, 1, 2, 3, 4
@@ -235,8 +236,10 @@ def plant_step(
 ) -> None:  # pragma: no cover - compiled
     """Advance the plant one step ``dt`` under the held command (step index ``k``)."""
     dt = p[P_DT]
-    if p[P_MODEL] == 0.0:  # kinematic: the wheels follow their references at once
-        wl, wr = st[S_REFL], st[S_REFR]
+    if p[P_MODEL] == 0.0:  # kinematic: the wheels follow their references at once, up to
+        lim = p[P_WMAX]  # the motor's top speed (min/max of a value inside is that value)
+        wl = min(max(st[S_REFL], -lim), lim)
+        wr = min(max(st[S_REFR], -lim), lim)
     else:  # dynamic: wheel loop -> PWM -> armature voltage -> motor
         for side in range(2):
             iw, ii, iref, ipwm = S_WL + side, S_IL + side, S_REFL + side, S_PWL + side

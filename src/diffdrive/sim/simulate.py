@@ -82,6 +82,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_TICKS_PER_RAD] = r.ticks_per_rev / (2.0 * math.pi)
     p[K.P_INV_R] = 1.0 / r.wheel_radius
     p[K.P_INV_SEP] = 1.0 / (r.wheel_separation * (1.0 + f.wheel_separation_error))  # plant only
+    p[K.P_WMAX] = r.wheel_speed_limit
     wl = r.wheel_loop
     if isinstance(wl, FirmwarePIConfig):
         p[K.P_WLOOP] = K.WHEEL_FIRMWARE
@@ -93,7 +94,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     else:
         p[K.P_WLOOP] = K.WHEEL_P
         packed = np.zeros(0)
-    if len(packed) > K.PARAM_SIZE - K.P_WPARAMS:
+    if len(packed) > K.P_WMAX - K.P_WPARAMS:
         raise ParameterError("wheel loop has too many parameters for the kernel")
     p[K.P_WPARAMS : K.P_WPARAMS + len(packed)] = packed
     return p

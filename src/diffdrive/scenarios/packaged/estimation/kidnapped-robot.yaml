@@ -6,7 +6,9 @@ description: |
   unnoticed. Four range-only beacons; the filter's injected random particles (augmented
   Monte Carlo localisation) find the robot within a second or so, and the robot, driving on
   the estimate, then goes round its loop.
-robot: {wheel_radius: 0.019, wheel_separation: 0.099, model: kinematic, ticks_per_rev: 20}
+# Chapter 6's runs use the kinematic model without a wheel-speed limit (the default robot
+# stops at the motor's top speed, 5.94 rad/s): this scenario asks for none, to keep them.
+robot: {wheel_radius: 0.019, wheel_separation: 0.099, model: kinematic, ticks_per_rev: 20, max_wheel_speed: .inf}
 start: [0.3, 0.3, 0.0]
 goal: [0.3, 0.3]
 controller:

@@ -5,7 +5,9 @@ description: |
   noise, a fifth of the readings lost. Pure pursuit three times round a 1.2 m by 0.9 m loop,
   driving on a particle filter (500 particles) over the wheel ticks; the wheels slip 5 % on
   average, so odometry alone drifts by decimetres.
-robot: {wheel_radius: 0.019, wheel_separation: 0.099, model: kinematic, ticks_per_rev: 20}
+# Chapter 6's runs use the kinematic model without a wheel-speed limit (the default robot
+# stops at the motor's top speed, 5.94 rad/s): this scenario asks for none, to keep them.
+robot: {wheel_radius: 0.019, wheel_separation: 0.099, model: kinematic, ticks_per_rev: 20, max_wheel_speed: .inf}
 start: [0.3, 0.3, 0.0]
 goal: [0.3, 0.3]
 controller:

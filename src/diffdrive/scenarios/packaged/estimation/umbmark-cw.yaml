@@ -6,7 +6,9 @@ description: |
   effective wheel separation is 2 % wider than the odometry's. Run it and its mirror
   (umbmark-cw, umbmark-ccw), then 'diffdrive calibrate' the two trajectory.csv files to
   recover both errors (--side 1). Fine quadrature encoders (2000 ticks per revolution).
-robot: {wheel_radius: 0.019, wheel_separation: 0.099, model: kinematic, ticks_per_rev: 2000, encoder: quadrature}
+# Chapter 6's runs use the kinematic model without a wheel-speed limit (the default robot
+# stops at the motor's top speed, 5.94 rad/s): this scenario asks for none, to keep them.
+robot: {wheel_radius: 0.019, wheel_separation: 0.099, model: kinematic, ticks_per_rev: 2000, encoder: quadrature, max_wheel_speed: .inf}
 start: [0.0, 0.0, 0.0]
 goal: [0.0, 0.0]
 controller:

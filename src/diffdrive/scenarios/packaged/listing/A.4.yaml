@@ -11,6 +11,9 @@ description: |
   the text: the text says k_theta = 0.4 and writes the error wrapped (eq 4.22); the code uses
   0.5 and does not wrap, so at k_s = 0.5 and 0.7 its error leaves (-pi, pi] and the robot
   stalls on the line y = 1 m instead of converging (the angle wrap, not instability).
+# The listing's code moves the robot at whatever speed its law asks for: the default robot
+# stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this scenario asks for none.
+robot: {max_wheel_speed: .inf}
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
 controller:

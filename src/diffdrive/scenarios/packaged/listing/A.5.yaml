@@ -13,6 +13,9 @@ description: |
   (-pi, pi], so the wrapped law computes the same path (the test checks it within 5 mm).
   Where the code differs from the text: the posture sketch writes cos where sin is meant in
   y_t; the code uses sin.
+# The listing's code moves the robot at whatever speed its law asks for: the default robot
+# stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this scenario asks for none.
+robot: {max_wheel_speed: .inf}
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0, 1.5707963267948966]
 controller:

@@ -16,7 +16,9 @@ description: |
   the speed on the heading.
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
-robot: {radius: 0.005}
+# The listing's code moves the robot at whatever speed its law asks for: the default robot
+# stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this scenario asks for none.
+robot: {radius: 0.005, max_wheel_speed: .inf}
 controller: {type: listing.switched}
 obstacles:
   - {segment: [[0.5, 0.3], [0.5, 0.7]]}

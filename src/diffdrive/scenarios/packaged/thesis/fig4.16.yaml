@@ -10,6 +10,10 @@ description: |
   y = 1 m: the angle wrap, not instability, is why the thesis's runs at those gains do not
   converge. listing/A.4 runs the listing's unwrapped law (these runs depart from it by up to
   1.0, 9.7 and 82 mm at k_s = 0.3, 0.5, 0.7).
+# The thesis's kinematic model has no wheel-speed limit (its figures were computed so):
+# the default robot stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this
+# scenario asks for none, to keep the figure's numbers.
+robot: {max_wheel_speed: .inf}
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
 controller: {type: cartesian, k_s: 0.1, k_theta: 0.5}

@@ -7,6 +7,10 @@ description: |
   listing's law never switches to driving backwards, so allow_reverse is off. k_s = 0.5 and
   0.7 are outside the region k_theta > k_s > 0 (eq 4.53). Our law wraps the heading error to
   (-pi, pi]; the listing does not.
+# The thesis's kinematic model has no wheel-speed limit (its figures were computed so):
+# the default robot stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this
+# scenario asks for none, to keep the figure's numbers.
+robot: {max_wheel_speed: .inf}
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0, 1.5707963267948966]
 controller: {type: posture, k_s: 0.1, k_theta: 0.4, allow_reverse: false}

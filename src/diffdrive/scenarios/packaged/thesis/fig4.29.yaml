@@ -6,6 +6,10 @@ description: |
   at the corner (0, 0) facing +x, goes round anticlockwise and ends on the start corner; the
   goal is that corner reached heading down (-pi/2, within 0.3 rad), which tells the end of
   the lap from the start.
+# The thesis's kinematic model has no wheel-speed limit (its figures were computed so):
+# the default robot stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this
+# scenario asks for none, to keep the figure's numbers.
+robot: {max_wheel_speed: .inf}
 start: [0.0, 0.0, 0.0]
 goal: [0.0, 0.0, -1.5707963267948966]
 controller:

@@ -15,7 +15,10 @@ description: |
   turn rate is largest head-on rather than zero (see diffdrive.behaviours.laws).
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
-robot: {radius: 0.02}
+# The thesis's kinematic model has no wheel-speed limit (its figures were computed so):
+# the default robot stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this
+# scenario asks for none, to keep the figure's numbers.
+robot: {radius: 0.02, max_wheel_speed: .inf}
 controller:
   type: switching
   k_s: 0.1

@@ -13,7 +13,10 @@ description: |
   Listing A.7 squares d_o in the speed; we use the distance, as eq 5.9 does.
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
-robot: {radius: 0.02}
+# The thesis's kinematic model has no wheel-speed limit (its figures were computed so):
+# the default robot stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this
+# scenario asks for none, to keep the figure's numbers.
+robot: {radius: 0.02, max_wheel_speed: .inf}
 controller:
   type: blending
   k_s: 0.1
