@@ -43,6 +43,7 @@ K_S = (0.1, 0.3, 0.5, 0.7)
 K_THETA = (0.1, 0.3, 0.5, 0.7, 0.9)
 DURATION = 40.0
 CONVERGED_RAD = 0.01
+IDEAL = Robot(max_wheel_speed=math.inf)  # the analysis's unicycle: no motor speed limit
 
 
 def _cartesian(k_s, k_theta):
@@ -59,7 +60,7 @@ def grid():
     )
     pairs = [(a, b) for a in K_S for b in K_THETA]
     scenarios = [
-        Scenario(_cartesian(a, b), start=(-1.0, -1.0, 0.0), goal=(0.0, 0.0), sim=sim)
+        Scenario(_cartesian(a, b), start=(-1.0, -1.0, 0.0), goal=(0.0, 0.0), robot=IDEAL, sim=sim)
         for a, b in pairs
     ]
     out = {}

@@ -128,8 +128,10 @@ def _peak_kib(argv: list[str]) -> int:
         "print(hwm.split()[1])\nsys.exit(rc)\n"
     )
     done = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=False
     )
+    # 0 goal or 3 timeout (a short run may end before the goal): either way it ran to its end
+    assert done.returncode in (0, 3), done.stderr[-2000:]
     return int(done.stdout.split()[-1])
 
 

@@ -154,6 +154,7 @@ def test_command_is_held_between_control_samples(every):
     sc = Scenario(
         make_controller("cartesian"),
         goal=(1.0, 0.5),
+        robot=Robot(max_wheel_speed=math.inf),  # the commanded turn rate, never clipped
         sim=SimConfig(dt=dt, duration=0.6, control_period=every * dt),
     )
     tr = simulate(sc)

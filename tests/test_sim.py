@@ -222,12 +222,12 @@ def test_heading_tolerance_is_required_when_the_goal_has_a_heading():
     sc = Scenario(
         make_controller("cartesian", k_s=0.4, k_theta=0.5, stop_radius=0.005),
         goal=(1.0, 1.0, -math.pi / 2),
-        sim=SimConfig(duration=30.0, heading_tolerance=0.01),
+        sim=SimConfig(duration=60.0, heading_tolerance=0.01),  # at 0.113 m/s: about 25 s
     )
     tr = simulate(sc)
     assert tr.status == "timeout"
     assert tr.final_distance < 0.01
-    free = simulate(sc.replace(sim=SimConfig(duration=30.0)))
+    free = simulate(sc.replace(sim=SimConfig(duration=60.0)))
     assert free.status == "goal"
 
 

@@ -105,7 +105,7 @@ def test_grid_is_the_product_in_order():
     axes, points = build_grid("go-to-point", PARAMS, SETS)
     assert [k for k, _ in axes] == ["controller.k_s", "controller.k_theta"]
     assert len(points) == 8
-    assert points[0] == ["simulation.duration=20", "controller.k_s=0.1", "controller.k_theta=0.5"]
+    assert points[0] == ["simulation.duration=30", "controller.k_s=0.1", "controller.k_theta=0.5"]
     assert points[1][-1] == "controller.k_theta=1.0"
     assert points[-1][1] == "controller.k_s=0.4"
 

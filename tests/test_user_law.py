@@ -11,6 +11,7 @@ import pytest
 from diffdrive.law import Law
 from diffdrive.params import ParameterError
 from diffdrive.registry import make_controller, register
+from diffdrive.robot import Robot
 from diffdrive.scenarios import ScenarioError, load_scenario, parse_scenario
 from diffdrive.sim import Scenario, SimConfig, simulate, simulate_batch
 
@@ -31,7 +32,9 @@ def example():
 
 def _scenario(**changes):
     sim = SimConfig(dt=0.01, duration=30.0, integrator="arc")
-    base = Scenario(make_controller("turn_then_drive"), start=(0.0, 0.0, math.pi), goal=(1, 1))
+    ideal = Robot(max_wheel_speed=math.inf)  # the worked turn below: no motor speed limit
+    ctrl = make_controller("turn_then_drive")
+    base = Scenario(ctrl, start=(0.0, 0.0, math.pi), goal=(1, 1), robot=ideal)
     return base.replace(sim=sim, **changes)
 
 

@@ -2,6 +2,7 @@
 never collide; the reach rates are reported."""
 
 import itertools
+import math
 
 import numpy as np
 
@@ -15,6 +16,9 @@ from diffdrive.world import World
 
 SEEDS = range(200)
 SIM = SimConfig(dt=0.005, control_period=0.01, duration=25.0, goal_tolerance=0.03)
+#: Chapter 5's kinematic robot, as its figures run it: no wheel-speed limit (the reach rates
+#: below are for that robot; the motor's top speed would need a longer run)
+CH5_ROBOT = Robot(max_wheel_speed=math.inf)
 
 
 def test_safe_behaviours_never_collide_in_seeded_clutter(record_property):
@@ -36,6 +40,7 @@ def test_safe_behaviours_never_collide_in_seeded_clutter(record_property):
                 obstacles=tuple(w["obstacles"]),
                 bounds=tuple(w["bounds"]),
                 sensors=(Nearest(),),
+                robot=CH5_ROBOT,
                 sim=SIM,
                 world=world,
             )

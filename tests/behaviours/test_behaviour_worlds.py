@@ -1,6 +1,8 @@
 """Behaviours in the packaged worlds: no collisions in the thesis's worlds, boundary following
 through concave ones, and the same behaviours from real range sensors."""
 
+import math
+
 import pytest
 
 from diffdrive.behaviours import BEHAVIOURS
@@ -45,8 +47,9 @@ def test_go_to_goal_alone_hits_the_wall():
 @pytest.mark.parametrize("behaviour", ["boundary_following", "bug2"])
 def test_boundary_following_reaches_the_goal_in_concave_worlds(world, behaviour):
     base = load_scenario(world)
+    robot = Robot(max_wheel_speed=math.inf)  # Chapter 5's robot, as report/ch5.py runs it
     traj = simulate(
-        base.replace(controller=make_controller(behaviour), robot=Robot(), world=base.world)
+        base.replace(controller=make_controller(behaviour), robot=robot, world=base.world)
     )
     assert traj.status == "goal"
     assert traj.min_clearance > 0.0

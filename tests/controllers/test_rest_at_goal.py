@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from diffdrive.registry import make_controller
+from diffdrive.robot import Robot
 from diffdrive.sim import Scenario, SimConfig, simulate
 
 CASES = [
@@ -32,7 +33,9 @@ CASES = [
 
 @pytest.mark.parametrize(("name", "params", "goal"), CASES)
 def test_law_rests_at_its_goal(name, params, goal):
-    sc = Scenario(make_controller(name, **params), start=(0.0, 0.0, 0.3), goal=goal)
+    # the laws' own behaviour at the goal: the ideal unicycle, no motor speed limit
+    ideal = Robot(max_wheel_speed=math.inf)
+    sc = Scenario(make_controller(name, **params), start=(0.0, 0.0, 0.3), goal=goal, robot=ideal)
     sim = SimConfig(dt=0.01, duration=300.0, integrator="arc", stop_at_goal=False)
     traj = simulate(sc.replace(sim=sim))
     p, t = traj.pose, traj.time

@@ -9,6 +9,7 @@ from scipy.linalg import expm
 from diffdrive.controllers.tracking import TrackingConfig, reference_pose
 from diffdrive.params import ParameterError
 from diffdrive.registry import make_controller
+from diffdrive.robot import Robot
 from diffdrive.sim import Scenario, SimConfig, simulate
 
 DT = 0.001
@@ -16,7 +17,9 @@ DT = 0.001
 
 def _run(start, duration, **params):
     sim = SimConfig(dt=DT, duration=duration, integrator="arc", stop_at_goal=False)
-    sc = Scenario(make_controller("tracking", **params), start=start, goal=(99.0, 99.0), sim=sim)
+    ideal = Robot(max_wheel_speed=math.inf)  # the closed forms' unicycle: no speed limit
+    ctrl = make_controller("tracking", **params)
+    sc = Scenario(ctrl, start=start, goal=(99.0, 99.0), robot=ideal, sim=sim)
     return simulate(sc)
 
 

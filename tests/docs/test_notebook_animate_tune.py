@@ -16,6 +16,7 @@ from nbclient import NotebookClient
 
 from diffdrive.controllers import make_controller
 from diffdrive.plotting.animate import AnimationError
+from diffdrive.robot import Robot
 from diffdrive.sim import Scenario, SimConfig, simulate
 
 SETUP = (
@@ -35,6 +36,7 @@ def _scenario(k_s=0.4, k_theta=1.0):
     return Scenario(
         make_controller("cartesian", k_s=k_s, k_theta=k_theta),
         goal=(1.0, 0.0),
+        robot=Robot(max_wheel_speed=math.inf),  # the pure exponential: no motor speed limit
         sim=SimConfig(dt=0.01, duration=30.0),
     )
 
