@@ -183,6 +183,8 @@ def test_hil_records_its_scenario_and_replaces_its_files(tmp_path):
         "trajectory.csv",
     ]
     assert _files(out) == sorted(["notes.txt", *record["files"]])
+    summary = _strict_load((out / "summary.json").read_text())  # strict JSON as run's
+    assert summary["status"] == "timeout"
     assert (
         main(
             ["sweep", "go-to-point", "--quiet", "--out", str(out), "--param", "controller.k_s=0.3"]

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import ctypes
 import functools
-import json
 import math
 import os
 import re
@@ -1147,7 +1146,9 @@ def run_hil(
     written = [res.trajectory.to_csv(out / "trajectory.csv")]
     summary = res.trajectory.summary()
     summary["hil"] = {"example": example, "elf": str(elf_path(example)), **res.stats}
-    written.append(atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n"))
+    from ..cli import strict_json  # NaN / Infinity as null with a reason, as `run` writes
+
+    written.append(atomic_write_text(out / "summary.json", strict_json(summary)))
     lines = ["t,x,y,theta"]
     lines.extend(",".join(f"{v:.9g}" for v in row) for row in res.firmware_odometry)
     written.append(atomic_write_text(out / "firmware_odometry.csv", "\n".join(lines) + "\n"))
