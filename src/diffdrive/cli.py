@@ -506,7 +506,18 @@ def cmd_hil(args: argparse.Namespace) -> int:
     out = _check_out(Path(args.out) if args.out else _default_out(f"hil-{args.example}"))
     claim(out, "hil", force=args.force)
     try:
-        summary = run_hil(args.example, scenario, out, duration=args.duration)
+        if args.serial:
+            from .embedded.hil_serial import serve_serial
+
+            summary = serve_serial(
+                args.example,
+                scenario,
+                out,
+                args.duration,
+                announce=lambda path: print(f"serial: {path}", flush=True),
+            )
+        else:
+            summary = run_hil(args.example, scenario, out, duration=args.duration)
         used = scenario if scenario is not None else default_scenario(args.example)
     except HILError as exc:
         raise UsageError(str(exc)) from None
@@ -532,6 +543,8 @@ def cmd_hil(args: argparse.Namespace) -> int:
         for key in sorted(k for k in hil if "cycles" in k or "share" in k or "load" in k):
             print(f"  {key}: {_fmt(hil[key])}")
         print(f"wrote {', '.join(summary.get('written', []))}")
+    if args.serial and summary.get("status") == "timeout":  # the goal came over the link
+        return EXIT_OK
     return _status_exit([str(summary.get("status", "invalid"))])
 
 
@@ -798,6 +811,11 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="output folder (default out/hil-<example>/)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.add_argument("--duration", type=float, help="emulated seconds (default: the scenario's)")
+    p.add_argument(
+        "--serial",
+        action="store_true",
+        help="the board's UART on a pseudo-terminal (path printed) for diffdrive connect",
+    )
     p.add_argument("--quiet", action="store_true")
     force_flag(p)
     p.set_defaults(func=cmd_hil)
@@ -851,6 +869,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write the verdict to this file")
     json_flag(p)
     p.set_defaults(func=cmd_check)
+
+    from .embedded.link import register_cli  # diffdrive connect: the robot over MAVLink
+
+    register_cli(sub, EXIT_CODES_HELP)
     return parser
 
 

@@ -34,7 +34,7 @@ import math
 import os
 import re
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -63,6 +63,7 @@ __all__ = [
     "elf_path",
     "elf_symbols",
     "encoder_interrupt_load",
+    "exercise_link",
     "fault_names",
     "library_path",
     "path_deviation",
@@ -88,7 +89,7 @@ SOURCE_ENV = "DIFFDRIVE_SOURCE"
 ELF_ENV = "DIFFDRIVE_HIL_ELF_DIR"
 _BUILD_HINT = "build it with `make -C hil` (simavr: `hil/install-deps.sh`)"
 _ELF_HINT = "build the examples with `make -C firmware avr`"
-_ABI_VERSION = 1
+_ABI_VERSION = 2
 _N_VECTORS = 32
 # ATmega328P interrupt vectors
 VEC_INT0, VEC_INT1, VEC_TIMER2_COMPA, VEC_TIMER0_OVF = 1, 2, 7, 16
@@ -297,6 +298,9 @@ def _load(path: str) -> ctypes.CDLL:
         "hil_take_bursts": (u32, [ctypes.c_void_p, P(_Burst), u32]),
         "hil_read_data": (ctypes.c_int, [ctypes.c_void_p, u16, P(ctypes.c_uint8), u16]),
         "hil_cpu_state": (ctypes.c_int, [ctypes.c_void_p]),
+        "hil_uart_write": (u32, [ctypes.c_void_p, P(ctypes.c_uint8), u32]),
+        "hil_uart_read": (u32, [ctypes.c_void_p, P(ctypes.c_uint8), u32]),
+        "hil_uart_dropped": (ctypes.c_uint64, [ctypes.c_void_p]),
     }
     for name, (restype, argtypes) in sigs.items():
         try:
@@ -342,6 +346,7 @@ class Emulator:
         self._h = h
         self._duty = (ctypes.c_int16 * 2)()
         self._bursts = (_Burst * 256)()
+        self._uart = (ctypes.c_uint8 * 4096)()
         self.symbols = elf_symbols(elf)
 
     def close(self) -> None:
@@ -401,6 +406,22 @@ class Emulator:
             out.extend((b.start, b.end, b.main_cycles) for b in self._bursts[:n])
             if n < len(self._bursts):
                 return out
+
+    def uart_write(self, data: bytes) -> int:
+        """Queue bytes for the firmware's serial receiver; returns how many were taken."""
+        if not data:
+            return 0
+        buf = (ctypes.c_uint8 * len(data)).from_buffer_copy(data)
+        return int(self._lib.hil_uart_write(self.handle, buf, len(data)))
+
+    def uart_read(self) -> bytes:
+        """The bytes the firmware transmitted since the last call."""
+        out = bytearray()
+        while True:
+            n = self._lib.hil_uart_read(self.handle, self._uart, len(self._uart))
+            out += bytes(self._uart[:n])
+            if n < len(self._uart):
+                return bytes(out)
 
     def read(self, symbol: str, size: int | None = None, offset: int = 0) -> bytes:
         """Bytes of a static variable of the program (``size`` defaults to its own)."""
@@ -523,7 +544,9 @@ def read_sketch(example: str) -> SketchConstants:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise HILError(f"cannot read the sketch {path}: {exc}") from None
-    pattern = r"static\s+const\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    pattern = (
+        r"static\s+(?:const|constexpr)\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    )
     values = {m.group(1): float(m.group(2)) for m in re.finditer(pattern, text)}
     need = ("GOAL_X", "GOAL_Y", "STOP_RADIUS", "TICK_MS")
     missing = [k for k in need if k not in values]
@@ -786,6 +809,7 @@ def simulate_hil(
     plant_options: HILPlant | None = None,
     faults: Sequence[HILFault] = (),
     library: str | os.PathLike[str] | None = None,
+    uart: Callable[[float, bytes], bytes | None] | None = None,
 ) -> HILResult:
     """Run an example's AVR program in the loop with the scenario's robot and world.
 
@@ -803,12 +827,17 @@ def simulate_hil(
         The run ends once the firmware has held both motors off for this long [s] after
         driving, with the wheels at rest.
     plant_options : HILPlant, optional
-        Dead band, L293D drop, supply, IR mount, update period, noise and floor; ideal
-        (but for the IR floor) when omitted.
+        Dead band, L293D drop, supply, IR mount, update period, noise and floor; when
+        omitted, the scenario's ``hil`` block, else ideal (but for the IR floor).
     faults : sequence of HILFault
         Faults injected during the run.
     library : path-like, optional
         The harness library; default :func:`library_path`.
+    uart : callable, optional
+        The board's serial line: called after every emulated millisecond as
+        ``uart(t, sent)`` with the time [s] and the bytes the firmware transmitted in it;
+        returns the bytes for the firmware to receive (``b""``: none), or None to end the
+        run there.
 
     Returns
     -------
@@ -855,7 +884,7 @@ def simulate_hil(
     heading_tol = sc.sim.heading_tolerance
     mode_sym = _mode_symbol(example)
 
-    opts = plant_options or HILPlant()
+    opts = plant_options or sc.hil or HILPlant()
     for f in faults:
         if not isinstance(f, HILFault):
             raise ParameterError(f"faults must be HILFault objects, got {f!r}")
@@ -924,6 +953,12 @@ def simulate_hil(
                     plant.hold_wheel(1)
             emu.step(el, er, max(0, min(mv, vcc_mv)))
             t = (ms + 1) * 0.001
+            if uart is not None:
+                reply = uart(t, emu.uart_read())
+                if reply is None:
+                    break
+                if reply:
+                    emu.uart_write(reply)
             bursts = emu.take_bursts()
             if first and bursts:  # reset to the first sleep: start-up, not a control step
                 bursts = bursts[1:]
@@ -1061,6 +1096,52 @@ def _cycle_stats(
     }
 
 
+def exercise_link(example: str, at: float = 3.0) -> Callable[[float, bytes], bytes]:
+    """A serial line for :func:`simulate_hil` that works every receive path of the link.
+
+    At ``at`` [s] it sends (MAVLink 2, pymavlink's ``common``) a heartbeat, a
+    PARAM_REQUEST_LIST, a PARAM_REQUEST_READ by name, a PARAM_SET of ``K_S`` to its own
+    default (answered, nothing changes), a command the firmware does not know (answered
+    UNSUPPORTED) and a frame with a broken CRC: the parser, the parameter answers and the
+    command path run, and the deepest stack and the longest step count them, while the run
+    itself stays the one without a link. What the firmware sends is collected in the
+    returned callable's ``received`` attribute.
+    """
+    from pymavlink.dialects.v20 import common
+
+    class _Sink:
+        def __init__(self) -> None:
+            self.data = bytearray()
+
+        def write(self, b: bytes) -> None:
+            self.data += b
+
+    sink = _Sink()
+    mav = common.MAVLink(sink, srcSystem=255, srcComponent=190)
+    mav.heartbeat_send(6, 8, 0, 0, 0)
+    mav.param_request_list_send(1, 1)
+    mav.param_request_read_send(1, 1, b"K_S", -1)
+    mav.param_set_send(1, 1, b"K_S", read_sketch(example).values["K_S"], 9)  # its default
+    frames = bytes(sink.data)
+    sink.data.clear()
+    mav.command_long_send(1, 1, 511, 0, 0, 0, 0, 0, 0, 0, 0)
+    bad = bytearray(sink.data)
+    bad[12] ^= 0xFF  # the same frame with a payload byte broken: dropped on its CRC
+    frames += bytes(sink.data) + bytes(bad)
+    sent = [False]
+    received = bytearray()
+
+    def uart(t: float, data: bytes) -> bytes:
+        received.extend(data)
+        if sent[0] or t < at:
+            return b""
+        sent[0] = True
+        return frames
+
+    uart.received = received  # type: ignore[attr-defined]
+    return uart
+
+
 def encoder_interrupt_load(
     example: str = "go_to_point",
     *,
@@ -1129,6 +1210,9 @@ def run_hil(
     scenario: Scenario | str | os.PathLike[str] | None,
     out_dir: str | os.PathLike[str],
     duration: float | None = None,
+    *,
+    settle: float = 1.0,
+    uart: Callable[[float, bytes], bytes | None] | None = None,
 ) -> dict[str, Any]:
     """Run :func:`simulate_hil` and write its results under ``out_dir``.
 
@@ -1141,7 +1225,7 @@ def run_hil(
     dict
         The summary as written, with ``written`` (the paths, as strings) added.
     """
-    res = simulate_hil(example, scenario, duration)
+    res = simulate_hil(example, scenario, duration, settle=settle, uart=uart)
     out = Path(out_dir)
     written = [res.trajectory.to_csv(out / "trajectory.csv")]
     summary = res.trajectory.summary()
