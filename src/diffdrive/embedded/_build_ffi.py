@@ -176,6 +176,7 @@ def make_builder(
     src_dir: Path = SOURCE_DIR,
     module: str = MODULE,
     define_macros: list[tuple[str, str | None]] | None = None,
+    relative: bool = True,
 ) -> cffi.FFI:
     """An FFI builder for the core in ``src_dir``, declared from its headers.
 
@@ -187,6 +188,9 @@ def make_builder(
         Full name of the extension module to build.
     define_macros : list of (name, value), optional
         Extra ``-D`` definitions for the compiler (the tests build a mismatched version).
+    relative : bool
+        Name the sources relative to the working folder where they lie below it (what
+        setuptools wants); ``False`` names them by absolute path.
 
     Returns
     -------
@@ -206,7 +210,10 @@ def make_builder(
     cwd = Path.cwd()
 
     def rel(p: Path) -> str:
-        # setuptools prefers source paths relative to the project (setup.py's folder)
+        # setuptools prefers source paths relative to the project (setup.py's folder); a
+        # build in a temporary folder (``ffi.compile(tmpdir=...)`` works there) needs them whole
+        if not relative:
+            return str(p)
         try:
             return str(p.relative_to(cwd))
         except ValueError:
@@ -253,7 +260,7 @@ def build_in_place(if_stale: bool = False) -> Path | None:
     if if_stale and _built_hash(target) == source_hash():
         return None
     with tempfile.TemporaryDirectory() as tmp:
-        out = make_builder().compile(tmpdir=tmp, verbose=False)
+        out = make_builder(relative=False).compile(tmpdir=tmp, verbose=False)
         built = Path(out)
         dest = target / built.name
         shutil.copy2(built, dest.with_suffix(".tmp"))
@@ -276,7 +283,7 @@ def main(argv: list[str] | None = None) -> int:
     except (BuildError, cffi.VerificationError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    print(f"firmware extension up to date: {dest}" if dest else "firmware extension up to date")
+    print(f"firmware extension rebuilt: {dest}" if dest else "firmware extension up to date")
     return 0
 
 
