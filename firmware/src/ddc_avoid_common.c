@@ -120,6 +120,44 @@ void ddc_avoid_finish(const ddc_avoid_limits_t *limits, const ddc_reading_t *rea
     command->v = ddc_avoid_guard_speed(limits, readings, count, pose, v);
 }
 
+void ddc_avoid_guard_period(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,
+                            uint8_t count, const ddc_pose_t *pose, float period,
+                            ddc_twist_t *command)
+{
+    ddc_point_t p;
+    float d_o;
+    float reach;
+    float b;
+    float spare;
+    float v = command->v;
+    if (limits->guard_distance <= 0.0f || !(period > 0.0f)) {
+        return;
+    }
+    if (!ddc_avoid_nearest(readings, count, pose, &p, &d_o) || !(d_o < limits->guard_distance)) {
+        return;
+    }
+    reach = d_o - (limits->guard_distance - limits->v_max * period);
+    if (reach < fabsf(v) * period) {
+        v = copysignf((reach > 0.0f ? reach : 0.0f) / period, v);
+    }
+    command->v = v;
+    if (v == 0.0f || d_o < 1e-12f) {
+        return;
+    }
+    /* bearing of the point from the direction of travel; |b| >= pi/2 (the approach rule) */
+    b = ddc_wrap_to_pi(atan2f(p.y - pose->y, p.x - pose->x) - pose->theta +
+                       (v < 0.0f ? DDC_PI : 0.0f));
+    spare = fabsf(b) - 0.5f * DDC_PI;
+    if (spare < 0.0f) {
+        spare = 0.0f;
+    }
+    if (b > 0.0f && command->omega * period > spare) {
+        command->omega = spare / period;
+    } else if (b < 0.0f && -command->omega * period > spare) {
+        command->omega = -spare / period;
+    }
+}
+
 float ddc_avoid_goal_distance(const ddc_pose_t *pose, const ddc_point_t *goal)
 {
     return distance_to(pose, goal);

@@ -14,6 +14,12 @@
  * obstacle point seen at bearing a from the heading, so that the robot approaches it no
  * faster than guard_gain (d - guard_distance), and not at all inside guard_distance.
  *
+ * Period guard (beyond the thesis; ddc_avoid_guard_period, after the step): nothing is
+ * nearer than d_o and a command held for one control period T moves the centre at most
+ * |v| T, so |v| T <= d_o - (guard_distance - v_max T) keeps the centre that far from every
+ * obstacle, seen or not. It binds only inside guard_distance; there, while driving, omega is
+ * also kept from turning the direction of travel towards the nearest point within T.
+ *
  * Limits: inside stop_radius of the goal the command is zero; otherwise v and omega are
  * clamped at v_max and omega_max (INFINITY = none) and the guard is applied to v.
  *
@@ -81,6 +87,12 @@ float ddc_avoid_guard_speed(const ddc_avoid_limits_t *limits, const ddc_reading_
 void ddc_avoid_finish(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,
                       uint8_t count, const ddc_pose_t *pose, float v, float omega, float d_goal,
                       ddc_twist_t *command);
+
+/* The period guard (above) on *command, a command held for period [s] (> 0; 0 turns it off);
+ * call it after the behaviour's step with the same readings and pose. */
+void ddc_avoid_guard_period(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,
+                            uint8_t count, const ddc_pose_t *pose, float period,
+                            ddc_twist_t *command);
 
 /* Distance [m] from pose to goal. */
 float ddc_avoid_goal_distance(const ddc_pose_t *pose, const ddc_point_t *goal);

@@ -237,10 +237,33 @@ def test_guard_stops_forward_motion_towards_a_close_point():
     c = make_controller("switching", d_avoid=0.01, d_clear=0.01, guard_distance=0.075)
     v, _, _ = step(c, obstacle_at(0.07))
     assert v == 0.0
-    v, _, _ = step(c, obstacle_at(0.07, math.pi))  # behind: no limit
-    assert v > 0.0
+    # behind, 0.0745 m: the approach rule leaves the 0.15 m/s, the period guard does not. A
+    # command held for 0.01 s must stay inside the free disc less r = 0.075 - 0.15 * 0.01 =
+    # 0.0735 m, so it may travel 0.001 m: 0.1 m/s
+    v, _, _ = step(c, obstacle_at(0.0745, math.pi))
+    assert v == pytest.approx(0.1)
+    v, _, _ = step(c, obstacle_at(0.07, math.pi))  # inside r: the robot only turns
+    assert v == 0.0
+    v, _, _ = step(c, obstacle_at(0.08, math.pi))  # behind, beyond the guard: no limit
+    assert v == pytest.approx(0.15)
     v, _, _ = step(c, obstacle_at(0.1))  # ahead, beyond the guard: limited to gain * 0.025
     assert v == pytest.approx(0.025)
+
+
+def test_period_guard_keeps_the_turn_from_bringing_a_close_point_ahead():
+    # goal up and to the left: go to goal turns left. A point 0.0745 m away at 90.5 deg
+    # (left, just behind the perpendicular): driving forward, a left turn of more than 0.5 deg
+    # within the 0.01 s period would bring it ahead, so omega <= radians(0.5) / 0.01 = 0.873
+    c = make_controller("switching", d_avoid=0.01, d_clear=0.01)
+    goal = [0.0, 1.0]
+    _, free_w, _ = step(c, obstacle_at(5.0), goal=goal)
+    assert free_w > 1.0  # the unguarded turn exceeds the limit
+    v, w, _ = step(c, obstacle_at(0.0745, math.radians(90.5)), goal=goal)
+    assert w == pytest.approx(math.radians(0.5) / 0.01)
+    assert 0.0 <= v <= 0.1 + 1e-12  # and the speed is held to the free disc (above)
+    # the same point on the right: a left turn takes the travel away from it, no limit
+    v, w, _ = step(c, obstacle_at(0.0745, math.radians(-90.5)), goal=goal)
+    assert w == pytest.approx(free_w)
 
 
 def test_too_close_reading_counts_as_touching_the_sensor():

@@ -164,6 +164,7 @@ void loop()
                          sqrtf((pose.x - x0) * (pose.x - x0) + (pose.y - y0) * (pose.y - y0)));
     ddc_ir_forward_reading(&ir, adc, IR_MOUNT_X, &ahead);
     ddc_boundary_step(&behaviour, &boundary, &pose, &goal, &ahead, 1, &cmd);
+    ddc_avoid_guard_period(&behaviour.limits, &ahead, 1, &pose, tick_s, &cmd);
     ddc_arrival_step(&arrive, &arrival, &pose, &goal, 0.0f, 0,
                      ddc_wrap_to_pi(pose.theta - heading) / dt, 0, &cmd);
     if (wait_ms > 0) {

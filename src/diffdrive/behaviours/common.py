@@ -22,6 +22,34 @@ Guard (beyond the thesis)
     step's travel: a guarantee of clearance as long as the sensors see the obstacle that
     matters (the ideal ``nearest`` sensor always does).
 
+Period guard (beyond the thesis)
+    The approach rule above bounds the approach to each point seen, but a command holds for a
+    whole control period ``T`` and other obstacles are not seen: with the nearest-point
+    sensor only the nearest one is, so a robot backing away from it, or sliding past it,
+    between two obstacles closes on the other one unseen. In the 1,000-world benchmark every
+    collision of ``blending`` and ``vfh`` came that way: wedged between two obstacles inside
+    the guard distance, the nearest point flipping from one to the other at each sample,
+    each flip a period's travel towards the one not seen, until one last full-speed period
+    sideways to the point seen touched the other. :func:`guard_period` closes that, for every
+    behaviour, after :func:`finish_command`:
+
+    * Nothing is nearer than ``d_o`` (exactly so for the ``nearest`` sensor), and a command
+      held for ``T`` moves the centre at most ``|v| T`` in any direction, so ``|v| T <= d_o -
+      r`` keeps the centre at least ``r = guard_distance - v_max T`` from every obstacle,
+      seen or not: the guard distance less one period's travel at full speed, the margin
+      the approach rule already allows itself. The rule binds only inside the guard
+      distance (above it ``d_o - r >= v_max T``). The footprint never touches as long as
+      ``guard_distance > footprint radius + v_max T`` (0.075 > 0.0595 + 0.15 m/s x 0.1 s for
+      the default robot even at the firmware's 100 ms period); at or inside ``r`` the robot
+      only turns. With ``v_max = inf`` the rule is off.
+    * The turn: inside the guard distance, while driving, ``omega`` is limited so that the
+      heading does not swing the direction of travel towards the nearest point within the
+      period (its bearing from the direction of travel stays at least ``pi/2``): turning on
+      the spot is always safe for a disc, driving on an arc into the obstacle is not.
+
+    With range beams (a ring) ``d_o`` is the nearest point the beams hit; an obstacle between
+    beams can be nearer, so the guarantee holds only as far as the beams see it.
+
 Held turn (beyond the thesis)
     Facing the obstacle point head-on, the away-heading error ``e_ao`` (eq 5.5) is ``+-pi``,
     and its sign, hence the sense of the avoid turn ``k_theta_o e_ao``, flips with the least
@@ -65,6 +93,7 @@ __all__ = [
     "check_guard",
     "check_hold_band",
     "finish_command",
+    "guard_period",
     "guard_speed",
     "held_away_error",
     "nearest_obstacle",
@@ -187,6 +216,44 @@ def finish_command(
     v = min(max(v, -vm), vm)
     omega = min(max(omega, -wm), wm)
     return guard_speed(params, obs, x, y, theta, v), omega
+
+
+@njit(cache=True)
+def guard_period(
+    params: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    x: float,
+    y: float,
+    theta: float,
+    v: float,
+    omega: float,
+    period: float,
+) -> tuple[float, float]:  # pragma: no cover - compiled
+    """Limit a command held for ``period`` [s] to the known free disc (module notes).
+
+    Returns ``(v, omega)``: ``|v| period <= d_o - (guard_distance - v_max period)`` and,
+    inside the guard distance while driving, ``omega`` kept from turning the direction of
+    travel towards the nearest point seen within the period.
+    """
+    d_guard = params[P_GUARD]
+    if d_guard <= 0.0 or not period > 0.0:
+        return v, omega
+    d_o, xo, yo = nearest_obstacle(obs, x, y, theta)
+    if not d_o < d_guard:
+        return v, omega
+    reach = d_o - (d_guard - params[P_V_MAX] * period)  # travel [m] the free disc allows
+    if reach < abs(v) * period:
+        v = math.copysign(max(0.0, reach) / period, v)
+    if v == 0.0 or d_o < 1e-12:
+        return v, omega
+    # bearing of the point from the direction of travel; |b| >= pi/2 (the approach rule)
+    b = wrap_angle(math.atan2(yo - y, xo - x) - theta + (math.pi if v < 0.0 else 0.0))
+    spare = max(0.0, abs(b) - _HALF_PI)  # turn [rad] left before the travel points at it
+    if b > 0.0 and omega * period > spare:  # a left turn brings a point on the left ahead
+        omega = spare / period
+    elif b < 0.0 and -omega * period > spare:
+        omega = -spare / period
+    return v, omega
 
 
 @njit(cache=True)

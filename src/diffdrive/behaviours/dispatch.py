@@ -19,6 +19,7 @@ from .boundary import (
     Bug2Config,
     boundary_command,
 )
+from .common import guard_period
 from .laws import (
     AvoidConfig,
     BlendingConfig,
@@ -57,6 +58,7 @@ def avoid_step(
     """Drive away from the nearest obstacle point seen."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = avoid_command(params, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, 0
 
 
@@ -67,6 +69,7 @@ def blending_step(
     """Go to goal and avoid, blended by the distance to the nearest obstacle point."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = blending_command(params, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, 0
 
 
@@ -77,6 +80,7 @@ def switching_step(
     """Go to goal or avoid, with hysteresis; the mode is the last state float."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = switching_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[state.shape[0] - 1])
 
 
@@ -87,6 +91,7 @@ def boundary_step(
     """Boundary following (and Bug2, by its leave rule); the mode is the last state float."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = boundary_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[state.shape[0] - 1])
 
 
@@ -97,6 +102,7 @@ def vfh_step(
     """Vector Field Histogram; the mode is the last state float."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = vfh_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[state.shape[0] - 1])
 
 

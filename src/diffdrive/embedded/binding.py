@@ -576,11 +576,27 @@ class _BehaviourC(_Unit):
         self._c_reset(self.state)
 
     def step(
-        self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any = None
+        self,
+        x: float,
+        y: float,
+        theta: float,
+        gx: float,
+        gy: float,
+        obs: Any = None,
+        period: float = 0.0,
     ) -> tuple[float, float]:
-        """Return ``(v, omega)`` for the pose, the goal and an observation array (or none)."""
+        """Return ``(v, omega)`` for the pose, the goal and an observation array (or none).
+
+        With ``period`` [s] > 0 the command then passes ``ddc_avoid_guard_period`` for a
+        command held that long (diffdrive.behaviours.common's period guard).
+        """
         n = self._fill(x, y, theta, gx, gy, obs)
         self._c_step(self.config, self.state, self._pose, self._point, self._readings, n, self._cmd)
+        if period > 0.0:
+            limits = self._core.ffi.addressof(self.config, "limits")
+            self._lib.ddc_avoid_guard_period(
+                limits, self._readings, n, self._pose, float(period), self._cmd
+            )
         return float(self._cmd.v), float(self._cmd.omega)
 
     def _fill(self, x: float, y: float, theta: float, gx: float, gy: float, obs: Any) -> int:

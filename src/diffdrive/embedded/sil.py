@@ -138,6 +138,7 @@ class FirmwareBehaviour(FirmwareController):
             float(g[0]),
             float(g[1]),
             obs.readings,
+            obs.dt,
         )
         self.state[-1] = self._c.mode
         v_max, omega_max = float(self.config.v_max), float(self.config.omega_max)
