@@ -1,5 +1,6 @@
 import json
 
+import numpy as np
 import pytest
 
 from diffdrive.report.jobs import JOB_MODULES, jobs
@@ -65,3 +66,38 @@ def test_ch5_rows_have_units_and_give_the_verdict(fig, tmp_path):
     if fig == "fig5.6":
         decays = next(r for r in result.rows if r.quantity == "sigma as d_o grows")
         assert (decays.ours, decays.thesis, decays.verdict) == ("rises", "decays", "differs")
+
+
+def test_path_distance_of_parallel_and_crossing_paths():
+    from diffdrive.report.ch5 import path_distance
+
+    line = [[0.0, 0.0], [1.0, 0.0]]
+    assert path_distance(line, [[0.0, 0.2], [1.0, 0.2]]) == pytest.approx(0.2)
+    # a detour 0.3 m up and back: its tip is 0.3 m from the line, the line no farther than
+    # that from it; the timing (number of points) does not matter
+    detour = [[0.0, 0.0], [0.5, 0.3], [1.0, 0.0]]
+    assert path_distance(detour, line) == pytest.approx(0.3)
+    dense = [[x, 0.0] for x in np.linspace(0.0, 1.0, 101)]
+    assert path_distance(dense, detour) == pytest.approx(0.3)
+
+
+def test_route_rule_agrees_on_the_listings_route_and_differs_on_the_other():
+    from diffdrive.report.ch5 import route_rows
+
+    # the listing's route into the pocket (x 0.3-0.5 m, y 0.3-0.7 m) and out, and one under it
+    listing = [[0.0, 0.0], [0.25, 0.35], [0.4, 0.45], [0.25, 0.65], [0.6, 0.8], [1.0, 1.0]]
+    near = [[p[0] + 0.03, p[1]] for p in listing]  # 3 cm off: the same route
+    under = [[0.0, 0.0], [0.6, 0.2], [0.6, 0.8], [1.0, 1.0]]  # round the outside
+    same = route_rows(near, listing, "near")
+    other = route_rows(under, listing, "under")
+    assert [r.verdict for r in same] == ["agrees", "agrees"]
+    assert [r.verdict for r in other] == ["differs", "differs"]
+
+
+def test_fig5_9_takes_the_thesis_route_and_the_ccw_variant_does_not(tmp_path):
+    result = jobs()["fig5.9"].func(tmp_path)
+    route = result.measured["route"]
+    assert route["enters_pocket"]
+    assert not route["ccw_enters_pocket"]
+    assert route["largest_distance_from_listing_m"] <= 0.10
+    assert route["ccw_largest_distance_from_listing_m"] > 0.3  # about 50 cm: the other side

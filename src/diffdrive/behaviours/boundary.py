@@ -23,8 +23,11 @@ avoid
 The direction ``s`` is chosen once, when the robot leaves go_to_goal, and kept until it
 returns to it (the thesis's fix for a robot that runs up and down a wall). ``auto`` takes
 the side whose follow heading is closer to the goal's bearing; listing A.8 instead chooses
-by the sign of the goal's absolute bearing at every step, which in the thesis's worlds is
-the same side. ``d_tau`` is the distance to the goal when the robot left go_to_goal.
+by the sign of the goal's absolute bearing at every step, with the avoid bearing pointing
+towards the obstacle: in the Fig 5.9 world that is the other side, clockwise into the pocket,
+where ``auto`` goes counter-clockwise under it (``thesis/fig5.9`` fixes ``cw`` to take the
+listing's route, ``thesis/fig5.9-ccw`` keeps ``auto``). ``d_tau`` is the distance to the
+goal when the robot left go_to_goal.
 
 States (:data:`BOUNDARY_MODES`, the mode code is the index)::
 

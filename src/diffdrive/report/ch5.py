@@ -26,7 +26,64 @@ import numpy as np
 from ..compare import heading_reversals
 from .jobs import Erratum, FigureResult, Row, figure, save_figure_files
 
-__all__: list[str] = []
+__all__ = ["ROUTE_TOLERANCE_M", "enters_pocket", "path_distance", "route_rows"]
+
+#: Two paths no farther apart than this [m] take the same way round the Fig 5.9 pocket: half
+#: the pocket's 20 cm depth (its walls x = 0.3 and 0.5 m). Going under the pocket instead of
+#: into it puts the path about 50 cm from the listing's.
+ROUTE_TOLERANCE_M = 0.10
+#: The inside of the Fig 5.9 pocket [m]: x_min, x_max, y_min, y_max (listing A.8's walls).
+POCKET = (0.3, 0.5, 0.3, 0.7)
+
+
+def _to_polyline(points: Any, line: Any) -> Any:
+    """Distance [m] from each of ``points`` (n, 2) to the polyline ``line`` (m, 2)."""
+    a, b = line[:-1], line[1:]
+    ab = b - a
+    length2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
+    out = np.empty(len(points))
+    for i0 in range(0, len(points), 256):
+        p = points[i0 : i0 + 256, None, :]
+        t = np.clip(((p - a) * ab).sum(axis=2) / length2, 0.0, 1.0)
+        foot = a + t[..., None] * ab
+        out[i0 : i0 + 256] = np.hypot(*(foot - p).transpose(2, 0, 1)).min(axis=1)
+    return out
+
+
+def path_distance(path: Any, other: Any) -> float:
+    """Largest distance [m] between two xy paths (n, 2) and (m, 2), either way.
+
+    The symmetric Hausdorff distance of the two polylines: the farthest any point of one gets
+    from the other, whatever the timing (the runs use different steps).
+    """
+    p, q = np.asarray(path, dtype=float)[:, :2], np.asarray(other, dtype=float)[:, :2]
+    if len(p) < 2 or len(q) < 2:
+        raise ValueError("path_distance needs two paths of at least two points each")
+    return float(max(_to_polyline(p, q).max(), _to_polyline(q, p).max()))
+
+
+def enters_pocket(path: Any) -> bool:
+    """Whether the xy path (n, 2) goes inside the Fig 5.9 pocket (:data:`POCKET`)."""
+    xy = np.asarray(path, dtype=float)[:, :2]
+    x0, x1, y0, y1 = POCKET
+    inside = (xy[:, 0] > x0) & (xy[:, 0] < x1) & (xy[:, 1] > y0) & (xy[:, 1] < y1)
+    return bool(inside.any())
+
+
+def route_rows(path: Any, listing_path: Any, case: str) -> list[Row]:
+    """Rows judging whether ``path`` takes listing A.8's route (into the pocket and out).
+
+    Both are computed: the path's largest distance from the listing's, at most
+    :data:`ROUTE_TOLERANCE_M`, and whether it enters the pocket.
+    """
+    gap = round(path_distance(path, listing_path), 4)
+    return [
+        Row("largest distance from listing A.8's path", "m", gap, ROUTE_TOLERANCE_M,
+            "at_most", case=case, source="Fig 5.9: into the pocket and out (listing A.8)",
+            note="half the pocket's depth"),
+        Row("enters the pocket", "", enters_pocket(path), enters_pocket(listing_path),
+            "equals", case=case, source="Fig 5.9 (listing A.8's run)"),
+    ]  # fmt: skip
 
 
 def _numbers(traj: Any) -> dict[str, Any]:
@@ -285,12 +342,19 @@ def fig_5_9(out: Path) -> FigureResult:
     from ..plotting.avoidance_figures import mode_path_figure
 
     sc, follow = _run("thesis/fig5.9")
+    _, ccw = _run("thesis/fig5.9-ccw")
+    _, listing = _run("listing/A.8")  # the listing's own code: 0.1 s semi-implicit steps
     _, switch = _run("thesis/fig5.9", "switching")
     _, blend = _run("thesis/fig5.9", "blending")
     _, trap = _run("worlds/u_trap", "boundary_following")
     _, trap_switch = _run("worlds/u_trap", "switching")
     fig = mode_path_figure(
-        [("boundary following", follow), ("switching (defaults)", switch)],
+        [
+            ("boundary following (cw)", follow),
+            ("listing A.8's own code", listing),
+            ("eq 5.11's side (ccw)", ccw),
+            ("switching (defaults)", switch),
+        ],
         sc.world,
         title="Fig 5.9: boundary following round listing A.8's walls",
         mode_names=BOUNDARY_MODES,
@@ -298,7 +362,27 @@ def fig_5_9(out: Path) -> FigureResult:
     m = {k: _numbers(t) for k, t in
          (("fig5.9_boundary_following", follow), ("fig5.9_switching", switch),
           ("fig5.9_blending", blend), ("u_trap_boundary_following", trap),
-          ("u_trap_switching", trap_switch))}  # fmt: skip
+          ("u_trap_switching", trap_switch), ("fig5.9_ccw", ccw),
+          ("listing_a8", listing))}  # fmt: skip
+    gap = round(path_distance(follow.pose, listing.pose), 4)
+    gap_ccw = round(path_distance(ccw.pose, listing.pose), 4)
+    m["route"] = {
+        "largest_distance_from_listing_m": gap,
+        "ccw_largest_distance_from_listing_m": gap_ccw,
+        "enters_pocket": enters_pocket(follow.pose),
+        "ccw_enters_pocket": enters_pocket(ccw.pose),
+    }
+    route = (
+        f"The follow direction is fixed clockwise (direction: cw): listing A.8's avoid bearing "
+        f"points towards the obstacle, which takes its robot clockwise round the lower wall, "
+        f"into the pocket and out over its upper wall, as Fig 5.9 shows; our run "
+        f"{'enters' if m['route']['enters_pocket'] else 'does not enter'} the pocket and "
+        f"stays within {gap} m of the listing's path. That gap is the law change, not the "
+        f"update order: the side chosen once, d_tau kept from entering, the distance-keeping "
+        f"term holding the middle of the band (run at the listing's 0.1 s semi-implicit steps "
+        f"our law is still about as far). Eq 5.11's own side (thesis/fig5.9-ccw) goes under "
+        f"the pocket, {gap_ccw} m from the listing's path. "
+    )
     handles = all(
         m[k]["reached_goal"] and m[k]["min_clearance_m"] > 0
         for k in ("fig5.9_boundary_following", "u_trap_boundary_following")
@@ -315,6 +399,10 @@ def fig_5_9(out: Path) -> FigureResult:
         Row("boundary following reaches the goal without collision", "",
             clear("fig5.9_boundary_following"), True, "equals", case=world,
             source="avoids maze-like obstacles"),
+        *route_rows(follow.pose, listing.pose, world),
+        Row("largest distance from listing A.8's path", "m",
+            round(path_distance(ccw.pose, listing.pose), 4), case=f"{world}, eq 5.11's side",
+            note="the ccw variant, thesis/fig5.9-ccw"),
         *_run_rows(m["fig5.9_boundary_following"], world),
         Row("switching reaches the goal", "", m["fig5.9_switching"]["reached_goal"], case=world,
             note="the thesis implies it fails here"),
@@ -340,9 +428,11 @@ def fig_5_9(out: Path) -> FigureResult:
     )
     return FigureResult(
         caption="Boundary following (coloured by mode) round the four walls reconstructed from "
-        "listing A.8, with its constants; switching with its defaults dashed.",
+        "listing A.8, with its constants, clockwise into the pocket as the thesis's figure; "
+        "dashed: listing A.8's own run, eq 5.11's counter-clockwise side, and switching with "
+        "its defaults.",
         files=_files(fig, out, "fig5.9"),
-        scenarios=["thesis/fig5.9", "worlds/u_trap"],
+        scenarios=["thesis/fig5.9", "thesis/fig5.9-ccw", "listing/A.8", "worlds/u_trap"],
         parameters={
             "k_s": 0.1,
             "k_theta": 7.0,
@@ -355,7 +445,8 @@ def fig_5_9(out: Path) -> FigureResult:
         measured=m,
         rows=table,
         errata=errata,
-        explanation=(
+        explanation=route
+        + (
             f"Boundary following reaches the goal in the Fig 5.9 world in "
             f"{m['fig5.9_boundary_following']['time_to_goal_s']} s and in the U-trap in "
             f"{m['u_trap_boundary_following']['time_to_goal_s']} s "
@@ -364,8 +455,8 @@ def fig_5_9(out: Path) -> FigureResult:
             f"{'reaches' if m['u_trap_switching']['reached_goal'] else 'does not reach'} it. "
             + (
                 "In the Fig 5.9 world switching and blending reach the goal too: the line to "
-                "the goal meets the pocket's lower wall from below, at its corner, so every "
-                "behaviour passes under the pocket and none is drawn into it; the U-trap, "
+                "the goal meets the pocket's lower wall from below, at its corner, so both "
+                "pass under the pocket and neither is drawn into it; the U-trap, "
                 "whose mouth lies on that line, is the concave case."
                 if others_pass_fig59
                 else ""

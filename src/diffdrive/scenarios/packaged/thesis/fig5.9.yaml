@@ -10,11 +10,19 @@
 # from the start to the goal meets at its left corner (0.3 m, 0.3 m).
 # Constants from the listing: K = 0.1 (k_s), kp = 7 (every heading gain), Ko = 0.5 (k_o),
 # guard distances 4 and 7 cm, time step 0.1 s for 10000 steps.
+# The route: listing A.8 follows with the avoid bearing pointing towards the obstacle, which
+# takes its robot clockwise round the lower wall into the pocket and out again over its upper
+# wall, as the thesis's Fig 5.9 shows. Eq 5.11 (direction: auto) picks counter-clockwise here
+# and goes under the pocket instead (thesis/fig5.9-ccw); this scenario fixes direction: cw so
+# that it takes the thesis's route.
 name: thesis/fig5.9
 description: |
   Boundary following (section 5.3, Fig 5.9): from (0, 0, 0) to (1 m, 1 m) round the four walls
   of listing A.8 (x = 0.5 m for 0.3 <= y <= 0.7 m; y = 0.3 m and y = 0.7 m for
-  0.3 <= x <= 0.5 m; x = 0.3 m for 0.6 <= y <= 0.7 m), a pocket open towards -x.
+  0.3 <= x <= 0.5 m; x = 0.3 m for 0.6 <= y <= 0.7 m), a pocket open towards -x. The
+  thesis's route, into the pocket and out again as listing A.8 and Fig 5.9 go: the follow
+  direction is fixed clockwise (direction: cw); eq 5.11's own choice goes counter-clockwise,
+  under the pocket (thesis/fig5.9-ccw).
   Listing A.8's constants: k_s = 0.1, k_theta = k_theta_o = 7, k_o = 0.5, avoid below 0.04 m,
   follow between 0.04 and 0.07 m. A 2 cm disc robot (the listing's is a point) with the ideal
   nearest-point sensor, no approach guard; kinematic model, Euler steps of 10 ms. Beyond the
@@ -34,6 +42,7 @@ controller:
   d_avoid: 0.04
   d_follow: 0.07
   k_d: 10.0
+  direction: cw
   guard_distance: 0.0
   v_max: 0.1
 obstacles:
