@@ -101,3 +101,18 @@ def test_fig5_9_takes_the_thesis_route_and_the_ccw_variant_does_not(tmp_path):
     assert not route["ccw_enters_pocket"]
     assert route["largest_distance_from_listing_m"] <= 0.10
     assert route["ccw_largest_distance_from_listing_m"] > 0.3  # about 50 cm: the other side
+
+
+def test_fig5_6_rows_come_out_differs_for_a_wrong_sigma(tmp_path, monkeypatch):
+    import diffdrive.behaviours as behaviours
+
+    # a sigma that decays (the text's reading) instead of eq 5.8's 1 - exp(-gamma d): every
+    # value row must then differ from eq 5.8, and the 'decays' row agree
+    monkeypatch.setattr(behaviours, "blending_sigma", lambda d, g: np.exp(-g * np.asarray(d)))
+    result = jobs()["fig5.6"].func(tmp_path)
+    values = [r for r in result.rows if r.quantity.startswith("sigma at ")]
+    assert len(values) == 4
+    assert all(r.verdict == "differs" for r in values)
+    decays = next(r for r in result.rows if r.quantity == "sigma as d_o grows")
+    assert decays.verdict == "agrees"
+    assert result.verdict != "agrees"

@@ -128,6 +128,13 @@ def _run(name: str, controller: str | None = None, **params: Any) -> tuple[Any, 
     return sc, simulate(sc)
 
 
+def _listing_steps(sc: Any) -> Any:
+    """Scenario ``sc`` run at the listings' update: 0.1 s semi-implicit steps."""
+    from ..sim import simulate
+
+    return simulate(sc.replace(sim=replace(sc.sim, dt=0.1, integrator="semi_implicit")))
+
+
 def _files(fig: Any, out: Path, stem: str) -> list[str]:
     return save_figure_files(fig, out, stem)
 
@@ -145,12 +152,21 @@ def fig_5_4(out: Path) -> FigureResult:
     _, trap = _run("worlds/u_trap", "switching")
     _, listing = _run("listing/A.6")  # the listing's own code: 0.1 s steps, unwrapped errors
     fig = mode_path_figure(
-        [("switching, band 10-12 cm", band), ("switching, no band (10 cm)", no_band)],
+        [
+            ("switching, band 10-12 cm", band),
+            ("switching, no band (10 cm)", no_band),
+            ("listing A.6's own code", listing),
+        ],
         sc.world,
         title="Fig 5.4: switching control past the wall x = 50 cm",
         mode_names=SWITCHING_MODES,
     )
     m_band, m_none, m_blend, m_trap = map(_numbers, (band, no_band, blend, trap))
+    # how far our runs are from the listing's, and what does not explain it: the band (our run
+    # without it) nor the update order (our law at the listing's 0.1 s semi-implicit steps)
+    gap_band = round(path_distance(band.pose, listing.pose), 4)
+    gap_single = round(path_distance(no_band.pose, listing.pose), 4)
+    gap_steps = round(path_distance(_listing_steps(sc).pose, listing.pose), 4)
     works = m_band["reached_goal"] and not band.collided
     oscillates = m_none["heading_reversals"] > m_blend["heading_reversals"]
     fails_concave = not m_trap["reached_goal"]
@@ -163,6 +179,11 @@ def fig_5_4(out: Path) -> FigureResult:
             "equals", case=single, source="produces oscillations",
             note=f"{m_none['heading_reversals']} against {m_blend['heading_reversals']}"),
         *_run_rows(m_none, single),
+        Row("largest distance from listing A.6's path", "m", gap_band, case=wall,
+            note="the law change, see the explanation"),
+        Row("largest distance from listing A.6's path", "m", gap_single, case=single),
+        Row("largest distance from listing A.6's path", "m", gap_steps,
+            case=f"{wall}, at the listing's 0.1 s semi-implicit steps"),
         Row("reaches the goal", "", m_trap["reached_goal"], False, "equals", case="U-trap",
             source="fails with concave obstacles"),
         *_run_rows(m_trap, "U-trap"),
@@ -170,9 +191,9 @@ def fig_5_4(out: Path) -> FigureResult:
     return FigureResult(
         caption="Switching between go to goal and avoid past the wall x = 50 cm, 30-70 cm, with "
         "listing A.6's constants (coloured by mode: the run with the 10-12 cm hysteresis band; "
-        "dashed: the listing's single 10 cm threshold).",
+        "dashed: our law with the listing's single 10 cm threshold, and listing A.6's own run).",
         files=_files(fig, out, "fig5.4"),
-        scenarios=["thesis/fig5.4", "thesis/fig5.7", "worlds/u_trap"],
+        scenarios=["thesis/fig5.4", "thesis/fig5.7", "worlds/u_trap", "listing/A.6"],
         parameters={"k_s": 0.1, "k_theta": 0.7, "k_o": 0.1, "d_avoid_m": 0.10, "d_clear_m": 0.12},
         claim="Switching works with small obstacles but produces oscillations in the path, and "
         "fails with concave obstacles (section 5.1.1).",
@@ -202,7 +223,12 @@ def fig_5_4(out: Path) -> FigureResult:
             f"reversals for blending on the same wall; the 10-12 cm band cuts that to "
             f"{m_band['mode_switches']} switches and {m_band['heading_reversals']} reversals. "
             f"In the U-trap it {'never reaches' if fails_concave else 'reaches'} the goal "
-            f"({m_trap['mode_switches']} switches in {m_trap['path_length_m']} m of path)."
+            f"({m_trap['mode_switches']} switches in {m_trap['path_length_m']} m of path). "
+            f"Our run passes within {gap_band} m of the listing's path; neither the band "
+            f"({gap_single} m with the single threshold) nor the update order ({gap_steps} m "
+            f"at the listing's 0.1 s semi-implicit steps) accounts for that: it is the law "
+            f"change, the listing's speeds not projected on the heading and its errors not "
+            f"wrapped."
         ),
     )
 
@@ -275,8 +301,15 @@ def fig_5_7(out: Path) -> FigureResult:
     _, switch = _run("thesis/fig5.4", d_clear=0.10)
     _, trap = _run("worlds/u_trap", "blending")
     _, trap_low = _run("worlds/u_trap", "blending", gamma=5.0)
+    _, listing = _run("listing/A.7")  # the listing's own code: 0.1 s steps, d_o squared
+    gap = round(path_distance(blend.pose, listing.pose), 4)
+    gap_steps = round(path_distance(_listing_steps(sc).pose, listing.pose), 4)
     fig = mode_path_figure(
-        [("blending, gamma = 0.2 /cm", blend), ("switching (Fig 5.4, no band)", switch)],
+        [
+            ("blending, gamma = 0.2 /cm", blend),
+            ("switching (Fig 5.4, no band)", switch),
+            ("listing A.7's own code", listing),
+        ],
         sc.world,
         title="Fig 5.7: blended control past the wall x = 50 cm",
     )
@@ -291,6 +324,10 @@ def fig_5_7(out: Path) -> FigureResult:
             note=f"{m_blend['heading_reversals']} against {m_switch['heading_reversals']}"),
         Row("reaches the goal", "", reached_wall, case=wall),
         *_run_rows(m_blend, wall),
+        Row("largest distance from listing A.7's path", "m", gap, case=wall,
+            note="the law change, see the explanation"),
+        Row("largest distance from listing A.7's path", "m", gap_steps,
+            case=f"{wall}, at the listing's 0.1 s semi-implicit steps"),
         Row("reaches the goal at both gamma = 10 and 5 /m", "",
             not not_ensured, False, "equals", case="U-trap",
             source="does not ensure the goal is reached"),
@@ -303,9 +340,10 @@ def fig_5_7(out: Path) -> FigureResult:
 
     return FigureResult(
         caption="Blending go to goal and avoid by sigma(d_o) past the wall, listing A.7's "
-        "constants (gamma = 0.2 /cm), with Fig 5.4's switching run (single threshold) dashed.",
+        "constants (gamma = 0.2 /cm), with Fig 5.4's switching run (single threshold) and "
+        "listing A.7's own run dashed.",
         files=_files(fig, out, "fig5.7"),
-        scenarios=["thesis/fig5.7", "thesis/fig5.4", "worlds/u_trap"],
+        scenarios=["thesis/fig5.7", "thesis/fig5.4", "worlds/u_trap", "listing/A.7"],
         parameters={"k_s": 0.1, "k_o": 0.1, "k_theta": 1.0, "gamma_per_m": 20.0},
         claim="Blending produces a smoother path than switching, but does not ensure that the "
         "robot reaches the goal; it fails with concave obstacles (section 5.2.2).",
@@ -331,6 +369,9 @@ def fig_5_7(out: Path) -> FigureResult:
             f"gamma (10 /m) and {outcome(m_low)} at 5 /m: nothing in the law steers it out of a "
             "pocket whose bottom lies on the way to the goal."
             + ("" if reached_wall else " It does not even reach the goal past the wall.")
+            + f" Our run passes within {gap} m of listing A.7's path ({gap_steps} m at the "
+            f"listing's 0.1 s semi-implicit steps, so not the update order): the law change, "
+            f"the listing's backing-off speed on d_o squared and its errors not wrapped."
         ),
     )
 
