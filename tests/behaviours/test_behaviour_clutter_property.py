@@ -18,7 +18,8 @@ SIM = SimConfig(dt=0.005, control_period=0.01, duration=25.0, goal_tolerance=0.0
 
 
 def test_safe_behaviours_never_collide_in_seeded_clutter(record_property):
-    names = [*SAFE_BEHAVIOURS, "blending"]
+    names = list(SAFE_BEHAVIOURS)
+    assert "blending" in names  # safe since the period guard
     controllers = [make_controller(n) for n in names]
     collisions = dict.fromkeys(names, 0)
     reached = dict.fromkeys(names, 0)

@@ -106,9 +106,10 @@ def vfh_step(
     return v, w, int(state[state.shape[0] - 1])
 
 
-#: Behaviours that claim safety: with their approach guard on (the default) and a sensor that
-#: sees the nearest obstacle, they keep the footprint off obstacles (diffdrive.behaviours.common).
-SAFE_BEHAVIOURS = ("avoid", "switching", "boundary_following", "vfh", "bug2")
+#: Behaviours that claim safety: with their guard on (the default: the approach guard and the
+#: period guard, diffdrive.behaviours.common) and a sensor that sees the nearest obstacle, they
+#: keep the footprint off obstacles.
+SAFE_BEHAVIOURS = ("avoid", "switching", "blending", "boundary_following", "vfh", "bug2")
 
 _BOUNDARY_STATE = ("direction", "d_tau", "episode", "x_hit", "y_hit", "held_turn", "mode")
 
