@@ -22,7 +22,8 @@ CH5_ROBOT = Robot(max_wheel_speed=math.inf)
 
 
 def test_safe_behaviours_never_collide_in_seeded_clutter(record_property):
-    names = [*SAFE_BEHAVIOURS, "blending"]
+    names = list(SAFE_BEHAVIOURS)
+    assert "blending" in names  # safe since the period guard
     controllers = [make_controller(n) for n in names]
     collisions = dict.fromkeys(names, 0)
     reached = dict.fromkeys(names, 0)

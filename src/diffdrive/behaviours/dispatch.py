@@ -19,6 +19,7 @@ from .boundary import (
     Bug2Config,
     boundary_command,
 )
+from .common import guard_period
 from .laws import (
     AvoidConfig,
     BlendingConfig,
@@ -57,6 +58,7 @@ def avoid_step(
     """Drive away from the nearest obstacle point seen."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = avoid_command(params, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, 0
 
 
@@ -67,6 +69,7 @@ def blending_step(
     """Go to goal and avoid, blended by the distance to the nearest obstacle point."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = blending_command(params, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, 0
 
 
@@ -77,6 +80,7 @@ def switching_step(
     """Go to goal or avoid, with hysteresis; the mode is the last state float."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = switching_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[state.shape[0] - 1])
 
 
@@ -87,6 +91,7 @@ def boundary_step(
     """Boundary following (and Bug2, by its leave rule); the mode is the last state float."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = boundary_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[state.shape[0] - 1])
 
 
@@ -97,12 +102,14 @@ def vfh_step(
     """Vector Field Histogram; the mode is the last state float."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = vfh_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[state.shape[0] - 1])
 
 
-#: Behaviours that claim safety: with their approach guard on (the default) and a sensor that
-#: sees the nearest obstacle, they keep the footprint off obstacles (diffdrive.behaviours.common).
-SAFE_BEHAVIOURS = ("avoid", "switching", "boundary_following", "vfh", "bug2")
+#: Behaviours that claim safety: with their guard on (the default: the approach guard and the
+#: period guard, diffdrive.behaviours.common) and a sensor that sees the nearest obstacle, they
+#: keep the footprint off obstacles.
+SAFE_BEHAVIOURS = ("avoid", "switching", "blending", "boundary_following", "vfh", "bug2")
 
 _BOUNDARY_STATE = ("direction", "d_tau", "episode", "x_hit", "y_hit", "held_turn", "mode")
 

@@ -26,7 +26,64 @@ import numpy as np
 from ..compare import heading_reversals
 from .jobs import Erratum, FigureResult, Row, figure, save_figure_files
 
-__all__: list[str] = []
+__all__ = ["ROUTE_TOLERANCE_M", "enters_pocket", "path_distance", "route_rows"]
+
+#: Two paths no farther apart than this [m] take the same way round the Fig 5.9 pocket: half
+#: the pocket's 20 cm depth (its walls x = 0.3 and 0.5 m). Going under the pocket instead of
+#: into it puts the path about 50 cm from the listing's.
+ROUTE_TOLERANCE_M = 0.10
+#: The inside of the Fig 5.9 pocket [m]: x_min, x_max, y_min, y_max (listing A.8's walls).
+POCKET = (0.3, 0.5, 0.3, 0.7)
+
+
+def _to_polyline(points: Any, line: Any) -> Any:
+    """Distance [m] from each of ``points`` (n, 2) to the polyline ``line`` (m, 2)."""
+    a, b = line[:-1], line[1:]
+    ab = b - a
+    length2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
+    out = np.empty(len(points))
+    for i0 in range(0, len(points), 256):
+        p = points[i0 : i0 + 256, None, :]
+        t = np.clip(((p - a) * ab).sum(axis=2) / length2, 0.0, 1.0)
+        foot = a + t[..., None] * ab
+        out[i0 : i0 + 256] = np.hypot(*(foot - p).transpose(2, 0, 1)).min(axis=1)
+    return out
+
+
+def path_distance(path: Any, other: Any) -> float:
+    """Largest distance [m] between two xy paths (n, 2) and (m, 2), either way.
+
+    The symmetric Hausdorff distance of the two polylines: the farthest any point of one gets
+    from the other, whatever the timing (the runs use different steps).
+    """
+    p, q = np.asarray(path, dtype=float)[:, :2], np.asarray(other, dtype=float)[:, :2]
+    if len(p) < 2 or len(q) < 2:
+        raise ValueError("path_distance needs two paths of at least two points each")
+    return float(max(_to_polyline(p, q).max(), _to_polyline(q, p).max()))
+
+
+def enters_pocket(path: Any) -> bool:
+    """Whether the xy path (n, 2) goes inside the Fig 5.9 pocket (:data:`POCKET`)."""
+    xy = np.asarray(path, dtype=float)[:, :2]
+    x0, x1, y0, y1 = POCKET
+    inside = (xy[:, 0] > x0) & (xy[:, 0] < x1) & (xy[:, 1] > y0) & (xy[:, 1] < y1)
+    return bool(inside.any())
+
+
+def route_rows(path: Any, listing_path: Any, case: str) -> list[Row]:
+    """Rows judging whether ``path`` takes listing A.8's route (into the pocket and out).
+
+    Both are computed: the path's largest distance from the listing's, at most
+    :data:`ROUTE_TOLERANCE_M`, and whether it enters the pocket.
+    """
+    gap = round(path_distance(path, listing_path), 4)
+    return [
+        Row("largest distance from listing A.8's path", "m", gap, ROUTE_TOLERANCE_M,
+            "at_most", case=case, source="Fig 5.9: into the pocket and out (listing A.8)",
+            note="half the pocket's depth"),
+        Row("enters the pocket", "", enters_pocket(path), enters_pocket(listing_path),
+            "equals", case=case, source="Fig 5.9 (listing A.8's run)"),
+    ]  # fmt: skip
 
 
 def _numbers(traj: Any) -> dict[str, Any]:
@@ -73,6 +130,13 @@ def _run(name: str, controller: str | None = None, **params: Any) -> tuple[Any, 
     return sc, simulate(sc)
 
 
+def _listing_steps(sc: Any) -> Any:
+    """Scenario ``sc`` run at the listings' update: 0.1 s semi-implicit steps."""
+    from ..sim import simulate
+
+    return simulate(sc.replace(sim=replace(sc.sim, dt=0.1, integrator="semi_implicit")))
+
+
 def _files(fig: Any, out: Path, stem: str) -> list[str]:
     return save_figure_files(fig, out, stem)
 
@@ -90,12 +154,21 @@ def fig_5_4(out: Path) -> FigureResult:
     _, trap = _run("worlds/u_trap", "switching")
     _, listing = _run("listing/A.6")  # the listing's own code: 0.1 s steps, unwrapped errors
     fig = mode_path_figure(
-        [("switching, band 10-12 cm", band), ("switching, no band (10 cm)", no_band)],
+        [
+            ("switching, band 10-12 cm", band),
+            ("switching, no band (10 cm)", no_band),
+            ("listing A.6's own code", listing),
+        ],
         sc.world,
         title="Fig 5.4: switching control past the wall x = 50 cm",
         mode_names=SWITCHING_MODES,
     )
     m_band, m_none, m_blend, m_trap = map(_numbers, (band, no_band, blend, trap))
+    # how far our runs are from the listing's, and what does not explain it: the band (our run
+    # without it) nor the update order (our law at the listing's 0.1 s semi-implicit steps)
+    gap_band = round(path_distance(band.pose, listing.pose), 4)
+    gap_single = round(path_distance(no_band.pose, listing.pose), 4)
+    gap_steps = round(path_distance(_listing_steps(sc).pose, listing.pose), 4)
     works = m_band["reached_goal"] and not band.collided
     oscillates = m_none["heading_reversals"] > m_blend["heading_reversals"]
     fails_concave = not m_trap["reached_goal"]
@@ -108,6 +181,11 @@ def fig_5_4(out: Path) -> FigureResult:
             "equals", case=single, source="produces oscillations",
             note=f"{m_none['heading_reversals']} against {m_blend['heading_reversals']}"),
         *_run_rows(m_none, single),
+        Row("largest distance from listing A.6's path", "m", gap_band, case=wall,
+            note="the law change, see the explanation"),
+        Row("largest distance from listing A.6's path", "m", gap_single, case=single),
+        Row("largest distance from listing A.6's path", "m", gap_steps,
+            case=f"{wall}, at the listing's 0.1 s semi-implicit steps"),
         Row("reaches the goal", "", m_trap["reached_goal"], False, "equals", case="U-trap",
             source="fails with concave obstacles"),
         *_run_rows(m_trap, "U-trap"),
@@ -115,9 +193,9 @@ def fig_5_4(out: Path) -> FigureResult:
     return FigureResult(
         caption="Switching between go to goal and avoid past the wall x = 50 cm, 30-70 cm, with "
         "listing A.6's constants (coloured by mode: the run with the 10-12 cm hysteresis band; "
-        "dashed: the listing's single 10 cm threshold).",
+        "dashed: our law with the listing's single 10 cm threshold, and listing A.6's own run).",
         files=_files(fig, out, "fig5.4"),
-        scenarios=["thesis/fig5.4", "thesis/fig5.7", "worlds/u_trap"],
+        scenarios=["thesis/fig5.4", "thesis/fig5.7", "worlds/u_trap", "listing/A.6"],
         parameters={"k_s": 0.1, "k_theta": 0.7, "k_o": 0.1, "d_avoid_m": 0.10, "d_clear_m": 0.12},
         claim="Switching works with small obstacles but produces oscillations in the path, and "
         "fails with concave obstacles (section 5.1.1).",
@@ -147,7 +225,12 @@ def fig_5_4(out: Path) -> FigureResult:
             f"reversals for blending on the same wall; the 10-12 cm band cuts that to "
             f"{m_band['mode_switches']} switches and {m_band['heading_reversals']} reversals. "
             f"In the U-trap it {'never reaches' if fails_concave else 'reaches'} the goal "
-            f"({m_trap['mode_switches']} switches in {m_trap['path_length_m']} m of path)."
+            f"({m_trap['mode_switches']} switches in {m_trap['path_length_m']} m of path). "
+            f"Our run passes within {gap_band} m of the listing's path; neither the band "
+            f"({gap_single} m with the single threshold) nor the update order ({gap_steps} m "
+            f"at the listing's 0.1 s semi-implicit steps) accounts for that: it is the law "
+            f"change, the listing's speeds not projected on the heading and its errors not "
+            f"wrapped."
         ),
     )
 
@@ -220,8 +303,15 @@ def fig_5_7(out: Path) -> FigureResult:
     _, switch = _run("thesis/fig5.4", d_clear=0.10)
     _, trap = _run("worlds/u_trap", "blending")
     _, trap_low = _run("worlds/u_trap", "blending", gamma=5.0)
+    _, listing = _run("listing/A.7")  # the listing's own code: 0.1 s steps, d_o squared
+    gap = round(path_distance(blend.pose, listing.pose), 4)
+    gap_steps = round(path_distance(_listing_steps(sc).pose, listing.pose), 4)
     fig = mode_path_figure(
-        [("blending, gamma = 0.2 /cm", blend), ("switching (Fig 5.4, no band)", switch)],
+        [
+            ("blending, gamma = 0.2 /cm", blend),
+            ("switching (Fig 5.4, no band)", switch),
+            ("listing A.7's own code", listing),
+        ],
         sc.world,
         title="Fig 5.7: blended control past the wall x = 50 cm",
     )
@@ -236,6 +326,10 @@ def fig_5_7(out: Path) -> FigureResult:
             note=f"{m_blend['heading_reversals']} against {m_switch['heading_reversals']}"),
         Row("reaches the goal", "", reached_wall, case=wall),
         *_run_rows(m_blend, wall),
+        Row("largest distance from listing A.7's path", "m", gap, case=wall,
+            note="the law change, see the explanation"),
+        Row("largest distance from listing A.7's path", "m", gap_steps,
+            case=f"{wall}, at the listing's 0.1 s semi-implicit steps"),
         Row("reaches the goal at both gamma = 10 and 5 /m", "",
             not not_ensured, False, "equals", case="U-trap",
             source="does not ensure the goal is reached"),
@@ -248,9 +342,10 @@ def fig_5_7(out: Path) -> FigureResult:
 
     return FigureResult(
         caption="Blending go to goal and avoid by sigma(d_o) past the wall, listing A.7's "
-        "constants (gamma = 0.2 /cm), with Fig 5.4's switching run (single threshold) dashed.",
+        "constants (gamma = 0.2 /cm), with Fig 5.4's switching run (single threshold) and "
+        "listing A.7's own run dashed.",
         files=_files(fig, out, "fig5.7"),
-        scenarios=["thesis/fig5.7", "thesis/fig5.4", "worlds/u_trap"],
+        scenarios=["thesis/fig5.7", "thesis/fig5.4", "worlds/u_trap", "listing/A.7"],
         parameters={"k_s": 0.1, "k_o": 0.1, "k_theta": 1.0, "gamma_per_m": 20.0},
         claim="Blending produces a smoother path than switching, but does not ensure that the "
         "robot reaches the goal; it fails with concave obstacles (section 5.2.2).",
@@ -276,6 +371,9 @@ def fig_5_7(out: Path) -> FigureResult:
             f"gamma (10 /m) and {outcome(m_low)} at 5 /m: nothing in the law steers it out of a "
             "pocket whose bottom lies on the way to the goal."
             + ("" if reached_wall else " It does not even reach the goal past the wall.")
+            + f" Our run passes within {gap} m of listing A.7's path ({gap_steps} m at the "
+            f"listing's 0.1 s semi-implicit steps, so not the update order): the law change, "
+            f"the listing's backing-off speed on d_o squared and its errors not wrapped."
         ),
     )
 
@@ -287,12 +385,19 @@ def fig_5_9(out: Path) -> FigureResult:
     from ..plotting.avoidance_figures import mode_path_figure
 
     sc, follow = _run("thesis/fig5.9")
+    _, ccw = _run("thesis/fig5.9-ccw")
+    _, listing = _run("listing/A.8")  # the listing's own code: 0.1 s semi-implicit steps
     _, switch = _run("thesis/fig5.9", "switching")
     _, blend = _run("thesis/fig5.9", "blending")
     _, trap = _run("worlds/u_trap", "boundary_following")
     _, trap_switch = _run("worlds/u_trap", "switching")
     fig = mode_path_figure(
-        [("boundary following", follow), ("switching (defaults)", switch)],
+        [
+            ("boundary following (cw)", follow),
+            ("listing A.8's own code", listing),
+            ("eq 5.11's side (ccw)", ccw),
+            ("switching (defaults)", switch),
+        ],
         sc.world,
         title="Fig 5.9: boundary following round listing A.8's walls",
         mode_names=BOUNDARY_MODES,
@@ -300,7 +405,27 @@ def fig_5_9(out: Path) -> FigureResult:
     m = {k: _numbers(t) for k, t in
          (("fig5.9_boundary_following", follow), ("fig5.9_switching", switch),
           ("fig5.9_blending", blend), ("u_trap_boundary_following", trap),
-          ("u_trap_switching", trap_switch))}  # fmt: skip
+          ("u_trap_switching", trap_switch), ("fig5.9_ccw", ccw),
+          ("listing_a8", listing))}  # fmt: skip
+    gap = round(path_distance(follow.pose, listing.pose), 4)
+    gap_ccw = round(path_distance(ccw.pose, listing.pose), 4)
+    m["route"] = {
+        "largest_distance_from_listing_m": gap,
+        "ccw_largest_distance_from_listing_m": gap_ccw,
+        "enters_pocket": enters_pocket(follow.pose),
+        "ccw_enters_pocket": enters_pocket(ccw.pose),
+    }
+    route = (
+        f"The follow direction is fixed clockwise (direction: cw): listing A.8's avoid bearing "
+        f"points towards the obstacle, which takes its robot clockwise round the lower wall, "
+        f"into the pocket and out over its upper wall, as Fig 5.9 shows; our run "
+        f"{'enters' if m['route']['enters_pocket'] else 'does not enter'} the pocket and "
+        f"stays within {gap} m of the listing's path. That gap is the law change, not the "
+        f"update order: the side chosen once, d_tau kept from entering, the distance-keeping "
+        f"term holding the middle of the band (run at the listing's 0.1 s semi-implicit steps "
+        f"our law is still about as far). Eq 5.11's own side (thesis/fig5.9-ccw) goes under "
+        f"the pocket, {gap_ccw} m from the listing's path. "
+    )
     handles = all(
         m[k]["reached_goal"] and m[k]["min_clearance_m"] > 0
         for k in ("fig5.9_boundary_following", "u_trap_boundary_following")
@@ -317,6 +442,10 @@ def fig_5_9(out: Path) -> FigureResult:
         Row("boundary following reaches the goal without collision", "",
             clear("fig5.9_boundary_following"), True, "equals", case=world,
             source="avoids maze-like obstacles"),
+        *route_rows(follow.pose, listing.pose, world),
+        Row("largest distance from listing A.8's path", "m",
+            round(path_distance(ccw.pose, listing.pose), 4), case=f"{world}, eq 5.11's side",
+            note="the ccw variant, thesis/fig5.9-ccw"),
         *_run_rows(m["fig5.9_boundary_following"], world),
         Row("switching reaches the goal", "", m["fig5.9_switching"]["reached_goal"], case=world,
             note="the thesis implies it fails here"),
@@ -342,9 +471,11 @@ def fig_5_9(out: Path) -> FigureResult:
     )
     return FigureResult(
         caption="Boundary following (coloured by mode) round the four walls reconstructed from "
-        "listing A.8, with its constants; switching with its defaults dashed.",
+        "listing A.8, with its constants, clockwise into the pocket as the thesis's figure; "
+        "dashed: listing A.8's own run, eq 5.11's counter-clockwise side, and switching with "
+        "its defaults.",
         files=_files(fig, out, "fig5.9"),
-        scenarios=["thesis/fig5.9", "worlds/u_trap"],
+        scenarios=["thesis/fig5.9", "thesis/fig5.9-ccw", "listing/A.8", "worlds/u_trap"],
         parameters={
             "k_s": 0.1,
             "k_theta": 7.0,
@@ -357,7 +488,8 @@ def fig_5_9(out: Path) -> FigureResult:
         measured=m,
         rows=table,
         errata=errata,
-        explanation=(
+        explanation=route
+        + (
             f"Boundary following reaches the goal in the Fig 5.9 world in "
             f"{m['fig5.9_boundary_following']['time_to_goal_s']} s and in the U-trap in "
             f"{m['u_trap_boundary_following']['time_to_goal_s']} s "
@@ -366,8 +498,8 @@ def fig_5_9(out: Path) -> FigureResult:
             f"{'reaches' if m['u_trap_switching']['reached_goal'] else 'does not reach'} it. "
             + (
                 "In the Fig 5.9 world switching and blending reach the goal too: the line to "
-                "the goal meets the pocket's lower wall from below, at its corner, so every "
-                "behaviour passes under the pocket and none is drawn into it; the U-trap, "
+                "the goal meets the pocket's lower wall from below, at its corner, so both "
+                "pass under the pocket and neither is drawn into it; the U-trap, "
                 "whose mouth lies on that line, is the concave case."
                 if others_pass_fig59
                 else ""
