@@ -26,7 +26,10 @@ description: |
   (k_d) holds the robot in the middle of the band.
 start: [0.0, 0.0, 0.0]
 goal: [1.0, 1.0]
-robot: {radius: 0.02}
+# The thesis's kinematic model has no wheel-speed limit (its figures were computed so):
+# the default robot stops at the motor's top speed (5.94 rad/s, 0.113 m/s), so this
+# scenario asks for none, as thesis/fig5.9 does.
+robot: {radius: 0.02, max_wheel_speed: .inf}
 controller:
   type: boundary_following
   k_s: 0.1
