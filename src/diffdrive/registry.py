@@ -40,10 +40,12 @@ def load_builtins() -> None:
     from .behaviours.listings import register_listings
     from .controllers.dispatch import register_builtins
     from .embedded.sil import register_sil
+    from .multi.laws import register_team_laws
 
     register_builtins()
     register_listings()
     register_sil()
+    register_team_laws()
     _BUILTIN_NAMES.update(_REGISTRY)
 
 

@@ -280,6 +280,10 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
         check_tree(data)
     except GuardError as exc:
         raise ScenarioError(f"{source}: {exc}") from None
+    if "robots" in data:  # several robots: diffdrive.scenarios.team
+        raise _fail(
+            source, "robots", "a file with several robots is a team: load it with load_team()"
+        )
     for key in data:
         if key not in TOP_LEVEL_KEYS:
             raise _fail(

@@ -50,7 +50,7 @@ from ..world.queries import inside_kernel, ray_walk_kernel, world_distance_kerne
 from ..world.world import WorldArrays
 from .noise import uniform
 
-__all__ = ["MAX_SENSOR_ROWS", "SENSOR_FIELDS", "pack_sensors", "sense_all"]
+__all__ = ["MAX_SENSOR_ROWS", "SENSOR_FIELDS", "beam_reading", "pack_sensors", "sense_all"]
 
 SENSOR_FIELDS = 12
 T_NEAREST, T_SHARP, T_ULTRASONIC = 0, 1, 2
@@ -164,6 +164,42 @@ def _noise_counter(counter: int, i: int) -> int:  # pragma: no cover - compiled
     return (counter << WIDE_COUNTER_SHIFT) + 4 * (i - NARROW_READINGS)
 
 
+@njit(cache=True, inline="always", **NO_ALLOC)
+def beam_reading(
+    sensors: NDArray[np.float64], i: int, d: float, key: np.uint64, counter: int
+) -> tuple[float, int]:  # pragma: no cover - compiled
+    """Reading ``(range, flag)`` of beam sensor row ``i`` whose true distance is ``d`` [m].
+
+    The noise, the IR's ADC and the ultrasonic's dropout of the sample whose counter is
+    ``counter``; shared by :func:`sense_all` and the team loop (:mod:`diffdrive.multi`).
+    """
+    kind = int(sensors[i, 0])
+    lo, hi = sensors[i, 4], sensors[i, 5]
+    r, flag = math.inf, FLAG_NONE
+    nc = _noise_counter(counter, i)
+    u1 = uniform(key, nc)
+    u2 = uniform(key, nc + 1)
+    noise = sensors[i, 6] * _gauss(u1, u2)
+    if kind == T_SHARP:
+        vref, bits = sensors[i, 10], int(sensors[i, 11])
+        v = sharp_voltage_kernel(d) + noise
+        count = adc_count_kernel(v, vref, bits)
+        dist, too_close, out = sharp_adc_to_distance_kernel(count, vref, bits)
+        if too_close:
+            r, flag = dist, FLAG_TOO_CLOSE
+        elif not out:
+            r, flag = dist, FLAG_VALID
+    else:
+        p_drop = sensors[i, 9]
+        dropped = p_drop > 0.0 and uniform(key, nc + 2) < p_drop
+        if not dropped and d <= hi:
+            if d < lo:
+                r, flag = lo, FLAG_TOO_CLOSE
+            else:
+                r, flag = max(lo, d + noise), FLAG_VALID
+    return r, flag
+
+
 @njit(cache=True, **NO_ALLOC)
 def sense_all(
     w: WorldArrays,
@@ -195,29 +231,10 @@ def sense_all(
                 angle = math.atan2(py - oy, px - ox) - theta
                 flag = FLAG_VALID
         else:
-            lo, hi = sensors[i, 4], sensors[i, 5]
-            d = _min_ray(w, ox, oy, theta + mth, sensors[i, 7], int(sensors[i, 8]), 2.0 * hi + 1.0)
-            nc = _noise_counter(counter, i)
-            u1 = uniform(key, nc)
-            u2 = uniform(key, nc + 1)
-            noise = sensors[i, 6] * _gauss(u1, u2)
-            if kind == T_SHARP:
-                vref, bits = sensors[i, 10], int(sensors[i, 11])
-                v = sharp_voltage_kernel(d) + noise
-                count = adc_count_kernel(v, vref, bits)
-                dist, too_close, out = sharp_adc_to_distance_kernel(count, vref, bits)
-                if too_close:
-                    r, flag = dist, FLAG_TOO_CLOSE
-                elif not out:
-                    r, flag = dist, FLAG_VALID
-            else:
-                p_drop = sensors[i, 9]
-                dropped = p_drop > 0.0 and uniform(key, nc + 2) < p_drop
-                if not dropped and d <= hi:
-                    if d < lo:
-                        r, flag = lo, FLAG_TOO_CLOSE
-                    else:
-                        r, flag = max(lo, d + noise), FLAG_VALID
+            d = _min_ray(
+                w, ox, oy, theta + mth, sensors[i, 7], int(sensors[i, 8]), 2.0 * sensors[i, 5] + 1.0
+            )
+            r, flag = beam_reading(sensors, i, d, key, counter)
         base = READINGS_AT + READING_FIELDS * i
         obs[base] = r
         obs[base + 1] = angle

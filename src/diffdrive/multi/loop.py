@@ -1,0 +1,599 @@
+"""The compiled loop of a team world: several robots, each a moving disc to the others.
+
+Every robot has the single-robot loop's state and parameter layouts (:mod:`diffdrive.sim.kernel`)
+and goes through the same compiled pieces (odometry sample, command, plant step, goal check,
+record); what is new is the order across robots and what they see of each other. Per plant
+step ``k``:
+
+1. at a control sample, a snapshot of every robot's pose and held command is taken; then
+   each robot still running senses (the world and the other robots' discs, found through
+   the sample grid), gets its team block (leader, nearest neighbours) from the snapshot,
+   and runs its law. Nothing a robot reads was written in this sample, so the order the
+   robots are computed in does not matter;
+2. rows are recorded (every ``record_every`` steps), then every running robot takes its
+   plant step;
+3. the step grid is rebuilt and every running robot's clearance to the world and to the
+   other robots' discs (stopped ones included) is found; only then are the statuses set
+   (collided with the world; collided with a robot when ``on_collision`` is ``stop`` — both
+   robots stop —, otherwise the contact is logged; goal reached).
+
+A robot that has stopped (goal, collision) stays where it is as a disc. A team of one runs
+exactly the single-robot loop's arithmetic (the tests compare the bits).
+
+Two uniform grids (:mod:`diffdrive.multi.grid`) index the robots: one rebuilt every step with
+cells of the largest collision distance, for the contacts; one rebuilt at each sample with
+cells of the largest sensing or neighbour reach. Each query visits at most 3 x 3 cells.
+
+Laws: up to :data:`LAW_SLOTS` different laws share one world; the loop is compiled once per
+tuple of laws (:func:`team_loop`), each bound as a global ``law_step0`` .. as in the
+single-robot loop, and a robot picks its slot by index.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from typing import Any, NamedTuple
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+from .._jit import NO_ALLOC, NO_REFCOUNT
+from ..observation import (
+    FLAG_NONE,
+    FLAG_VALID,
+    N_READINGS_AT,
+    OBS_HEADER,
+    READING_FIELDS,
+    READINGS_AT,
+)
+from ..sim import kernel as K
+from ..sim.kernel import (
+    check_goal,
+    feedback_pose,
+    fill_header,
+    finish,
+    init_state,
+    no_clearance,
+    note_mode,
+    null_step,
+    plant_step,
+    record_row,
+    sample_odometry,
+    set_command,
+    world_clearance,
+)
+from ..sim.sensing import T_NEAREST, _min_ray, beam_reading
+from ..world.queries import world_distance_kernel
+from ..world.world import WorldArrays
+from .block import (
+    MAX_NEIGHBOURS,
+    NEIGHBOUR_FIELDS,
+    T_HAS_LEADER,
+    T_ID,
+    T_LEADER,
+    T_N,
+    T_NEIGHBOURS,
+    T_OMEGA,
+    T_RADIUS,
+    T_V,
+)
+from .grid import grid_build, grid_query
+
+__all__ = ["LAW_SLOTS", "WATCH", "TeamLoop", "team_loop"]
+
+#: Most different laws in one world.
+LAW_SLOTS = 4
+#: Gaps [m] up to which another robot is checked every plant step (farther ones, within a
+#: robot's reach, at every control sample): contacts and small gaps at the plant rate.
+WATCH = 0.25
+_OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy", **NO_REFCOUNT}
+
+# the copies' bindings (see ``team_loop``)
+law_step0 = null_step
+law_step1 = null_step
+law_step2 = null_step
+law_step3 = null_step
+team_clearance = world_clearance
+
+
+@njit(cache=True, inline="always", **NO_ALLOC)
+def _ray_disc(
+    ox: float, oy: float, dx: float, dy: float, cx: float, cy: float, r: float
+) -> float:  # pragma: no cover - compiled
+    """Distance along the unit ray ``(ox, oy) + t (dx, dy)`` to the disc ``(c, r)``."""
+    qx, qy = ox - cx, oy - cy
+    q = qx * qx + qy * qy - r * r
+    if q <= 0.0:
+        return 0.0
+    b = qx * dx + qy * dy
+    if b >= 0.0:
+        return math.inf
+    disc = b * b - q
+    if disc < 0.0:
+        return math.inf
+    return -b - math.sqrt(disc)
+
+
+@njit(cache=True, **NO_ALLOC)
+def team_sense(
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    n: int,
+    x: float,
+    y: float,
+    theta: float,
+    key: np.uint64,
+    counter: int,
+    block: NDArray[np.float64],
+    snap: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    near: NDArray[np.int64],
+    m: int,
+) -> None:  # pragma: no cover - compiled
+    """``sense_all`` with the discs of robots ``near[:m]`` (centres ``snap``) in the world.
+
+    Each beam's true distance is the least of the world's and the discs'; the noise, ADC and
+    dropout are then the single-robot sensors' own (:func:`~diffdrive.sim.sensing.beam_reading`).
+    """
+    block[N_READINGS_AT] = n
+    c, s = math.cos(theta), math.sin(theta)
+    for i in range(n):
+        kind = int(sensors[i, 0])
+        mx, my, mth = sensors[i, 1], sensors[i, 2], sensors[i, 3]
+        ox = x + c * mx - s * my
+        oy = y + s * mx + c * my
+        r, angle, flag = math.inf, mth, FLAG_NONE
+        if kind == T_NEAREST:
+            d, px, py = world_distance_kernel(w, ox, oy)
+            for q in range(m):
+                j = near[q]
+                ex, ey = snap[j, 0] - ox, snap[j, 1] - oy
+                dc = math.sqrt(ex * ex + ey * ey)
+                dj = max(0.0, dc - radii[j])
+                if dj < d:
+                    d = dj
+                    if dc > 0.0:
+                        px, py = ox + ex * dj / dc, oy + ey * dj / dc
+                    else:
+                        px, py = ox, oy
+            if d <= sensors[i, 5]:
+                r = d
+                angle = math.atan2(py - oy, px - ox) - theta
+                flag = FLAG_VALID
+        else:
+            half, rays = sensors[i, 7], int(sensors[i, 8])
+            heading = theta + mth
+            d = _min_ray(w, ox, oy, heading, half, rays, 2.0 * sensors[i, 5] + 1.0)
+            for jr in range(rays):
+                off = 0.0 if rays == 1 else -half + 2.0 * half * jr / (rays - 1)
+                dx, dy = math.cos(heading + off), math.sin(heading + off)
+                for q in range(m):
+                    j = near[q]
+                    dj = _ray_disc(ox, oy, dx, dy, snap[j, 0], snap[j, 1], radii[j])
+                    if dj < d:
+                        d = dj
+            r, flag = beam_reading(sensors, i, d, key, counter)
+        base = READINGS_AT + READING_FIELDS * i
+        block[base] = r
+        block[base + 1] = angle
+        block[base + 2] = mx
+        block[base + 3] = my
+        block[base + 4] = flag
+
+
+@njit(cache=True, **NO_ALLOC)
+def fill_team(
+    team: NDArray[np.float64],
+    i: int,
+    leader: int,
+    snap: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    recip: NDArray[np.float64],
+    near: NDArray[np.int64],
+    m: int,
+    neighbour_range: float,
+    nd: NDArray[np.float64],
+    ni: NDArray[np.int64],
+) -> None:  # pragma: no cover - compiled
+    """Write robot ``i``'s team block (``team`` starts at ``team_at``) from the snapshot."""
+    team[T_ID] = i
+    team[T_RADIUS] = radii[i]
+    team[T_V] = snap[i, 3]
+    team[T_OMEGA] = snap[i, 4]
+    if leader >= 0:
+        team[T_HAS_LEADER] = 1.0
+        for f in range(5):
+            team[T_LEADER + f] = snap[leader, f]
+    else:
+        team[T_HAS_LEADER] = 0.0
+    # the nearest MAX_NEIGHBOURS within range, nearest first (ties by index: stable)
+    count = 0
+    r2 = neighbour_range * neighbour_range
+    for q in range(m):
+        j = near[q]
+        ex, ey = snap[j, 0] - snap[i, 0], snap[j, 1] - snap[i, 1]
+        d2 = ex * ex + ey * ey
+        if d2 > r2:
+            continue
+        if count < MAX_NEIGHBOURS:
+            pos = count
+            count += 1
+        elif d2 < nd[count - 1] or (d2 == nd[count - 1] and j < ni[count - 1]):
+            pos = count - 1
+        else:
+            continue
+        while pos > 0 and (nd[pos - 1] > d2 or (nd[pos - 1] == d2 and ni[pos - 1] > j)):
+            nd[pos] = nd[pos - 1]
+            ni[pos] = ni[pos - 1]
+            pos -= 1
+        nd[pos] = d2
+        ni[pos] = j
+    team[T_N] = count
+    for q in range(count):
+        j = ni[q]
+        b = T_NEIGHBOURS + NEIGHBOUR_FIELDS * q
+        for f in range(5):
+            team[b + f] = snap[j, f]
+        team[b + 5] = radii[j]
+        team[b + 6] = recip[j] if snap[j, 5] != 0.0 else 0.0
+
+
+@njit(cache=True, inline="always", **NO_REFCOUNT)
+def _law(
+    slot: int,
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    dt: float,
+) -> tuple[float, float, int]:  # pragma: no cover - compiled
+    if slot == 0:
+        return law_step0(cparams, cstate, obs, dt)
+    if slot == 1:
+        return law_step1(cparams, cstate, obs, dt)
+    if slot == 2:
+        return law_step2(cparams, cstate, obs, dt)
+    return law_step3(cparams, cstate, obs, dt)
+
+
+@njit(**_OPTIONS)
+def run_world(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    slots: NDArray[np.int64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    keys: NDArray[np.uint64],
+    leaders: NDArray[np.int64],
+    recip: NDArray[np.float64],
+    sensors: NDArray[np.float64],
+    n_sensors: NDArray[np.int64],
+    reach: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    record_every: int,
+    stop_on_contact: int,
+    neighbour_range: float,
+    w: WorldArrays,
+    obs: NDArray[np.float64],
+    rec: NDArray[np.float64],
+    rows: NDArray[np.int64],
+    events: NDArray[np.float64],
+    contacts: NDArray[np.float64],
+    counts: NDArray[np.int64],
+    robot_clearance: NDArray[np.float64],
+    scratch: NDArray[np.float64],
+    iscratch: NDArray[np.int64],
+    grid_c: NDArray[np.int64],
+    grid_s: NDArray[np.int64],
+    h: NDArray[np.float64],
+) -> None:  # pragma: no cover - compiled
+    """Run one team world from rest to the end (see the module docstring).
+
+    ``scratch`` is ``(N + 1, 12)`` floats: in rows ``< N``, columns 0..5 the sample snapshot
+    ``x, y, theta, v, omega, running``, 6..7 the positions of the step grid, 8 the step's
+    clearance, 9 the radius, 10..11 the positions a step before; row ``N`` the neighbour
+    sort's distances. ``iscratch`` is ``(3, max(N, MAX_NEIGHBOURS))`` int64: row 0 the robot
+    a step's contact is with (-1 none), 1 a query's output, 2 the neighbour sort's indices.
+    ``grid_c`` / ``grid_s`` are each ``4 N + B + 1`` int64: cells (2 N), bucket, start,
+    items. ``h`` holds the two
+    cell sizes. ``counts[0]`` counts contacts (logged in ``contacts`` as ``(t, i, j)``).
+    """
+    n = st.shape[0]
+    dt = p[0, K.P_DT]
+    nb = grid_c.shape[0] - 4 * n - 1
+    snap = scratch[:n, 0:6]
+    pos = scratch[:n, 6:8]
+    clr = scratch[:n, 8]
+    radii = scratch[:n, 9]
+    prev = scratch[:n, 10:12]
+    nd = scratch[n, 0:MAX_NEIGHBOURS]
+    other = iscratch[0]
+    near = iscratch[1]
+    ni = iscratch[2]
+    c_cells = grid_c[0 : 2 * n].reshape((n, 2))
+    c_bucket = grid_c[2 * n : 3 * n]
+    c_start = grid_c[3 * n : 3 * n + nb + 1]
+    c_items = grid_c[3 * n + nb + 1 : 4 * n + nb + 1]
+    s_cells = grid_s[0 : 2 * n].reshape((n, 2))
+    s_bucket = grid_s[2 * n : 3 * n]
+    s_start = grid_s[3 * n : 3 * n + nb + 1]
+    s_items = grid_s[3 * n + nb + 1 : 4 * n + nb + 1]
+    rmax = 0.0
+    for i in range(n):
+        init_state(st[i], starts[i])
+        obs[i, OBS_HEADER] = 0.0
+        cstate[i, :] = 0.0
+        rows[i] = 0
+        radii[i] = p[i, K.P_RADIUS]
+        rmax = max(rmax, radii[i])
+        robot_clearance[i] = math.inf
+        pos[i, 0] = st[i, K.S_X]
+        pos[i, 1] = st[i, K.S_Y]
+    nd[:] = 0.0
+    counts[0] = 0
+    k = 0
+    running = n
+    next_record = 0
+    while k < n_steps and running > 0:
+        if control_every == 1 or k % control_every == 0:
+            for i in range(n):
+                snap[i, 0] = st[i, K.S_X]
+                snap[i, 1] = st[i, K.S_Y]
+                snap[i, 2] = st[i, K.S_TH]
+                on = st[i, K.S_STATUS] == K.STATUS_RUNNING
+                snap[i, 3] = st[i, K.S_V] if on else 0.0
+                snap[i, 4] = st[i, K.S_OM] if on else 0.0
+                snap[i, 5] = 1.0 if on else 0.0
+            grid_build(snap, h[1], s_cells, s_bucket, s_start, s_items)
+            for i in range(n):
+                if st[i, K.S_STATUS] != K.STATUS_RUNNING:
+                    continue
+                m = grid_query(
+                    snap, h[1], s_cells, s_start, s_items, snap[i, 0], snap[i, 1], reach[i], i, near
+                )
+                gap = math.inf
+                for q in range(m):
+                    j = near[q]
+                    ex, ey = snap[j, 0] - snap[i, 0], snap[j, 1] - snap[i, 1]
+                    gap = min(gap, math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j])
+                if gap < robot_clearance[i]:
+                    robot_clearance[i] = gap
+                if gap < st[i, K.S_MINCLR]:
+                    st[i, K.S_MINCLR] = gap
+                o = obs[i]
+                block = o[OBS_HEADER:]
+                ns = n_sensors[i]
+                if ns > 0:
+                    team_sense(
+                        w,
+                        sensors[i],
+                        ns,
+                        st[i, K.S_X],
+                        st[i, K.S_Y],
+                        st[i, K.S_TH],
+                        keys[i],
+                        K.SENSE_COUNTER + k * 128,
+                        block,
+                        snap,
+                        radii,
+                        near,
+                        m,
+                    )
+                sample_odometry(st[i], p[i])
+                x, y, th = feedback_pose(st[i], p[i])
+                fill_header(o, k * dt, x, y, th, goals[i])
+                at = OBS_HEADER + READINGS_AT + READING_FIELDS * int(o[OBS_HEADER])
+                fill_team(
+                    o[at:], i, leaders[i], snap, radii, recip, near, m, neighbour_range, nd, ni
+                )
+                v, om, mode = _law(slots[i], cparams[i], cstate[i], o, dt * control_every)
+                set_command(st[i], p[i], v, om)
+                note_mode(st[i], events[i], k * dt, float(mode))
+        if k == next_record:
+            next_record += record_every
+            for i in range(n):
+                if st[i, K.S_STATUS] == K.STATUS_RUNNING and rows[i] < rec.shape[1]:
+                    record_row(st[i], rec[i], rows[i], obs[i])
+                    rows[i] += 1
+        for i in range(n):
+            if st[i, K.S_STATUS] == K.STATUS_RUNNING:
+                plant_step(st[i], p[i], k, keys[i])
+        k += 1
+        for i in range(n):
+            prev[i, 0] = pos[i, 0]
+            prev[i, 1] = pos[i, 1]
+            pos[i, 0] = st[i, K.S_X]
+            pos[i, 1] = st[i, K.S_Y]
+        if n > 1:
+            grid_build(pos, h[0], c_cells, c_bucket, c_start, c_items)
+        # clearances first, for every robot; statuses after, so the order does not matter
+        for i in range(n):
+            other[i] = -1
+            if st[i, K.S_STATUS] != K.STATUS_RUNNING:
+                continue
+            x, y = pos[i, 0], pos[i, 1]
+            c = team_clearance(w, x, y) - radii[i]
+            if n > 1:
+                m = grid_query(pos, h[0], c_cells, c_start, c_items, x, y, radii[i] + rmax, i, near)
+                best = math.inf
+                for q in range(m):
+                    j = near[q]
+                    ex, ey = pos[j, 0] - x, pos[j, 1] - y
+                    gap = math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j]
+                    if gap < best:
+                        best = gap
+                        if gap <= 0.0:
+                            other[i] = j
+                    if gap <= 0.0 and (j > i or st[j, K.S_STATUS] != K.STATUS_RUNNING):
+                        # the pair's contact is logged once, by its lower running index,
+                        # at the step it starts
+                        fx, fy = prev[j, 0] - prev[i, 0], prev[j, 1] - prev[i, 1]
+                        if math.sqrt(fx * fx + fy * fy) - radii[i] - radii[j] > 0.0:
+                            _log_contact(contacts, counts, k * dt, i, j)
+                if best < robot_clearance[i]:
+                    robot_clearance[i] = best
+                if best < c:
+                    c = best
+            clr[i] = c
+        for i in range(n):
+            if st[i, K.S_STATUS] != K.STATUS_RUNNING:
+                continue
+            c = clr[i]
+            if c < st[i, K.S_MINCLR]:
+                st[i, K.S_MINCLR] = c
+            if c <= 0.0 and (other[i] < 0 or stop_on_contact != 0):
+                st[i, K.S_STATUS] = K.STATUS_COLLIDED
+                running -= 1
+                continue
+            reached = check_goal(st[i], p[i], goals[i])
+            if st[i, K.S_STATUS] != K.STATUS_RUNNING:
+                running -= 1
+                continue
+            if reached and p[i, K.P_STOP] != 0.0:
+                st[i, K.S_STATUS] = K.STATUS_GOAL
+                running -= 1
+    for i in range(n):
+        rows[i] = finish(st[i], n_steps, k, rec[i], rows[i], obs[i])
+
+
+@njit(cache=True, **NO_ALLOC)
+def _log_contact(
+    contacts: NDArray[np.float64], counts: NDArray[np.int64], t: float, i: int, j: int
+) -> None:  # pragma: no cover - compiled
+    """Log the start of the contact of robots ``i`` and ``j`` at ``t`` [s]."""
+    c = counts[0]
+    if c < contacts.shape[0]:
+        contacts[c, 0] = t
+        contacts[c, 1] = min(i, j)
+        contacts[c, 2] = max(i, j)
+    counts[0] = c + 1
+
+
+@njit(parallel=True, **_OPTIONS)
+def run_worlds(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    slots: NDArray[np.int64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    keys: NDArray[np.uint64],
+    leaders: NDArray[np.int64],
+    recip: NDArray[np.float64],
+    sensors: NDArray[np.float64],
+    n_sensors: NDArray[np.int64],
+    reach: NDArray[np.float64],
+    n_steps: int,
+    control_every: int,
+    record_every: int,
+    stop_on_contact: int,
+    neighbour_range: float,
+    w: WorldArrays,
+    obs: NDArray[np.float64],
+    rec: NDArray[np.float64],
+    rows: NDArray[np.int64],
+    events: NDArray[np.float64],
+    contacts: NDArray[np.float64],
+    counts: NDArray[np.int64],
+    robot_clearance: NDArray[np.float64],
+    scratch: NDArray[np.float64],
+    iscratch: NDArray[np.int64],
+    grid_c: NDArray[np.int64],
+    grid_s: NDArray[np.int64],
+    h: NDArray[np.float64],
+) -> None:  # pragma: no cover - compiled
+    """Run a batch of team worlds in parallel (a leading world axis on all but ``w``)."""
+    for b in prange(st.shape[0]):
+        run_world(
+            st[b],
+            p[b],
+            slots[b],
+            cparams[b],
+            cstate[b],
+            goals[b],
+            starts[b],
+            keys[b],
+            leaders[b],
+            recip[b],
+            sensors[b],
+            n_sensors[b],
+            reach[b],
+            n_steps,
+            control_every,
+            record_every,
+            stop_on_contact,
+            neighbour_range,
+            w,
+            obs[b],
+            rec[b],
+            rows[b],
+            events[b],
+            contacts[b],
+            counts[b],
+            robot_clearance[b],
+            scratch[b],
+            iscratch[b],
+            grid_c[b],
+            grid_s[b],
+            h[b],
+        )
+
+
+class TeamLoop(NamedTuple):
+    """The team loop compiled for one tuple of laws."""
+
+    run_world: Any
+    run_worlds: Any
+
+
+_COPIES: dict[tuple[Any, ...], TeamLoop] = {}
+_NAMES: dict[str, dict[str, Any]] = {
+    "team_sense": {"cache": True, **NO_ALLOC},
+    "_law": {"cache": True, "inline": "always", "error_model": "numpy", **NO_REFCOUNT},
+    "run_world": _OPTIONS,
+    "run_worlds": {"parallel": True, **_OPTIONS},
+}
+
+
+def team_loop(steps: tuple[Any, ...], world: bool) -> TeamLoop:
+    """The team loop compiled for the law steps ``steps`` (at most :data:`LAW_SLOTS`).
+
+    As :func:`diffdrive.sim.kernel.specialised`: the same code with its own globals, cached
+    under a name made of the laws' qualified names and source hashes.
+    """
+    if not 1 <= len(steps) <= LAW_SLOTS:
+        raise ValueError(f"a team world runs 1 to {LAW_SLOTS} different laws, got {len(steps)}")
+    key = (*steps, world)
+    hit = _COPIES.get(key)
+    if hit is not None:
+        return hit
+    parts = []
+    for step in steps:
+        py = step.py_func
+        parts.append(
+            f"{py.__module__}.{py.__qualname__}".replace(".", "_").replace("<", "").replace(">", "")
+            + "_"
+            + K._source_tag(py)
+        )
+    tag = "__".join(parts) + ("_w" if world else "_n")
+    g = dict(globals())
+    for s in range(LAW_SLOTS):
+        g[f"law_step{s}"] = steps[s] if s < len(steps) else null_step
+    g["team_clearance"] = world_clearance if world else no_clearance
+    made: dict[str, Any] = {}
+    for name, options in _NAMES.items():
+        original = globals()[name]
+        fn = types.FunctionType(original.py_func.__code__, g, name)
+        fn.__qualname__ = f"{name}__{tag}"
+        fn.__doc__ = original.py_func.__doc__
+        dispatcher = njit(**options)(fn)
+        g[name] = dispatcher
+        made[name] = dispatcher
+    out = TeamLoop(made["run_world"], made["run_worlds"])
+    _COPIES[key] = out
+    return out
