@@ -1,0 +1,238 @@
+"""Several robots in one world: cost per robot-step at 1, 10, 100 and 1,000 robots.
+
+Every robot runs reciprocal avoidance (``orca``) with a ring of eight Sharp IR sensors
+(one ray each, which see the walls and the other robots), in a walled room whose area
+grows with the number of robots (one robot per 0.36 m^2, on a lattice 0.6 m apart), every
+robot driving to the lattice point 1 m to its east, so the density, and so the work per
+robot, stays the same at every size. Kinematic model, dt = 10 ms; the controller, its
+sensing and team block run at every plant step (``control_period = dt``: the same work a
+step as IR-SIM, which senses and decides every step) and, in a second column, every fifth
+step (50 ms, the packaged team scenarios' sample). One world, ``simulate_team``,
+``record=False``; best of the rounds after a warm-up run (compilation excluded). The growth
+exponent is the slope of log(cost per robot-step) against log(N) from 10 to 1,000 robots.
+
+IR-SIM (``pip install ir-sim``, the ``bench`` extra): the same number of diff-drive robots
+in one IR-SIM world with the ``dash`` behaviour (straight to the goal) and an 8-beam
+``lidar2d`` each, ``env.step()`` timed per robot-step, side by side in the same process.
+
+Usage: ``python bench/bench_multi.py [--write] [--rounds R] [--steps S]``; ``--write``
+records the ``bench_multi`` section of ``bench/RESULTS.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import math
+import os
+import platform
+import sys
+import time
+from typing import Any
+
+import numpy as np
+from results import write_section
+
+from diffdrive.multi import Team, simulate_team
+from diffdrive.registry import make_controller
+from diffdrive.sensors import Ring, SharpGP2Y0A02
+from diffdrive.sim import Scenario, SimConfig
+
+SIZES = (1, 10, 100, 1000)
+SPACING = 0.6  # lattice pitch [m]
+TARGET = 1_000_000  # robot-steps/s at 100 robots
+TARGET_IRSIM = 100.0  # x IR-SIM's dash run at 100 robots
+
+
+def _lattice(n: int) -> tuple[list[tuple[float, float]], tuple[float, ...]]:
+    side = math.ceil(math.sqrt(n))
+    pts = [(SPACING * (i % side), SPACING * (i // side)) for i in range(n)]
+    w = SPACING * side
+    return pts, (-0.5, -0.5, w + 1.0, w)
+
+
+def team_of(n: int, steps: int, control_every: int) -> Team:
+    pts, bounds = _lattice(n)
+    dt = 0.01
+    sim = SimConfig(
+        dt=dt, duration=steps * dt, control_period=dt * control_every, stop_at_goal=False
+    )
+    law = make_controller("orca", d=0.03, u_max=0.1, k_goal=0.5, tau=3.0)
+    ring = (Ring(count=8, sensor=SharpGP2Y0A02(noise_std=0.0)),)
+    members = tuple(
+        Scenario(
+            law,
+            start=(x, y, 0.0),
+            goal=(x + 1.0, y),
+            sim=sim,
+            bounds=bounds,
+            sensors=ring,
+        )
+        for x, y in pts
+    )
+    return Team(members)
+
+
+def time_team(n: int, steps: int, control_every: int, rounds: int) -> dict[str, float]:
+    team = team_of(n, steps, control_every)
+    simulate_team(team_of(min(n, 4), 10, control_every), record=False)  # compile
+    best, best_cpu = math.inf, math.inf
+    for _ in range(rounds):
+        c0 = time.process_time()
+        t0 = time.perf_counter()
+        simulate_team(team, record=False)
+        best = min(best, time.perf_counter() - t0)
+        best_cpu = min(best_cpu, time.process_time() - c0)
+    work = n * steps
+    return {"rate": work / best, "ns": best / work * 1e9, "cpu_ns": best_cpu / work * 1e9}
+
+
+def _irsim_world(n: int) -> str:
+    import yaml
+
+    pts, bounds = _lattice(n)
+    robots = [
+        {
+            "kinematics": {"name": "diff"},
+            "shape": {"name": "circle", "radius": 0.0595},
+            "state": [x - bounds[0], y - bounds[1], 0.0],
+            "goal": [x + 1.0 - bounds[0], y - bounds[1], 0.0],
+            "vel_max": [0.1, 3.0],
+            "behavior": {"name": "dash"},
+            "sensors": [
+                {
+                    "type": "lidar2d",
+                    "range_min": 0.2,
+                    "range_max": 1.5,
+                    "angle_range": 2 * math.pi * 7 / 8,
+                    "number": 8,
+                }
+            ],
+        }
+        for x, y in pts
+    ]
+    world = {
+        "world": {
+            "height": bounds[3] - bounds[1],
+            "width": bounds[2] - bounds[0],
+            "step_time": 0.01,
+            "collision_mode": "stop",
+        },
+        "robot": robots,
+    }
+    path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"bench_multi_irsim_{n}.yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump(world, f)
+    return path
+
+
+def time_irsim(n: int, steps: int, rounds: int) -> float | str:
+    """IR-SIM's robot-steps/s for ``n`` dash robots, or why there is none."""
+    try:
+        import irsim
+    except ImportError:
+        return "not installed"
+    try:
+        env = irsim.make(_irsim_world(n), display=False, headless=True, log_level="ERROR")
+        env.step()
+        best = math.inf
+        for _ in range(rounds):
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                env.step()
+            best = min(best, time.perf_counter() - t0)
+        env.end(0) if hasattr(env, "end") else None
+        return n * steps / best
+    except Exception as exc:  # a third-party simulator: report what it said
+        return f"failed: {type(exc).__name__}: {str(exc)[:80]}"
+
+
+def _fmt(v: Any, digits: int = 0) -> str:
+    if isinstance(v, str):
+        return v
+    if v is None:
+        return "-"
+    return f"{v:,.{digits}f}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--write", action="store_true", help="record bench/RESULTS.md")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=1000, help="plant steps per run")
+    ap.add_argument("--irsim-steps", type=int, default=20)
+    args = ap.parse_args(argv)
+    load0 = os.getloadavg()
+    rows = []
+    for n in SIZES:
+        steps = max(50, args.steps * 10 // n) if n >= 1000 else args.steps
+        every = time_team(n, steps, 1, args.rounds if n < 1000 else 1)
+        fifth = time_team(n, steps, 5, args.rounds if n < 1000 else 1)
+        irs = time_irsim(n, args.irsim_steps, 1) if n <= 100 else None
+        rows.append((n, steps, every, fifth, irs))
+        print(n, steps, every, fifth, irs, flush=True)
+    load1 = os.getloadavg()
+    ns = {n: e["ns"] for n, _, e, _, _ in rows}
+    xs = np.log([n for n in SIZES if n >= 10])
+    ys = np.log([ns[n] for n in SIZES if n >= 10])
+    slope = float(np.polyfit(xs, ys, 1)[0])
+    ns5 = {n: f["ns"] for n, _, _, f, _ in rows}
+    slope5 = float(np.polyfit(xs, np.log([ns5[n] for n in SIZES if n >= 10]), 1)[0])
+    try:
+        import irsim
+
+        irv = getattr(irsim, "__version__", "installed")
+    except ImportError:
+        irv = "not installed"
+    import numba
+
+    lines = [
+        "## Several robots in one world (`bench/bench_multi.py`)",
+        "",
+        f"Machine: {platform.machine()}, `nproc` = {os.cpu_count()} (numba threads: "
+        f"{numba.get_num_threads()}); Python {platform.python_version()}, numba "
+        f"{numba.__version__}, numpy {np.__version__}, IR-SIM {irv}. Date: "
+        f"{_dt.datetime.now(_dt.UTC):%Y-%m-%d %H:%M} UTC. Load average at the start: "
+        f"{load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, at the end: "
+        f"{load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}.",
+        "",
+        " ".join((__doc__ or "").split("\n\n")[1].split()),
+        "",
+        "| robots | steps | robot-steps/s (control every step) | ns / robot-step | CPU ns | "
+        "robot-steps/s (control every 5th) | ns / robot-step | IR-SIM dash [robot-steps/s] "
+        "| ours / IR-SIM |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    verdict_rate = verdict_irsim = "-"
+    for n, steps, e, f, irs in rows:
+        ratio = e["rate"] / irs if isinstance(irs, float) else None
+        lines.append(
+            f"| {n:,} | {steps:,} | {_fmt(e['rate'])} | {_fmt(e['ns'])} | {_fmt(e['cpu_ns'])} | "
+            f"{_fmt(f['rate'])} | {_fmt(f['ns'])} | {_fmt(irs)} | "
+            f"{'-' if ratio is None else f'{ratio:,.0f}x'} |"
+        )
+        if n == 100:
+            verdict_rate = "pass" if e["rate"] >= TARGET else "FAIL"
+            if ratio is not None:
+                verdict_irsim = "pass" if ratio >= TARGET_IRSIM else "FAIL"
+            elif isinstance(irs, str):
+                verdict_irsim = f"IR-SIM {irs}"
+    lines += [
+        "",
+        f"Growth exponent of the cost per robot-step from 10 to 1,000 robots: {slope:.3f} "
+        f"(control every step), {slope5:.3f} (every 5th); a cost growing like log N would "
+        f"give about {1 / math.log(100):.2f} over this range, constant 0.",
+        "",
+        f"100 robots in one world, control every step: {_fmt(rows[2][2]['rate'])} robot-steps/s"
+        f" (target >= {TARGET:,}): {verdict_rate}; against IR-SIM's dash run: {verdict_irsim} "
+        f"(target >= {TARGET_IRSIM:.0f}x).",
+    ]
+    text = "\n".join(lines)
+    print(text)
+    if args.write:
+        write_section("bench_multi", text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
