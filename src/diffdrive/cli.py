@@ -236,6 +236,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     if args.out:
         _check_out(Path(args.out))
+    from .scenarios.team import is_team_source
+
+    if is_team_source(args.scenario):  # several robots in one world
+        return _run_team(args)
     scenarios = load_scenarios(args.scenario, args.set or [])
     base_name = scenarios[0].name.split("[", 1)[0]
     out = _check_out(Path(args.out) if args.out else _default_out(base_name))
@@ -308,6 +312,43 @@ def cmd_run(args: argparse.Namespace) -> int:
     return _status_exit([t.status for t in trajs])
 
 
+def _run_team(args: argparse.Namespace) -> int:
+    """``diffdrive run`` of a file with a ``robots:`` list: per-robot CSVs, team summary."""
+    from .multi import simulate_team
+    from .multi.output import write_team_run
+    from .scenarios.team import load_team
+
+    team = load_team(args.scenario, args.set or [])
+    out = _check_out(Path(args.out) if args.out else _default_out(team.name))
+    with _run_progress(not args.quiet and sys.stderr.isatty(), f"running {team.name}"):
+        result = simulate_team(team)
+    written = write_team_run(result, out, plot=not args.no_plot)
+    summary = result.summary()
+    if args.json:
+        sys.stdout.write(strict_json(summary))
+    elif not args.quiet:
+        from rich.markup import escape
+        from rich.table import Table
+
+        keys = ("status", "time_to_goal", "final_distance", "path_length", "robot_clearance")
+        table = Table(title=escape(team.name))
+        table.add_column("robot")
+        for key in keys:
+            table.add_column(key)
+        for name, row in summary["per_robot"].items():
+            table.add_row(escape(name), *(_fmt(row[k]) for k in keys))
+        con = _console()
+        con.print(table)
+        con.print(
+            f"team: all reached {summary['all_reached']}, first arrival "
+            f"{_fmt(summary['first_arrival'])} s, last {_fmt(summary['last_arrival'])} s, "
+            f"closest approach {_fmt(summary['closest_approach'])} m, "
+            f"contacts {summary['contacts']}"
+        )
+        con.print(f"wrote {len(written)} files under {escape(str(out))}")
+    return _status_exit([t.status for t in result.trajectories])
+
+
 def _budget(source: str, scenarios: Any) -> Any:
     """The recording's memory estimate; too large is bad input naming the file."""
     from .params import ParameterError
@@ -334,8 +375,14 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
     import warnings
 
     from .scenarios import list_packaged, load_scenarios
+    from .scenarios.team import list_teams, load_team
 
     lines = []
+    for name in list_teams():  # several robots in one world
+        team = load_team(name)
+        first = " ".join(team.description.split())
+        first = re.split(r" \(|: |\. ", first, maxsplit=1)[0]
+        lines.append(f"{name}\tteam of {team.size}\t1 run\t{first[:80]}")
     for name in list_packaged():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # listing is not running
@@ -508,7 +555,22 @@ def cmd_hil(args: argparse.Namespace) -> int:
 def cmd_animate(args: argparse.Namespace) -> int:
     """Animate a scenario's run into a GIF (or an MP4 with ffmpeg)."""
     from .plotting.animate import animate
+    from .scenarios.team import is_team_source
 
+    if is_team_source(args.scenario):  # several robots: each in its own colour and trail
+        from .plotting.team import animate_team
+        from .scenarios.team import load_team
+
+        team = load_team(args.scenario, args.set or [])
+        out = (
+            _check_out(Path(args.out), folder=False)
+            if args.out
+            else _check_out(_default_out(team.name)) / "animation.gif"
+        )
+        path = animate_team(team, out, fps=args.fps, max_frames=args.max_frames)
+        if not args.quiet:
+            print(f"wrote {path}")
+        return EXIT_OK
     if args.out:
         out = _check_out(Path(args.out), folder=False)
     else:

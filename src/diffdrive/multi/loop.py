@@ -418,7 +418,9 @@ def run_world(
             x, y = pos[i, 0], pos[i, 1]
             c = team_clearance(w, x, y) - radii[i]
             if n > 1:
-                m = grid_query(pos, h[0], c_cells, c_start, c_items, x, y, radii[i] + rmax, i, near)
+                m = grid_query(
+                    pos, h[0], c_cells, c_start, c_items, x, y, radii[i] + rmax + WATCH, i, near
+                )
                 best = math.inf
                 for q in range(m):
                     j = near[q]

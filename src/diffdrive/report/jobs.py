@@ -266,6 +266,7 @@ JOB_MODULES: tuple[str, ...] = (
     "diffdrive.report.ch4",
     "diffdrive.report.ch5",
     "diffdrive.report.ch6",
+    "diffdrive.report.ch6_team",
 )
 
 

@@ -31,7 +31,13 @@ from typing import Any
 
 from ..params import ParameterError, did_you_mean
 from .guard import GuardError, check_name, short
-from .loader import ScenarioError, _read_yaml, parse_scenario, resolve_scenario
+from .loader import (
+    ScenarioError,
+    _read_yaml,
+    apply_overrides,
+    parse_scenario,
+    resolve_scenario,
+)
 
 __all__ = [
     "ENTRY_KEYS",
@@ -232,10 +238,13 @@ def is_team_source(name_or_path: str) -> bool:
         return False
 
 
-def load_team(name_or_path: str) -> Any:
+def load_team(name_or_path: str, overrides: list[str] | None = None) -> Any:
     """Load a scenario file or packaged name as a :class:`~diffdrive.multi.Team`.
 
     A file with a ``robots`` list gives its robots; a single-robot file a team of one.
+    ``overrides`` are ``key.path=value`` settings applied before the checks, as for a lone
+    robot's file; they reach the top-level keys and the defaults (``controller.k_goal=1``),
+    not the entries of the ``robots`` list.
 
     Examples
     --------
@@ -244,4 +253,7 @@ def load_team(name_or_path: str) -> Any:
     (4, 'south-west')
     """
     source, text = _resolve(name_or_path)
-    return parse_team(_read_yaml(text, source), source)
+    data = _read_yaml(text, source)
+    if overrides:
+        data = apply_overrides(data, overrides, source)
+    return parse_team(data, source)
