@@ -47,6 +47,13 @@ the disc ``|u| <= u_max``: an incremental 2-D linear program; when the half-plan
 nothing, the velocity that violates the worst of them least (bisection on that violation).
 If both robots choose inside their half-planes, the two discs do not meet within
 ``tau`` (the published guarantee, checked in the tests against the closed form).
+
+Two additions of ours: while others are listed, the preferred velocity is turned by
+``keep_right`` clockwise, which breaks the symmetric deadlocks plain ORCA keeps (four robots
+swapping corners otherwise stop facing each other in the middle); and every range reading
+that is not one of the listed robots adds the half-plane ``u . e <= (gap / tau_obstacle)``
+towards its point (``e`` the unit vector to it, ``gap`` its distance less the radius), so the
+walls the sensors see are kept off too (u = 0 always satisfies these).
 """
 
 from __future__ import annotations

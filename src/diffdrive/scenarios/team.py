@@ -77,6 +77,11 @@ def is_team_data(data: Any) -> bool:
     return isinstance(data, Mapping) and "robots" in data
 
 
+def _key(key: Any) -> str:
+    """A key as it goes into a path: as written when short text, else shortened."""
+    return key if isinstance(key, str) and len(key) <= 40 else short(key, 40)
+
+
 def _fail(source: str, path: str, message: str) -> ScenarioError:
     return ScenarioError(f"{source}: {path}: {message}" if path else f"{source}: {message}")
 
@@ -97,7 +102,7 @@ def parse_team(data: Any, source: str = "<scenario>") -> Any:
         if key not in TEAM_KEYS:
             raise _fail(
                 source,
-                short(key, 40),
+                _key(key),
                 f"unknown top-level key of a file with robots{did_you_mean(str(key), TEAM_KEYS)}"
                 f"; allowed: {', '.join(TEAM_KEYS)}",
             )
@@ -130,7 +135,7 @@ def parse_team(data: Any, source: str = "<scenario>") -> Any:
         if key not in _TEAM_SETTINGS:
             raise _fail(
                 source,
-                f"team.{short(key, 40)}",
+                f"team.{_key(key)}",
                 f"unknown key{did_you_mean(str(key), _TEAM_SETTINGS)}; "
                 f"allowed: {', '.join(_TEAM_SETTINGS)}",
             )
@@ -154,7 +159,7 @@ def parse_team(data: Any, source: str = "<scenario>") -> Any:
             if key not in ENTRY_KEYS:
                 raise _fail(
                     source,
-                    f"{where}.{short(key, 40)}",
+                    f"{where}.{_key(key)}",
                     f"unknown key{did_you_mean(str(key), ENTRY_KEYS)}; "
                     f"allowed: {', '.join(ENTRY_KEYS)}",
                 )
