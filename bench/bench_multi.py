@@ -7,8 +7,10 @@ robot driving to the lattice point 1 m to its east, so the density, and so the w
 robot, stays the same at every size. Kinematic model, dt = 10 ms; the controller, its
 sensing and team block run at every plant step (``control_period = dt``: the same work a
 step as IR-SIM, which senses and decides every step) and, in a second column, every fifth
-step (50 ms, the packaged team scenarios' sample). One world, ``simulate_team``,
-``record=False``; best of the rounds after a warm-up run (compilation excluded). The growth
+step (50 ms, the packaged team scenarios' sample). One world, ``record=False``; the
+compiled loop alone (``diffdrive.multi.team.prepare``'s ``execute``: from rest to the end),
+best of the rounds after a warm-up run (compilation excluded), and, in "whole call", one
+``simulate_team`` with its packing and results in Python. The growth
 exponent is the slope of log(cost per robot-step) against log(N) from 10 to 1,000 robots.
 
 IR-SIM (``pip install ir-sim``, the ``bench`` extra): the same number of diff-drive robots
@@ -34,6 +36,7 @@ import numpy as np
 from results import write_section
 
 from diffdrive.multi import Team, simulate_team
+from diffdrive.multi.team import prepare
 from diffdrive.registry import make_controller
 from diffdrive.sensors import Ring, SharpGP2Y0A02
 from diffdrive.sim import Scenario, SimConfig
@@ -74,17 +77,27 @@ def team_of(n: int, steps: int, control_every: int) -> Team:
 
 
 def time_team(n: int, steps: int, control_every: int, rounds: int) -> dict[str, float]:
+    """The compiled loop alone (``prepare``'s ``execute``) and the whole ``simulate_team``."""
     team = team_of(n, steps, control_every)
-    simulate_team(team_of(min(n, 4), 10, control_every), record=False)  # compile
+    execute, _ = prepare([team], False)
+    execute()  # compiles on the first size
     best, best_cpu = math.inf, math.inf
     for _ in range(rounds):
         c0 = time.process_time()
         t0 = time.perf_counter()
-        simulate_team(team, record=False)
+        execute()
         best = min(best, time.perf_counter() - t0)
         best_cpu = min(best_cpu, time.process_time() - c0)
+    t0 = time.perf_counter()
+    simulate_team(team, record=False)
+    whole = time.perf_counter() - t0
     work = n * steps
-    return {"rate": work / best, "ns": best / work * 1e9, "cpu_ns": best_cpu / work * 1e9}
+    return {
+        "rate": work / best,
+        "ns": best / work * 1e9,
+        "cpu_ns": best_cpu / work * 1e9,
+        "whole_ns": whole / work * 1e9,
+    }
 
 
 def _irsim_world(n: int) -> str:
@@ -165,19 +178,19 @@ def main(argv: list[str] | None = None) -> int:
     load0 = os.getloadavg()
     rows = []
     for n in SIZES:
-        steps = max(50, args.steps * 10 // n) if n >= 1000 else args.steps
-        every = time_team(n, steps, 1, args.rounds if n < 1000 else 1)
-        fifth = time_team(n, steps, 5, args.rounds if n < 1000 else 1)
+        steps = args.steps
+        every = time_team(n, steps, 1, args.rounds)
+        fifth = time_team(n, steps, 5, args.rounds)
         irs = time_irsim(n, args.irsim_steps, 1) if n <= 100 else None
         rows.append((n, steps, every, fifth, irs))
         print(n, steps, every, fifth, irs, flush=True)
     load1 = os.getloadavg()
-    ns = {n: e["ns"] for n, _, e, _, _ in rows}
     xs = np.log([n for n in SIZES if n >= 10])
-    ys = np.log([ns[n] for n in SIZES if n >= 10])
-    slope = float(np.polyfit(xs, ys, 1)[0])
-    ns5 = {n: f["ns"] for n, _, _, f, _ in rows}
-    slope5 = float(np.polyfit(xs, np.log([ns5[n] for n in SIZES if n >= 10]), 1)[0])
+
+    def slope(case: int, key: str) -> float:
+        ys = np.log([r[case][key] for r in rows if r[0] >= 10])
+        return float(np.polyfit(xs, ys, 1)[0])
+
     try:
         import irsim
 
@@ -198,34 +211,44 @@ def main(argv: list[str] | None = None) -> int:
         "",
         " ".join((__doc__ or "").split("\n\n")[1].split()),
         "",
-        "| robots | steps | robot-steps/s (control every step) | ns / robot-step | CPU ns | "
-        "robot-steps/s (control every 5th) | ns / robot-step | IR-SIM dash [robot-steps/s] "
-        "| ours / IR-SIM |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| robots | steps | control every step: robot-steps/s | ns / robot-step | CPU ns | "
+        "whole call ns | every 5th step: robot-steps/s | ns / robot-step | CPU ns | "
+        "IR-SIM dash [robot-steps/s] | ours (every step) / IR-SIM |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     verdict_rate = verdict_irsim = "-"
     for n, steps, e, f, irs in rows:
         ratio = e["rate"] / irs if isinstance(irs, float) else None
         lines.append(
             f"| {n:,} | {steps:,} | {_fmt(e['rate'])} | {_fmt(e['ns'])} | {_fmt(e['cpu_ns'])} | "
-            f"{_fmt(f['rate'])} | {_fmt(f['ns'])} | {_fmt(irs)} | "
+            f"{_fmt(e['whole_ns'])} | {_fmt(f['rate'])} | {_fmt(f['ns'])} | {_fmt(f['cpu_ns'])} | "
+            f"{_fmt(irs)} | "
             f"{'-' if ratio is None else f'{ratio:,.0f}x'} |"
         )
         if n == 100:
-            verdict_rate = "pass" if e["rate"] >= TARGET else "FAIL"
+            verdict_rate = (
+                f"every step {'pass' if e['rate'] >= TARGET else 'FAIL'}, every 5th step "
+                f"{'pass' if f['rate'] >= TARGET else 'FAIL'}"
+            )
             if ratio is not None:
                 verdict_irsim = "pass" if ratio >= TARGET_IRSIM else "FAIL"
             elif isinstance(irs, str):
                 verdict_irsim = f"IR-SIM {irs}"
+    e100, f100 = rows[2][2], rows[2][3]
     lines += [
         "",
-        f"Growth exponent of the cost per robot-step from 10 to 1,000 robots: {slope:.3f} "
-        f"(control every step), {slope5:.3f} (every 5th); a cost growing like log N would "
-        f"give about {1 / math.log(100):.2f} over this range, constant 0.",
+        "Growth exponent of the cost per robot-step from 10 to 1,000 robots (slope of log cost "
+        f"on log N): CPU time {slope(2, 'cpu_ns'):.3f} (control every step) and "
+        f"{slope(3, 'cpu_ns'):.3f} (every 5th); wall time {slope(2, 'ns'):.3f} and "
+        f"{slope(3, 'ns'):.3f}. A cost growing like log N would give about "
+        f"{1 / math.log(100):.2f} over this range, a constant one 0.",
         "",
-        f"100 robots in one world, control every step: {_fmt(rows[2][2]['rate'])} robot-steps/s"
-        f" (target >= {TARGET:,}): {verdict_rate}; against IR-SIM's dash run: {verdict_irsim} "
-        f"(target >= {TARGET_IRSIM:.0f}x).",
+        f"100 robots in one world (target >= {TARGET:,} robot-steps/s, wall clock): "
+        f"{_fmt(e100['rate'])} with control every step, {_fmt(f100['rate'])} every 5th step: "
+        f"{verdict_rate}. Per CPU-second (one thread: a world runs on one core; a batch of "
+        f"worlds runs in parallel) {1e9 / e100['cpu_ns']:,.0f} and {1e9 / f100['cpu_ns']:,.0f}"
+        " robot-steps. Against IR-SIM's dash run of 100 robots (control every step): "
+        f"{verdict_irsim} (target >= {TARGET_IRSIM:.0f}x).",
     ]
     text = "\n".join(lines)
     print(text)

@@ -35,7 +35,7 @@ def test_run_of_a_bad_team_file_names_the_robot_and_exits_2(tmp_path, capsys):
     )
     assert main(["run", str(bad), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "robots[1] (b).controler: unknown key; did you mean 'controller'" in err
+    assert "robots[1] (b).controler: unknown key (did you mean 'controller'?)" in err
     assert "Traceback" not in err
 
 
@@ -63,7 +63,7 @@ def test_report_team_figures(fig, tmp_path):
     result = jobs()[fig].func(tmp_path)
     assert result.id == fig
     assert (tmp_path / result.files[0]).stat().st_size > 0
-    assert result.verdict == "new"
+    assert result.verdict == "agrees"  # every row meets what is required of it
     assert "as required." in result.explanation
     assert "NOT" not in result.explanation
     json.dumps(result.to_dict())

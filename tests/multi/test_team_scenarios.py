@@ -174,6 +174,14 @@ def test_a_missing_start_is_named():
 def test_the_single_robot_form_is_a_team_of_one_and_the_old_loader_refuses_robots():
     team = load_team("go-to-point")
     assert team.size == 1
-    assert team.members[0] == load_scenario("go-to-point")
+    alone = load_scenario("go-to-point")
+    one = team.members[0]
+    assert (one.start, one.goal, one.robot, one.sim) == (
+        alone.start,
+        alone.goal,
+        alone.robot,
+        alone.sim,
+    )
+    assert one.controller.config == alone.controller.config
     with pytest.raises(ScenarioError, match="several robots is a team"):
         parse_scenario(TEAM, "f.yaml")

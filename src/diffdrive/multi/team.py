@@ -11,7 +11,7 @@ the team's own record (contacts between robots, closest approach), in a :class:`
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -31,7 +31,15 @@ from .block import MAX_NEIGHBOURS, team_obs_size
 from .grid import n_buckets
 from .loop import LAW_SLOTS, WATCH, team_loop
 
-__all__ = ["MAX_CONTACTS", "Team", "TeamResult", "member_seed", "simulate_team", "simulate_teams"]
+__all__ = [
+    "MAX_CONTACTS",
+    "Team",
+    "TeamResult",
+    "member_seed",
+    "prepare",
+    "simulate_team",
+    "simulate_teams",
+]
 
 #: Contacts between robots a run logs (more are counted, not logged).
 MAX_CONTACTS = 4096
@@ -171,17 +179,22 @@ class Team:
                 + ", ".join(lw.name for lw in laws)
             )
         object.__setattr__(self, "_laws", tuple(laws))
-        for i in range(n):  # no two robots may start overlapping
-            a = members[i]
-            for j in range(i + 1, n):
-                b = members[j]
-                gap = math.dist(a.start[:2], b.start[:2])
-                if gap <= a.robot.footprint_radius + b.robot.footprint_radius:
-                    raise ParameterError(
-                        f"{_label(j, names[j])}.start: overlaps {_label(i, names[i])} "
-                        f"(centres {gap:.3g} m apart, radii "
-                        f"{a.robot.footprint_radius:g} + {b.robot.footprint_radius:g} m)"
-                    )
+        # no two robots may start overlapping: the pairs a k-d tree finds closer than the
+        # two largest radii, checked with their own
+        radii = np.array([m.robot.footprint_radius for m in members])
+        centres = np.array([m.start[:2] for m in members])
+        from scipy.spatial import cKDTree
+
+        pairs = sorted(cKDTree(centres).query_pairs(2.0 * float(radii.max())))
+        for i, j in pairs:
+            a, b = members[i], members[j]
+            gap = math.dist(a.start[:2], b.start[:2])
+            if gap <= a.robot.footprint_radius + b.robot.footprint_radius:
+                raise ParameterError(
+                    f"{_label(j, names[j])}.start: overlaps {_label(i, names[i])} "
+                    f"(centres {gap:.3g} m apart, radii "
+                    f"{a.robot.footprint_radius:g} + {b.robot.footprint_radius:g} m)"
+                )
 
     @staticmethod
     def _check_formation(i: int, sc: Scenario, leader: Scenario, where: str) -> None:
@@ -362,7 +375,13 @@ def _result(
     )
 
 
-def _run(teams: Sequence[Team], record: bool) -> list[TeamResult]:
+def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Callable[[], Any]]:
+    """Pack a batch of team worlds; return ``(execute, results)``.
+
+    ``execute()`` runs the compiled loop over the packed arrays (from rest each time: a
+    second call repeats the first), ``results()`` reads them into :class:`TeamResult`
+    objects. :func:`simulate_teams` calls both once; a benchmark times ``execute`` alone.
+    """
     pks = [_Packed(t, record) for t in teams]
     pk0 = pks[0]
     for i, (t, pk) in enumerate(zip(teams, pks, strict=True)):
@@ -417,7 +436,14 @@ def _run(teams: Sequence[Team], record: bool) -> list[TeamResult]:
         pk0.world.arrays,
     )
     h = stack("h")
-    if worlds == 1:
+
+    def execute() -> None:
+        if worlds == 1:
+            _one()
+        else:
+            _many()
+
+    def _one() -> None:
         loop.run_world(
             o["st"][0],
             *(a[0] for a in args),
@@ -435,7 +461,8 @@ def _run(teams: Sequence[Team], record: bool) -> list[TeamResult]:
             o["grid_s"][0],
             h[0],
         )
-    else:
+
+    def _many() -> None:
         loop.run_worlds(
             o["st"],
             *args,
@@ -453,7 +480,18 @@ def _run(teams: Sequence[Team], record: bool) -> list[TeamResult]:
             o["grid_s"],
             h,
         )
-    return [_result(t, pk0, o, b, record) for b, t in enumerate(teams)]
+
+    def results() -> list[TeamResult]:
+        return [_result(t, pk0, o, b, record) for b, t in enumerate(teams)]
+
+    return execute, results
+
+
+def _run(teams: Sequence[Team], record: bool) -> list[TeamResult]:
+    execute, results = prepare(teams, record)
+    execute()
+    out: list[TeamResult] = results()
+    return out
 
 
 def simulate_team(team: Team, *, record: bool = True) -> TeamResult:

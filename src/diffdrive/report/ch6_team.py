@@ -75,7 +75,7 @@ def _result(name: str, stem: str, out: Path, caption: str, parameters: dict[str,
         claim=CLAIM,
         measured={k: v for k, v in s.items() if k != "per_robot"},
         rows=_rows(result),
-        verdict="new",
+        verdict="agrees" if ok else "differs",
         explanation=(
             f"{s['reached']} of {s['robots']} robots reached their goals (first at "
             f"{s['first_arrival']} s, last at {s['last_arrival']} s); the closest two robots "
