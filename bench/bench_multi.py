@@ -15,7 +15,9 @@ exponent is the slope of log(cost per robot-step) against log(N) from 10 to 1,00
 
 IR-SIM (``pip install ir-sim``, the ``bench`` extra): the same number of diff-drive robots
 in one IR-SIM world with the ``dash`` behaviour (straight to the goal) and an 8-beam
-``lidar2d`` each, ``env.step()`` timed per robot-step, side by side in the same process.
+``lidar2d`` each, ``env.step()`` timed per robot-step (wall clock and CPU time, best of the
+rounds), side by side in the same process. The machine is shared, so the CPU-time ratio is
+the steadier comparison.
 
 Usage: ``python bench/bench_multi.py [--write] [--rounds R] [--steps S]``; ``--write``
 records the ``bench_multi`` section of ``bench/RESULTS.md``.
@@ -139,8 +141,9 @@ def _irsim_world(n: int) -> str:
     return path
 
 
-def time_irsim(n: int, steps: int, rounds: int) -> float | str:
-    """IR-SIM's robot-steps/s for ``n`` dash robots, or why there is none."""
+def time_irsim(n: int, steps: int, rounds: int) -> dict[str, float] | str:
+    """IR-SIM's robot-steps per second and per CPU-second for ``n`` dash robots (or why
+    there are none)."""
     try:
         import irsim
     except ImportError:
@@ -148,14 +151,15 @@ def time_irsim(n: int, steps: int, rounds: int) -> float | str:
     try:
         env = irsim.make(_irsim_world(n), display=False, headless=True, log_level="ERROR")
         env.step()
-        best = math.inf
+        best, best_cpu = math.inf, math.inf
         for _ in range(rounds):
+            c0 = time.process_time()
             t0 = time.perf_counter()
             for _ in range(steps):
                 env.step()
             best = min(best, time.perf_counter() - t0)
-        env.end(0) if hasattr(env, "end") else None
-        return n * steps / best
+            best_cpu = min(best_cpu, time.process_time() - c0)
+        return {"rate": n * steps / best, "cpu_rate": n * steps / best_cpu}
     except Exception as exc:  # a third-party simulator: report what it said
         return f"failed: {type(exc).__name__}: {str(exc)[:80]}"
 
@@ -181,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
         steps = args.steps
         every = time_team(n, steps, 1, args.rounds)
         fifth = time_team(n, steps, 5, args.rounds)
-        irs = time_irsim(n, args.irsim_steps, 1) if n <= 100 else None
+        irs = time_irsim(n, args.irsim_steps, args.rounds) if n <= 100 else None
         rows.append((n, steps, every, fifth, irs))
         print(n, steps, every, fifth, irs, flush=True)
     load1 = os.getloadavg()
@@ -213,25 +217,35 @@ def main(argv: list[str] | None = None) -> int:
         "",
         "| robots | steps | control every step: robot-steps/s | ns / robot-step | CPU ns | "
         "whole call ns | every 5th step: robot-steps/s | ns / robot-step | CPU ns | "
-        "IR-SIM dash [robot-steps/s] | ours (every step) / IR-SIM |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "IR-SIM dash: robot-steps/s | per CPU-second | ours (every step) / IR-SIM: wall | CPU |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     verdict_rate = verdict_irsim = "-"
     for n, steps, e, f, irs in rows:
-        ratio = e["rate"] / irs if isinstance(irs, float) else None
+        ratio = e["rate"] / irs["rate"] if isinstance(irs, dict) else None
+        cpu_ratio = (1e9 / e["cpu_ns"]) / irs["cpu_rate"] if isinstance(irs, dict) else None
+        ir_cols = (
+            f"{_fmt(irs['rate'])} | {_fmt(irs['cpu_rate'])}"
+            if isinstance(irs, dict)
+            else f"{_fmt(irs)} | -"
+        )
         lines.append(
             f"| {n:,} | {steps:,} | {_fmt(e['rate'])} | {_fmt(e['ns'])} | {_fmt(e['cpu_ns'])} | "
             f"{_fmt(e['whole_ns'])} | {_fmt(f['rate'])} | {_fmt(f['ns'])} | {_fmt(f['cpu_ns'])} | "
-            f"{_fmt(irs)} | "
-            f"{'-' if ratio is None else f'{ratio:,.0f}x'} |"
+            f"{ir_cols} | {'-' if ratio is None else f'{ratio:,.0f}x'} | "
+            f"{'-' if cpu_ratio is None else f'{cpu_ratio:,.0f}x'} |"
         )
         if n == 100:
             verdict_rate = (
                 f"every step {'pass' if e['rate'] >= TARGET else 'FAIL'}, every 5th step "
                 f"{'pass' if f['rate'] >= TARGET else 'FAIL'}"
             )
-            if ratio is not None:
-                verdict_irsim = "pass" if ratio >= TARGET_IRSIM else "FAIL"
+            if ratio is not None and cpu_ratio is not None:
+                verdict_irsim = (
+                    f"{ratio:,.0f}x wall clock ({'pass' if ratio >= TARGET_IRSIM else 'FAIL'}), "
+                    f"{cpu_ratio:,.0f}x per CPU-second "
+                    f"({'pass' if cpu_ratio >= TARGET_IRSIM else 'FAIL'})"
+                )
             elif isinstance(irs, str):
                 verdict_irsim = f"IR-SIM {irs}"
     e100, f100 = rows[2][2], rows[2][3]
