@@ -7,8 +7,7 @@ robot driving to the lattice point 1 m to its east, so the density, and so the w
 robot, stays the same at every size. Kinematic model, dt = 10 ms; the controller, its
 sensing and team block run at every plant step (``control_period = dt``: the same work a
 step as IR-SIM, which senses and decides every step) and, in a second column, every fifth
-step (50 ms, the packaged team scenarios' sample). One world (from 64 robots its robots'
-samples and plant steps run on numba's threads, below on one), ``record=False``; the
+step (50 ms, the packaged team scenarios' sample). One world, ``record=False``; the
 compiled loop alone (``diffdrive.multi.team.prepare``'s ``execute``: from rest to the end),
 best of the rounds after a warm-up run (compilation excluded), and, in "whole call", one
 ``simulate_team`` with its packing and results in Python. The growth
@@ -260,9 +259,9 @@ def main(argv: list[str] | None = None) -> int:
         "",
         f"100 robots in one world (target >= {TARGET:,} robot-steps/s, wall clock): "
         f"{_fmt(e100['rate'])} with control every step, {_fmt(f100['rate'])} every 5th step: "
-        f"{verdict_rate}. Per CPU-second (all threads together) {1e9 / e100['cpu_ns']:,.0f} "
-        f"and {1e9 / f100['cpu_ns']:,.0f} robot-steps. Against IR-SIM's dash run of 100 "
-        "robots (control every step): "
+        f"{verdict_rate}. Per CPU-second (one thread: a world runs on one core; a batch of "
+        f"worlds runs in parallel) {1e9 / e100['cpu_ns']:,.0f} and {1e9 / f100['cpu_ns']:,.0f}"
+        " robot-steps. Against IR-SIM's dash run of 100 robots (control every step): "
         f"{verdict_irsim} (target >= {TARGET_IRSIM:.0f}x).",
     ]
     text = "\n".join(lines)

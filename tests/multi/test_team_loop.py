@@ -174,28 +174,3 @@ def test_team_refuses_what_it_cannot_run():
         Team((a,), on_collision="bounce")
     with pytest.raises(ParameterError, match="Python controller"):
         Team((a.replace(controller=lambda t, pose, goal: (0.0, 0.0)),))
-
-
-def test_a_large_world_on_threads_equals_the_same_world_in_a_batch_bit_for_bit():
-    # 80 robots in one world run their samples and plant steps on numba's threads
-    # (PARALLEL_FROM robots and more); in a batch each world runs on one thread: same bits
-    rng = np.random.default_rng(5)
-    members = []
-    for k in range(80):
-        x, y = 0.4 * (k % 10), 0.4 * (k // 10)
-        members.append(
-            Scenario(
-                make_controller("orca", u_max=0.1, d=0.03),
-                start=(x, y, rng.uniform(-3, 3)),
-                goal=(3.6 - x, 2.8 - y),
-                sensors=(Ring(count=4, sensor=Ultrasonic(max_range=1.0, rays=1)),),
-                sim=SimConfig(dt=0.01, control_period=0.05, duration=3.0, seed=k),
-            )
-        )
-    team = Team(tuple(members))
-    alone = simulate_team(team)
-    twin = simulate_teams([team, team])
-    for b in twin:
-        for x, y in zip(alone.trajectories, b.trajectories, strict=True):
-            assert np.array_equal(x.to_array(), y.to_array())
-        assert np.array_equal(alone.robot_clearance, b.robot_clearance)

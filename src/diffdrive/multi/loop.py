@@ -257,79 +257,6 @@ def _law(
     return law_step3(cparams, cstate, obs, dt)
 
 
-@njit(cache=True, **NO_REFCOUNT)
-def _sample_robot(
-    i: int,
-    k: int,
-    dt: float,
-    control_every: int,
-    st: NDArray[np.float64],
-    p: NDArray[np.float64],
-    slots: NDArray[np.int64],
-    cparams: NDArray[np.float64],
-    cstate: NDArray[np.float64],
-    goals: NDArray[np.float64],
-    keys: NDArray[np.uint64],
-    leaders: NDArray[np.int64],
-    recip: NDArray[np.float64],
-    sensors: NDArray[np.float64],
-    n_sensors: NDArray[np.int64],
-    reach: NDArray[np.float64],
-    neighbour_range: float,
-    w: WorldArrays,
-    obs: NDArray[np.float64],
-    events: NDArray[np.float64],
-    robot_clearance: NDArray[np.float64],
-    snap: NDArray[np.float64],
-    radii: NDArray[np.float64],
-    cell: float,
-    s_cells: NDArray[np.int64],
-    s_start: NDArray[np.int64],
-    s_items: NDArray[np.int64],
-    near: NDArray[np.int64],
-    nd: NDArray[np.float64],
-    ni: NDArray[np.int64],
-) -> None:  # pragma: no cover - compiled
-    """Robot ``i``'s control sample: its gaps, sensing, team block and law (reads ``snap``)."""
-    m = grid_query(snap, cell, s_cells, s_start, s_items, snap[i, 0], snap[i, 1], reach[i], i, near)
-    gap = math.inf
-    for q in range(m):
-        j = near[q]
-        ex, ey = snap[j, 0] - snap[i, 0], snap[j, 1] - snap[i, 1]
-        gap = min(gap, math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j])
-    if gap < robot_clearance[i]:
-        robot_clearance[i] = gap
-    if gap < st[i, K.S_MINCLR]:
-        st[i, K.S_MINCLR] = gap
-    o = obs[i]
-    block = o[OBS_HEADER:]
-    ns = n_sensors[i]
-    if ns > 0:
-        team_sense(
-            w,
-            sensors[i],
-            ns,
-            st[i, K.S_X],
-            st[i, K.S_Y],
-            st[i, K.S_TH],
-            keys[i],
-            K.SENSE_COUNTER + k * 128,
-            block,
-            snap,
-            radii,
-            near,
-            m,
-        )
-    sample_odometry(st[i], p[i])
-    x, y, th = feedback_pose(st[i], p[i])
-    fill_header(o, k * dt, x, y, th, goals[i])
-    at = OBS_HEADER + READINGS_AT + READING_FIELDS * int(o[OBS_HEADER])
-    fill_team(o[at:], i, leaders[i], snap, radii, recip, near, m, neighbour_range, nd, ni)
-    v, om, mode = _law(slots[i], cparams[i], cstate[i], o, dt * control_every)
-    set_command(st[i], p[i], v, om)
-    note_mode(st[i], events[i], k * dt, float(mode))
-
-
 @njit(**_OPTIONS)
 def run_world(
     st: NDArray[np.float64],
@@ -363,20 +290,14 @@ def run_world(
     grid_c: NDArray[np.int64],
     grid_s: NDArray[np.int64],
     h: NDArray[np.float64],
-    threads: int,
 ) -> None:  # pragma: no cover - compiled
     """Run one team world from rest to the end (see the module docstring).
 
-    The robots' control samples and plant steps run in ``threads`` interleaved groups (in
-    parallel in the ``run_world_par`` copy; one after another here); each robot's arithmetic
-    is the same either way, so the bits are.
-
-    ``scratch`` is ``(N + threads, 12)`` floats: in rows ``< N``, columns 0..5 the sample
-    snapshot ``x, y, theta, v, omega, running``, 6..7 the positions of the step grid, 8 the
-    step's clearance, 9 the radius, 10..11 the positions a step before; rows ``N + c`` group
-    ``c``'s neighbour-sort distances. ``iscratch`` is ``(1 + 2 threads, max(N,
-    MAX_NEIGHBOURS))`` int64: row 0 the robot a step's contact is with (-1 none), rows
-    ``1 + c`` group ``c``'s query output, rows ``1 + threads + c`` its neighbour sort.
+    ``scratch`` is ``(N + 1, 12)`` floats: in rows ``< N``, columns 0..5 the sample snapshot
+    ``x, y, theta, v, omega, running``, 6..7 the positions of the step grid, 8 the step's
+    clearance, 9 the radius, 10..11 the positions a step before; row ``N`` the neighbour
+    sort's distances. ``iscratch`` is ``(3, max(N, MAX_NEIGHBOURS))`` int64: row 0 the robot
+    a step's contact is with (-1 none), 1 a query's output, 2 the neighbour sort's indices.
     ``grid_c`` / ``grid_s`` are each ``4 N + B + 1`` int64: cells (2 N), bucket, start,
     items. ``h`` holds the two
     cell sizes. ``counts[0]`` counts contacts (logged in ``contacts`` as ``(t, i, j)``).
@@ -389,8 +310,10 @@ def run_world(
     clr = scratch[:n, 8]
     radii = scratch[:n, 9]
     prev = scratch[:n, 10:12]
+    nd = scratch[n, 0:MAX_NEIGHBOURS]
     other = iscratch[0]
     near = iscratch[1]
+    ni = iscratch[2]
     c_cells = grid_c[0 : 2 * n].reshape((n, 2))
     c_bucket = grid_c[2 * n : 3 * n]
     c_start = grid_c[3 * n : 3 * n + nb + 1]
@@ -410,6 +333,7 @@ def run_world(
         robot_clearance[i] = math.inf
         pos[i, 0] = st[i, K.S_X]
         pos[i, 1] = st[i, K.S_Y]
+    nd[:] = 0.0
     counts[0] = 0
     k = 0
     running = n
@@ -425,51 +349,59 @@ def run_world(
                 snap[i, 4] = st[i, K.S_OM] if on else 0.0
                 snap[i, 5] = 1.0 if on else 0.0
             grid_build(snap, h[1], s_cells, s_bucket, s_start, s_items)
-            for grp in prange(threads):  # robots grp, grp + threads, ...: a scratch row each
-                for i in range(grp, n, threads):
-                    if st[i, K.S_STATUS] == K.STATUS_RUNNING:
-                        _sample_robot(
-                            i,
-                            k,
-                            dt,
-                            control_every,
-                            st,
-                            p,
-                            slots,
-                            cparams,
-                            cstate,
-                            goals,
-                            keys,
-                            leaders,
-                            recip,
-                            sensors,
-                            n_sensors,
-                            reach,
-                            neighbour_range,
-                            w,
-                            obs,
-                            events,
-                            robot_clearance,
-                            snap,
-                            radii,
-                            h[1],
-                            s_cells,
-                            s_start,
-                            s_items,
-                            iscratch[1 + grp],
-                            scratch[n + grp, 0:MAX_NEIGHBOURS],
-                            iscratch[1 + threads + grp],
-                        )
+            for i in range(n):
+                if st[i, K.S_STATUS] != K.STATUS_RUNNING:
+                    continue
+                m = grid_query(
+                    snap, h[1], s_cells, s_start, s_items, snap[i, 0], snap[i, 1], reach[i], i, near
+                )
+                gap = math.inf
+                for q in range(m):
+                    j = near[q]
+                    ex, ey = snap[j, 0] - snap[i, 0], snap[j, 1] - snap[i, 1]
+                    gap = min(gap, math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j])
+                if gap < robot_clearance[i]:
+                    robot_clearance[i] = gap
+                if gap < st[i, K.S_MINCLR]:
+                    st[i, K.S_MINCLR] = gap
+                o = obs[i]
+                block = o[OBS_HEADER:]
+                ns = n_sensors[i]
+                if ns > 0:
+                    team_sense(
+                        w,
+                        sensors[i],
+                        ns,
+                        st[i, K.S_X],
+                        st[i, K.S_Y],
+                        st[i, K.S_TH],
+                        keys[i],
+                        K.SENSE_COUNTER + k * 128,
+                        block,
+                        snap,
+                        radii,
+                        near,
+                        m,
+                    )
+                sample_odometry(st[i], p[i])
+                x, y, th = feedback_pose(st[i], p[i])
+                fill_header(o, k * dt, x, y, th, goals[i])
+                at = OBS_HEADER + READINGS_AT + READING_FIELDS * int(o[OBS_HEADER])
+                fill_team(
+                    o[at:], i, leaders[i], snap, radii, recip, near, m, neighbour_range, nd, ni
+                )
+                v, om, mode = _law(slots[i], cparams[i], cstate[i], o, dt * control_every)
+                set_command(st[i], p[i], v, om)
+                note_mode(st[i], events[i], k * dt, float(mode))
         if k == next_record:
             next_record += record_every
             for i in range(n):
                 if st[i, K.S_STATUS] == K.STATUS_RUNNING and rows[i] < rec.shape[1]:
                     record_row(st[i], rec[i], rows[i], obs[i])
                     rows[i] += 1
-        for grp in prange(threads):
-            for i in range(grp, n, threads):
-                if st[i, K.S_STATUS] == K.STATUS_RUNNING:
-                    plant_step(st[i], p[i], k, keys[i])
+        for i in range(n):
+            if st[i, K.S_STATUS] == K.STATUS_RUNNING:
+                plant_step(st[i], p[i], k, keys[i])
         k += 1
         for i in range(n):
             prev[i, 0] = pos[i, 0]
@@ -611,7 +543,6 @@ def run_worlds(
             grid_c[b],
             grid_s[b],
             h[b],
-            1,
         )
 
 
@@ -619,19 +550,15 @@ class TeamLoop(NamedTuple):
     """The team loop compiled for one tuple of laws."""
 
     run_world: Any
-    run_world_par: Any
     run_worlds: Any
 
 
 _COPIES: dict[tuple[Any, ...], TeamLoop] = {}
-#: The copies made per tuple of laws: name -> (the function copied, its options).
-_NAMES: dict[str, tuple[str, dict[str, Any]]] = {
-    "team_sense": ("team_sense", {"cache": True, **NO_ALLOC}),
-    "_law": ("_law", {"cache": True, "inline": "always", "error_model": "numpy", **NO_REFCOUNT}),
-    "_sample_robot": ("_sample_robot", {"cache": True, **NO_REFCOUNT}),
-    "run_world": ("run_world", _OPTIONS),
-    "run_worlds": ("run_worlds", {"parallel": True, **_OPTIONS}),
-    "run_world_par": ("run_world", {"parallel": True, **_OPTIONS}),
+_NAMES: dict[str, dict[str, Any]] = {
+    "team_sense": {"cache": True, **NO_ALLOC},
+    "_law": {"cache": True, "inline": "always", "error_model": "numpy", **NO_REFCOUNT},
+    "run_world": _OPTIONS,
+    "run_worlds": {"parallel": True, **_OPTIONS},
 }
 
 
@@ -661,14 +588,14 @@ def team_loop(steps: tuple[Any, ...], world: bool) -> TeamLoop:
         g[f"law_step{s}"] = steps[s] if s < len(steps) else null_step
     g["team_clearance"] = world_clearance if world else no_clearance
     made: dict[str, Any] = {}
-    for name, (source, options) in _NAMES.items():
-        original = globals()[source]
-        fn = types.FunctionType(original.py_func.__code__, g, source)
+    for name, options in _NAMES.items():
+        original = globals()[name]
+        fn = types.FunctionType(original.py_func.__code__, g, name)
         fn.__qualname__ = f"{name}__{tag}"
         fn.__doc__ = original.py_func.__doc__
         dispatcher = njit(**options)(fn)
         g[name] = dispatcher
         made[name] = dispatcher
-    out = TeamLoop(made["run_world"], made["run_world_par"], made["run_worlds"])
+    out = TeamLoop(made["run_world"], made["run_worlds"])
     _COPIES[key] = out
     return out

@@ -330,20 +330,7 @@ class _Packed:
         self.n_events = K.MAX_EVENTS if record else 64
 
 
-#: From this many robots a lone world runs its robots on numba's threads.
-PARALLEL_FROM = 64
-
-
-def _threads(pk: _Packed, worlds: int) -> int:
-    """Groups of robots a world's loop runs in parallel (numba's threads for one large world)."""
-    import numba
-
-    if worlds == 1 and pk.n >= PARALLEL_FROM:
-        return max(1, min(int(numba.get_num_threads()), pk.n))
-    return 1
-
-
-def _outputs(pk: _Packed, worlds: int, threads: int) -> dict[str, NDArray[Any]]:
+def _outputs(pk: _Packed, worlds: int) -> dict[str, NDArray[Any]]:
     n = pk.n
     return {
         "st": np.zeros((worlds, n, K.STATE_SIZE)),
@@ -354,8 +341,8 @@ def _outputs(pk: _Packed, worlds: int, threads: int) -> dict[str, NDArray[Any]]:
         "contacts": np.zeros((worlds, MAX_CONTACTS, 3)),
         "counts": np.zeros((worlds, 1), dtype=np.int64),
         "rclr": np.zeros((worlds, n)),
-        "scratch": np.zeros((worlds, n + threads, 12)),
-        "iscratch": np.zeros((worlds, 1 + 2 * threads, max(n, MAX_NEIGHBOURS)), dtype=np.int64),
+        "scratch": np.zeros((worlds, n + 1, 12)),
+        "iscratch": np.zeros((worlds, 3, max(n, MAX_NEIGHBOURS)), dtype=np.int64),
         "grid_c": np.zeros((worlds, pk.grid_len), dtype=np.int64),
         "grid_s": np.zeros((worlds, pk.grid_len), dtype=np.int64),
     }
@@ -420,9 +407,7 @@ def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Ca
             )
     loop = team_loop(tuple(lw.step for lw in pk0.laws), pk0.has_world)
     worlds = len(teams)
-    threads = _threads(pk0, worlds)
-    o = _outputs(pk0, worlds, threads)
-    run_one = loop.run_world if threads == 1 else loop.run_world_par
+    o = _outputs(pk0, worlds)
 
     def stack(attr: str) -> NDArray[Any]:
         return np.ascontiguousarray(np.stack([getattr(pk, attr) for pk in pks]))
@@ -459,7 +444,7 @@ def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Ca
             _many()
 
     def _one() -> None:
-        run_one(
+        loop.run_world(
             o["st"][0],
             *(a[0] for a in args),
             *tail,
@@ -475,7 +460,6 @@ def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Ca
             o["grid_c"][0],
             o["grid_s"][0],
             h[0],
-            threads,
         )
 
     def _many() -> None:
