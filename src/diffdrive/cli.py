@@ -415,6 +415,30 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     if args.out:
         _check_out(Path(args.out), folder=False)
+    from .scenarios.team import is_team_source, load_team
+
+    if is_team_source(args.scenario):  # several robots: checked robot by robot
+        team = load_team(args.scenario, args.set or [])
+        laws = sorted({getattr(m.controller, "name", "python") for m in team.members})
+        if args.json:
+            _emit(
+                strict_json(
+                    {
+                        "scenario": args.scenario,
+                        "ok": True,
+                        "name": team.name,
+                        "robots": team.size,
+                        "controllers": laws,
+                    }
+                ),
+                args.out,
+            )
+        else:
+            _emit(
+                f"{args.scenario}: ok ({team.name}: {team.size} robots, {', '.join(laws)})\n",
+                args.out,
+            )
+        return EXIT_OK
     scs = load_scenarios(args.scenario, args.set or [])
     budget = _budget(args.scenario, scs)  # what `run` would refuse, `check` refuses too
     sc = scs[0]

@@ -39,6 +39,15 @@ def test_run_of_a_bad_team_file_names_the_robot_and_exits_2(tmp_path, capsys):
     assert "Traceback" not in err
 
 
+def test_check_validates_a_team_file(tmp_path, capsys):
+    assert main(["check", "team/corridor"]) == 0
+    assert "team/corridor: ok (team/corridor: 10 robots, orca)" in capsys.readouterr().out
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("controller: {type: constant}\nrobots:\n  - {name: a, goal: [1, 0]}\n")
+    assert main(["check", str(bad)]) == 2
+    assert "robots[0] (a).start: missing" in capsys.readouterr().err
+
+
 def test_animate_draws_a_team(tmp_path):
     gif = tmp_path / "team.gif"
     assert (
