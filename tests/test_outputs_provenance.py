@@ -257,3 +257,16 @@ def test_reproduce_removes_the_files_of_an_earlier_full_run_only(tmp_path, monke
     assert "figA.csv" not in _files(out)
     assert "notes.txt" in _files(out)
     assert _files(out) == sorted([*_record(out)["files"], "notes.txt"])
+
+
+def test_a_team_run_records_every_robot(tmp_path):
+    # the packaged file names its four robots; the folder's run.json must account for each
+    out = tmp_path / "team"
+    assert main(["run", "team/swap-corners", "--out", str(out), "--no-plot", "--quiet"]) == 0
+    rec = json.loads((out / "run.json").read_text())
+    names = ["south-west", "north-east", "north-west", "south-east"]
+    assert sorted(rec["robots"]) == sorted(names)
+    assert sorted(f for f in rec["files"] if f.startswith("robots/")) == sorted(
+        f"robots/{n}.csv" for n in names
+    )
+    assert len(rec["resolved"]) == 4

@@ -314,15 +314,33 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def _run_team(args: argparse.Namespace) -> int:
     """``diffdrive run`` of a file with a ``robots:`` list: per-robot CSVs, team summary."""
+    import time
+
     from .multi import simulate_team
     from .multi.output import write_team_run
+    from .provenance import claim, record
     from .scenarios.team import load_team
 
+    t0 = time.monotonic()
     team = load_team(args.scenario, args.set or [])
     out = _check_out(Path(args.out) if args.out else _default_out(team.name))
+    claim(out, "run", force=args.force)
     with _run_progress(not args.quiet and sys.stderr.isatty(), f"running {team.name}"):
         result = simulate_team(team)
-    written = write_team_run(result, out, plot=not args.no_plot)
+    written = list(write_team_run(result, out, plot=not args.no_plot))
+    written.append(
+        record(  # one run.json for the team: every robot's resolved scenario, in order
+            out,
+            written,
+            scenarios=team.members,
+            command=["diffdrive", *(args.argv or [])],
+            source=args.scenario,
+            source_text=_source_text(args.scenario),
+            overrides=args.set or [],
+            wall_time=time.monotonic() - t0,
+            extra={"robots": list(team.names)},
+        )
+    )
     summary = result.summary()
     if args.json:
         sys.stdout.write(strict_json(summary))
