@@ -50,8 +50,11 @@ __all__ = [
     "as_controller",
     "command",
     "declare",
+    "fixed",
     "index_of",
+    "offsets",
     "param",
+    "parameters",
     "require_prefix",
 ]
 
@@ -119,6 +122,43 @@ def param(
         pts = tuple(tuple(float(c) for c in p) for p in default)
         return dataclasses.field(default=pts, metadata={"diffdrive": meta})
     return dataclasses.field(default=default, metadata={"diffdrive": meta})
+
+
+def fixed(value: float, *, unit: str = "", doc: str) -> Any:
+    """Declare a packed constant: a float the step reads at its place that no one sets.
+
+    A law that hands a block of its packed parameters to another law's compiled code (the
+    behaviours hand theirs to the cartesian law) may need values there that are not its
+    parameters: the block's own limits, held open because the law applies its limits after.
+    A fixed field packs ``value`` at its position and gets a named offset like a parameter,
+    but it is not an argument of the config class (``init=False``), not a key of a scenario
+    and not in the reference. A subclass may declare a :func:`param` of the same name in
+    its place (the same offset), or a fixed field in place of a parameter.
+
+    Parameters
+    ----------
+    value : float
+        The packed value.
+    unit : str
+        Its unit.
+    doc : str
+        One line: why the value is what it is.
+    """
+    meta = {
+        "unit": unit,
+        "doc": doc,
+        "gt": None,
+        "ge": None,
+        "lt": None,
+        "le": None,
+        "kind": "fixed",
+        "inf": True,
+        "min_points": 1,
+        "choices": (),
+    }
+    return dataclasses.field(
+        default=float(value), init=False, repr=False, metadata={"diffdrive": meta}
+    )
 
 
 def _range_text(m: dict[str, Any]) -> str:
@@ -222,27 +262,52 @@ def index_of(cls: type) -> Any:
     return index
 
 
-def require_prefix(cls: type, prefix: type) -> None:
-    """Fail unless ``cls`` packs the parameters of ``prefix`` first, at the same offsets.
+def require_prefix(
+    cls: type, prefix: type, *, at: int = 0, names: Sequence[str] | None = None
+) -> None:
+    """Fail unless ``cls`` packs the parameters of ``prefix`` in order, from offset ``at``.
 
     A law that hands its packed parameters to another law's compiled code (as the path
-    tracker does to the cartesian law) states it with this, next to its declaration.
+    tracker does to the cartesian law, from offset 0, and the behaviours do from the end of
+    their shared block) states it with this, next to its declaration.
+
+    Parameters
+    ----------
+    cls, prefix : type
+        :func:`declare` classes.
+    at : int
+        Offset in ``cls``'s packing where ``prefix``'s parameters start.
+    names : sequence of str, optional
+        The names ``cls`` gives them, where they differ from ``prefix``'s (default: the
+        same names). Shorter than ``prefix``: only that many of its fields are required.
     """
     a, b = index_of(cls), index_of(prefix)
-    if a._fields[: len(b)] != b._fields or tuple(a)[: len(b)] != tuple(b):
+    want = tuple(b._fields if names is None else names)
+    got = a._fields[at : at + len(want)]
+    offsets = tuple(a)[at : at + len(want)]
+    if got != want or offsets != tuple(at + i for i in tuple(b)[: len(want)]):
+        where = "first" if at == 0 else f"from offset {at}"
         raise TypeError(
-            f"{cls.__name__} must declare {', '.join(b._fields)} first, as {prefix.__name__} does"
+            f"{cls.__name__} must declare {', '.join(want)} {where}, in the order of "
+            f"{prefix.__name__}'s {', '.join(b._fields[: len(want)])}"
         )
 
 
 def declared_fields(cls: type) -> list[dataclasses.Field[Any]]:
-    """The declared parameters of a config class, in packing order."""
+    """The declared fields of a config class (parameters and fixed values), in field order."""
     return [f for f in dataclasses.fields(cls) if "diffdrive" in f.metadata]
+
+
+def parameters(cls: type) -> list[dataclasses.Field[Any]]:
+    """The fields of a config class a user sets (all but the :func:`fixed` ones)."""
+    return [f for f in dataclasses.fields(cls) if f.init]
 
 
 def _post_init(self: Any) -> None:
     for f in declared_fields(type(self)):
         m = f.metadata["diffdrive"]
+        if m["kind"] == "fixed":
+            continue
         value = getattr(self, f.name)
         if m["kind"] == "points":
             object.__setattr__(self, f.name, _check_points(f.name, value, m))
@@ -280,6 +345,8 @@ def _docs(cls: type) -> str:
     lines = ["", "", "Attributes", "----------"]
     for f in declared_fields(cls):
         m = f.metadata["diffdrive"]
+        if m["kind"] == "fixed":
+            continue
         kind = {"float": "float", "int": "int", "bool": "bool", "points": "sequence of [x, y]"}
         if m["kind"] == "choice":
             lines.append(f"{f.name} : {{{', '.join(repr(c) for c in m['choices'])}}}")
@@ -304,6 +371,21 @@ def _named(typename: str, names: Sequence[str], values: Any) -> Any:
     return make(typename, list(names))(*values)
 
 
+def offsets(names: Sequence[str], typename: str = "Offsets") -> Any:
+    """Named offsets ``0, 1, ...`` of ``names``: a law's state fields or its modes by name.
+
+    A named tuple, so a compiled step reads ``state[S.mode]`` at no cost (numba folds a
+    module-level named tuple's attributes to constants).
+
+    Examples
+    --------
+    >>> S = offsets(("turn", "mode"))
+    >>> S.turn, S.mode
+    (0, 1)
+    """
+    return _named(typename, names, range(len(names)))
+
+
 def declare(cls: type) -> type:
     """Make ``cls`` a frozen config class whose fields are :func:`param` declarations.
 
@@ -312,6 +394,10 @@ def declare(cls: type) -> type:
     the numbers in field order, then a ``points`` parameter's count and coordinates), ``index``
     (a named tuple of each parameter's offset in the packed array; a ``points`` parameter's
     offset is that of its count) and the docstring's ``Attributes``.
+
+    A declared class may subclass another declared class: the base's fields come first, at
+    the same offsets (a shared block, declared once); a field the subclass declares again
+    keeps its place and takes the new default, range and meaning (or becomes :func:`fixed`).
     """
     own_post = cls.__dict__.get("__post_init__")
     if own_post is not None:
@@ -509,7 +595,7 @@ class Law:
     @property
     def state_index(self) -> Any:
         """Named offsets of the state floats."""
-        return _named(f"{self.name.replace('.', '_')}_state", self.state, range(len(self.state)))
+        return offsets(self.state, f"{self.name.replace('.', '_')}_state")
 
 
 def state_size(law: Law) -> int:

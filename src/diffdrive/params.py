@@ -80,7 +80,7 @@ class LimitsMixin:
 
 def config_from_mapping(config_cls: type, params: Mapping[str, Any]) -> Any:
     """Build ``config_cls`` from a mapping, rejecting unknown keys with a "did you mean"."""
-    known = [f.name for f in fields(config_cls)]
+    known = [f.name for f in fields(config_cls) if f.init]
     for key in params:
         if key not in known:
             raise ParameterError(
@@ -89,7 +89,7 @@ def config_from_mapping(config_cls: type, params: Mapping[str, Any]) -> Any:
     missing = [
         f.name
         for f in fields(config_cls)
-        if f.default is MISSING and f.default_factory is MISSING and f.name not in params
+        if f.init and f.default is MISSING and f.default_factory is MISSING and f.name not in params
     ]
     if missing:
         raise ParameterError(f"missing parameter(s): {', '.join(missing)}")

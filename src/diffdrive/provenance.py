@@ -30,7 +30,8 @@ MANIFEST = "run.json"
 def _plain(value: Any) -> Any:
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         out = {"type": type(value).__name__}
-        out.update({f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)})
+        keys = [f.name for f in dataclasses.fields(value) if f.init]  # not packed constants
+        out.update({k: _plain(getattr(value, k)) for k in keys})
         return out
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}

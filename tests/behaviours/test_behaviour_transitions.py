@@ -19,8 +19,14 @@ def obstacle_at(distance, angle=0.0):
 
 def step(c, obs, pose=(0.0, 0.0, 0.0), goal=GOAL):
     v, w, m = command(c, 0.0, list(pose), goal, 0.01, obs)
-    assert m == int(c.state[-1])  # the mode returned is the one the machine keeps
+    kept = int(c.state[at(c, "mode")]) if "mode" in c.law.state else 0
+    assert m == kept  # the mode returned is the one the machine keeps
     return v, w, m
+
+
+def at(c, name):
+    """Offset of the declared state field ``name`` of controller ``c``'s law."""
+    return getattr(c.law.state_index, name)
 
 
 def mode(names, name):
@@ -43,7 +49,7 @@ def test_switching_go_to_avoid_below_d_avoid():
 
 def test_switching_holds_avoid_inside_the_band_then_clears():
     c = make_controller("switching", d_avoid=0.1, d_clear=0.15)
-    c.state[-1] = mode(SWITCHING_MODES, "avoid")
+    c.state[at(c, "mode")] = mode(SWITCHING_MODES, "avoid")
     _, _, m = step(c, obstacle_at(0.14))  # inside the band: keeps avoiding
     assert m == SWITCHING_MODES.index("avoid")
     _, _, m = step(c, obstacle_at(0.16))
@@ -52,7 +58,7 @@ def test_switching_holds_avoid_inside_the_band_then_clears():
 
 def test_switching_avoid_clears_when_nothing_is_seen():
     c = make_controller("switching")
-    c.state[-1] = mode(SWITCHING_MODES, "avoid")
+    c.state[at(c, "mode")] = mode(SWITCHING_MODES, "avoid")
     _, _, m = step(c, make_observation([(math.inf, 0.0)]))
     assert m == SWITCHING_MODES.index("go_to_goal")
 
@@ -73,8 +79,8 @@ def test_go_to_follow_records_d_tau_and_direction(name):
     # obstacle straight ahead, goal beyond it: blocked
     _, _, m = step(c, obstacle_at(0.08))
     assert BOUNDARY_MODES[m] == "follow"
-    assert c.state[1] == pytest.approx(1.0)  # d_tau: the goal distance at entry
-    assert c.state[0] in (1.0, -1.0)
+    assert c.state[at(c, "d_tau")] == pytest.approx(1.0)  # d_tau: the goal distance at entry
+    assert c.state[at(c, "direction")] in (1.0, -1.0)
 
 
 @pytest.mark.parametrize("name", ["boundary_following", "bug2"])
@@ -89,29 +95,29 @@ def test_go_to_avoid_when_too_close(name):
     c = make_controller(name, d_avoid=0.05, d_follow=0.1)
     _, _, m = step(c, obstacle_at(0.04, math.pi))
     assert BOUNDARY_MODES[m] == "avoid"
-    assert c.state[1] == pytest.approx(1.0)
+    assert c.state[at(c, "d_tau")] == pytest.approx(1.0)
 
 
 def test_auto_direction_takes_the_goal_side():
     # obstacle ahead (east), goal up and to the right: the follow heading north is nearer
     c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
     step(c, obstacle_at(0.08), goal=[1.0, 1.0])
-    assert c.state[0] == -1.0  # clockwise: beta_ao - pi/2 = pi/2 (north)
+    assert c.state[at(c, "direction")] == -1.0  # clockwise: beta_ao - pi/2 = pi/2 (north)
     c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
     step(c, obstacle_at(0.08), goal=[1.0, -1.0])
-    assert c.state[0] == 1.0
+    assert c.state[at(c, "direction")] == 1.0
     c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1, direction="ccw")
     step(c, obstacle_at(0.08), goal=[1.0, 1.0])
-    assert c.state[0] == 1.0
+    assert c.state[at(c, "direction")] == 1.0
 
 
 def test_direction_is_kept_while_following():
     c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1)
     step(c, obstacle_at(0.08), goal=[1.0, 1.0])
-    first = c.state[0]
+    first = c.state[at(c, "direction")]
     # the goal moves to the other side; the choice made at entry stands
     step(c, obstacle_at(0.08), goal=[1.0, -1.0])
-    assert c.state[0] == first
+    assert c.state[at(c, "direction")] == first
 
 
 def test_follow_to_avoid_and_back():
@@ -144,7 +150,7 @@ def test_follow_and_avoid_leave_when_nothing_is_seen(name):
     nothing = make_observation([(math.inf, 0.0)])
     for start in ("follow", "avoid"):
         c = make_controller(name)
-        c.state[-1] = mode(BOUNDARY_MODES, start)
+        c.state[at(c, "mode")] = mode(BOUNDARY_MODES, start)
         _, _, m = step(c, nothing)
         assert BOUNDARY_MODES[m] == "go_to_goal"
 
@@ -152,7 +158,7 @@ def test_follow_and_avoid_leave_when_nothing_is_seen(name):
 def test_bug2_leaves_only_on_the_m_line():
     c = make_controller("bug2", d_avoid=0.05, d_follow=0.1, mline_tolerance=0.02)
     step(c, obstacle_at(0.08), pose=(0.0, 0.0, 0.0))  # start and hit point (0, 0), d_hit = 1
-    assert (c.state[3], c.state[4]) == (0.0, 0.0)
+    assert (c.state[at(c, "start_x")], c.state[at(c, "start_y")]) == (0.0, 0.0)
     # closer and clear, but 0.2 m off the line y = 0: keep following
     _, _, m = step(c, obstacle_at(0.08, math.pi), pose=(0.5, 0.2, 0.0))
     assert BOUNDARY_MODES[m] == "follow"
@@ -168,8 +174,8 @@ def test_bug2_leaves_only_on_the_m_line():
 
 def test_follow_heading_is_along_the_boundary():
     c = make_controller("boundary_following", d_avoid=0.05, d_follow=0.1, k_d=0.0, direction="ccw")
-    c.state[-1] = mode(BOUNDARY_MODES, "follow")
-    c.state[0], c.state[1] = 1.0, 1.0
+    c.state[at(c, "mode")] = mode(BOUNDARY_MODES, "follow")
+    c.state[at(c, "direction")], c.state[at(c, "d_tau")] = 1.0, 1.0
     # obstacle on the left (north) at the band's middle, robot heading east: ccw keeps it on
     # the left, so the heading error is zero and the robot drives on
     v, w, m = step(c, obstacle_at(0.075, math.pi / 2))
@@ -206,7 +212,7 @@ def test_vfh_blocked_and_out():
     assert v == 0.0
     _, _, m = step(c, obstacle_at(0.2))
     assert VFH_MODES[m] == "detour"
-    c.state[-1] = mode(VFH_MODES, "blocked")
+    c.state[at(c, "mode")] = mode(VFH_MODES, "blocked")
     _, _, m = step(c, make_observation([(math.inf, 0.0)]))
     assert VFH_MODES[m] == "goal"
     _, _, m = step(c, make_observation(ring))
@@ -221,13 +227,13 @@ def test_vfh_histogram_hysteresis_keeps_a_sector_blocked():
     # density 1 - (d/0.6)^2: 0.75 at 0.3 m (blocked), 0.5 at 0.42 m (between the thresholds)
     c = make_controller("vfh")
     step(c, obstacle_at(0.3))
-    blocked_mask = int(c.state[1])
+    blocked_mask = int(c.state[at(c, "mask")])
     assert blocked_mask & 1  # sector 0 (east) blocked
     step(c, obstacle_at(0.42))
-    assert int(c.state[1]) & 1  # kept blocked in the band
+    assert int(c.state[at(c, "mask")]) & 1  # kept blocked in the band
     fresh = make_controller("vfh")
     step(fresh, obstacle_at(0.42))
-    assert not int(fresh.state[1]) & 1  # a fresh histogram leaves it free
+    assert not int(fresh.state[at(fresh, "mask")]) & 1  # a fresh histogram leaves it free
 
 
 # ---- shared: the guard and the sensors' flags --------------------------------------------
@@ -292,7 +298,7 @@ def test_switching_holds_the_head_on_turn_towards_the_goal_side():
     assert m == SWITCHING_MODES.index("avoid")
     assert v == 0.0
     assert w == pytest.approx(math.pi * k)  # counter-clockwise: the goal is on the left
-    assert c.state[0] == 1.0
+    assert c.state[at(c, "turn")] == 1.0
     # a hair to the left, e = -pi + 0.05: the plain law would turn clockwise
     _, w, _ = step(c, obstacle_at(0.05, 0.05), goal=left)
     assert w == pytest.approx((math.pi - 0.05) * k)
@@ -302,15 +308,15 @@ def test_switching_holds_the_head_on_turn_towards_the_goal_side():
     # out of the band: the plain law, and the sense is forgotten
     _, w, _ = step(c, obstacle_at(0.05, 0.5), goal=right)
     assert w == pytest.approx(-(math.pi - 0.5) * k)
-    assert c.state[0] == 0.0
+    assert c.state[at(c, "turn")] == 0.0
     # head-on again with the goal on the right: clockwise
     _, w, _ = step(c, obstacle_at(0.05), goal=right)
     assert w == pytest.approx(-math.pi * k)
-    assert c.state[0] == -1.0
+    assert c.state[at(c, "turn")] == -1.0
     # back to the goal: forgotten
     _, _, m = step(c, obstacle_at(0.2), goal=right)
     assert m == SWITCHING_MODES.index("go_to_goal")
-    assert c.state[0] == 0.0
+    assert c.state[at(c, "turn")] == 0.0
 
 
 @pytest.mark.parametrize(("direction", "turn"), [("cw", 1.0), ("ccw", -1.0)])
@@ -321,14 +327,14 @@ def test_boundary_avoid_turns_head_on_the_way_round_the_boundary(direction, turn
     assert m == BOUNDARY_MODES.index("avoid")
     assert v == 0.0
     assert w == pytest.approx(turn * math.pi * k)
-    assert c.state[5] == turn
+    assert c.state[at(c, "turn")] == turn
     # just off the other side of dead ahead: still the same way
     _, w, _ = step(c, obstacle_at(0.05, 0.05 * turn))
     assert w == pytest.approx(turn * (math.pi - 0.05) * k)
     # beyond d_ref: follow, and the held turn is forgotten
     _, _, m = step(c, obstacle_at(0.125))
     assert m == BOUNDARY_MODES.index("follow")
-    assert c.state[5] == 0.0
+    assert c.state[at(c, "turn")] == 0.0
 
 
 @pytest.mark.parametrize("name", ["switching", "boundary_following", "bug2"])

@@ -101,8 +101,13 @@ def test_the_real_headers_match_the_python_declarations(real_ffi):
         ("ddc_boundary.h", "k_o", "k_theta_o", "ddc_boundary_config_t"),
         ("ddc_boundary.h", "progress", "mline_tolerance", "ddc_boundary_config_t"),
         ("ddc_path.h", "waypoints", "count", "ddc_path_config_t"),
-        # the shared block of both behaviours
+        # the shared block of both behaviours, and the block on its own
         ("ddc_avoid_common.h", "guard_distance", "guard_gain", "ddc_switching_config_t"),
+        ("ddc_avoid_common.h", "v_max", "omega_max", "ddc_avoid_limits_t vs AvoidLimits"),
+        ("ddc_avoid_common.h", "stop_radius", "guard_distance", "ddc_boundary_config_t"),
+        ("ddc_switching.h", "k_theta_o", "hold_band", "ddc_switching_config_t"),
+        ("ddc_boundary.h", "d_follow", "k_d", "ddc_boundary_config_t vs Bug2Config"),
+        ("ddc_boundary.h", "mline_tolerance", "hold_band", "ddc_boundary_config_t"),
         ("ddc_wheel_pi.h", "kp", "ki", "ddc_wheel_pi_config_t"),
         ("ddc_limiter.h", "max_value", "max_rate", "ddc_limiter_config_t"),
         ("ddc_tracking.h", "k_x", "k_y", "ddc_tracking_config_t"),
@@ -244,9 +249,10 @@ def test_packed_fields_names_every_slot_of_the_real_configs():
     bf = layout.packed_fields(BoundaryFollowingConfig)
     assert bf[:5] == ["v_max", "omega_max", "stop_radius", "guard_distance", "guard_gain"]
     assert bf[5:7] == ["k_s", "k_theta"]
-    assert bf[7:11] == [None] * 4  # the go-to-goal block's open limits
+    # the go-to-goal block's open limits: declared fixed values, named like parameters
+    assert bf[7:11] == ["goal_v_max", "goal_omega_max", "goal_stop_radius", "goal_singular_radius"]
     assert bf[16] == "direction"
-    assert bf[18] is None  # boundary following's m-line tolerance: a constant 0
+    assert bf[18] == "mline_tolerance"  # boundary following's: a fixed 0
 
 
 def test_expected_offsets_follow_natural_alignment(real_ffi):
@@ -270,14 +276,14 @@ def test_avr_offsets_of_the_mode_bytes_the_hil_reads(real_ffi):
 
 def test_a_documented_rename_maps_a_c_name_to_its_python_field(tmp_path):
     ffi = _mutated(tmp_path, "ddc_switching.h", "float d_clear;", "float d_exit;")
-    # the goal block's open limits are unnamed, as in the package's own layout
-    goal_open = next(x for x in layout.CONFIG_LAYOUTS if x.c_type == "ddc_switching_config_t")
+    # the goal block is renamed (goal_law.v_max -> goal_v_max), as in the package's layout
+    goal = next(x for x in layout.CONFIG_LAYOUTS if x.c_type == "ddc_switching_config_t")
     plain = layout.ConfigLayout(
         "ddc_switching_config_t",
         "diffdrive.behaviours.switching:SwitchingConfig",
-        unnamed=goal_open.unnamed,
+        rename=goal.rename,
     )
-    renamed = dataclasses.replace(plain, rename={"d_exit": "d_clear"})
+    renamed = dataclasses.replace(plain, rename={**goal.rename, "d_exit": "d_clear"})
     with pytest.raises(LayoutError, match="d_exit"):
         layout.check_config(ffi, plain)
     plan = layout.check_config(ffi, renamed)
@@ -301,3 +307,94 @@ def test_an_offset_that_natural_alignment_does_not_give_fails():
     ffi.cdef(_build_ffi.cdef_source(SRC), packed=True)
     with pytest.raises(LayoutError, match=r"ddc_path_config_t vs PathConfig: waypoints: at offset"):
         check_layouts(ffi)
+
+
+# ---- the behaviours' declarations: the shared block, the goal block, the state -------------
+
+
+def _declared_switching(order: tuple[str, ...]) -> type:
+    """SwitchingConfig declared again on the real shared and goal blocks, own fields in order."""
+    from diffdrive.behaviours.laws import GoalBlockConfig
+    from diffdrive.law import declare, param
+
+    defaults = {"k_o": 0.5, "k_theta_o": 1.0, "d_avoid": 0.12, "d_clear": 0.15, "hold_band": 0.3}
+    ns: dict[str, object] = {n: param(defaults[n], ge=0, doc=n) for n in order}
+    ns["__annotations__"] = dict.fromkeys(order, float)
+    return declare(type("SwitchingConfig", (GoalBlockConfig,), ns))
+
+
+def _declared_limits(order: tuple[str, ...]) -> type:
+    from diffdrive.law import declare, param
+
+    ns: dict[str, object] = {n: param(1.0, gt=0, inf=True, doc=n) for n in order}
+    ns["__annotations__"] = dict.fromkeys(order, float)
+    return declare(type("AvoidLimits", (), ns))
+
+
+def test_a_behaviour_declaration_is_held_to_its_c_twin_and_a_swap_in_it_fails(
+    real_ffi, monkeypatch
+):
+    module = types.ModuleType("declared_behaviour")
+    monkeypatch.setitem(sys.modules, "declared_behaviour", module)
+    real = next(x for x in layout.CONFIG_LAYOUTS if x.c_type == "ddc_switching_config_t")
+    spec = dataclasses.replace(real, config="declared_behaviour:SwitchingConfig")
+    own = ("k_o", "k_theta_o", "d_avoid", "d_clear", "hold_band")
+    module.SwitchingConfig = _declared_switching(own)  # type: ignore[attr-defined]
+    # 5 shared + 6 goal-block + 5 own floats, C field k from slot k
+    assert [s.index for s in layout.check_config(real_ffi, spec)] == list(range(16))
+    module.SwitchingConfig = _declared_switching(  # type: ignore[attr-defined]
+        ("k_o", "k_theta_o", "d_clear", "d_avoid", "hold_band")
+    )
+    with pytest.raises(LayoutError, match=r"d_avoid: pack\(\) slot 13 holds field 'd_clear'"):
+        layout.check_config(real_ffi, spec)
+
+
+def test_a_swap_in_the_shared_block_declaration_fails(real_ffi, monkeypatch):
+    module = types.ModuleType("declared_limits")
+    monkeypatch.setitem(sys.modules, "declared_limits", module)
+    spec = layout.ConfigLayout("ddc_avoid_limits_t", "declared_limits:AvoidLimits")
+    names = ("v_max", "omega_max", "stop_radius", "guard_distance", "guard_gain")
+    module.AvoidLimits = _declared_limits(names)  # type: ignore[attr-defined]
+    assert [s.index for s in layout.check_config(real_ffi, spec)] == [0, 1, 2, 3, 4]
+    module.AvoidLimits = _declared_limits(  # type: ignore[attr-defined]
+        ("v_max", "omega_max", "stop_radius", "guard_gain", "guard_distance")
+    )
+    with pytest.raises(LayoutError, match=r"guard_distance: pack\(\) slot 3 holds field"):
+        layout.check_config(real_ffi, spec)
+
+
+def test_the_shared_block_is_one_declaration_every_behaviour_starts_with():
+    from diffdrive.behaviours.common import LIMITS, AvoidLimits
+    from diffdrive.behaviours.dispatch import BUILTIN_BEHAVIOURS
+    from diffdrive.law import index_of
+
+    for law in BUILTIN_BEHAVIOURS:
+        assert issubclass(law.config_cls, AvoidLimits), law.name
+        assert tuple(index_of(law.config_cls))[: len(LIMITS)] == tuple(LIMITS), law.name
+        assert index_of(law.config_cls)._fields[: len(LIMITS)] == LIMITS._fields, law.name
+
+
+def test_a_state_field_renamed_in_c_fails(tmp_path):
+    ffi = _mutated(tmp_path, "ddc_switching.h", "int8_t turn;", "int8_t held;")
+    with pytest.raises(LayoutError) as info:
+        check_layouts(ffi)
+    msg = str(info.value)
+    assert "ddc_switching_t: turn: missing" in msg
+    assert "held: not a declared state field" in msg
+
+
+def test_a_state_field_with_another_c_type_fails(tmp_path):
+    ffi = _mutated(tmp_path, "ddc_boundary.h", "int8_t turn;  ", "uint8_t turn; ")
+    with pytest.raises(LayoutError, match=r"ddc_boundary_t: turn: C type uint8_t, expected int8_t"):
+        check_layouts(ffi)
+
+
+def test_a_state_field_renamed_in_the_declaration_fails(real_ffi, monkeypatch):
+    from diffdrive.behaviours import boundary
+
+    names = tuple("x_hit" if n == "start_x" else n for n in boundary.BOUNDARY_STATE)
+    monkeypatch.setattr(boundary, "BOUNDARY_STATE", names)
+    with pytest.raises(LayoutError) as info:
+        check_layouts(real_ffi)
+    assert "ddc_boundary_t: x_hit: missing" in str(info.value)
+    assert "start.x: not a declared state field" in str(info.value)

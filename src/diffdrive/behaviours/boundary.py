@@ -47,16 +47,15 @@ Bug2 (beyond the thesis) differs only in the leave rule: it leaves the boundary 
 meets the line from its start to the goal again, closer to the goal than where it hit. Its
 start is the first pose it is fed after a reset.
 
-The state floats: ``[0]`` the direction ``s`` (0 before the first choice), ``[1]`` ``d_tau``,
-``[2]`` 1 once the start is recorded (bug2), ``[3], [4]`` the start, ``[5]`` the held turn of
-avoid (+1, -1; 0 outside the band and outside avoid), ``[-1]`` the mode.
+The state floats (:data:`BOUNDARY_STATE`, read by name): ``direction`` the direction ``s``
+(0 before the first choice), ``d_tau``, ``has_start`` 1 once the start is recorded (bug2),
+``start_x, start_y`` the start, ``turn`` the held turn of avoid (+1, -1; 0 outside the band
+and outside avoid), and ``mode`` (the fields of ``ddc_boundary_t``).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numba import njit
@@ -64,23 +63,23 @@ from numpy.typing import NDArray
 
 from ..angles import wrap_angle
 from ..controllers.cartesian import cartesian_command
-from ..params import LimitsMixin, ParameterError, check_nonnegative, check_positive
+from ..law import declare, fixed, index_of, offsets, param
+from ..params import ParameterError
 from .common import (
-    P_FIRST,
     away_error,
-    check_guard,
-    check_hold_band,
     finish_command,
     held_away_error,
+    hold_band_param,
     nearest_obstacle,
-    pack_common,
 )
-from .laws import GOAL_BLOCK, goal_block
+from .laws import GOAL_LAW, GoalBlockConfig
 
 __all__ = [
     "BOUNDARY_KIND",
     "BOUNDARY_MODES",
+    "BOUNDARY_STATE",
     "BUG2_KIND",
+    "DIRECTIONS",
     "BoundaryFollowingConfig",
     "Bug2Config",
     "boundary_command",
@@ -89,124 +88,98 @@ __all__ = [
 BOUNDARY_KIND = 24
 BUG2_KIND = 26
 BOUNDARY_MODES = ("go_to_goal", "follow", "avoid")
-GO, FOLLOW, AVOID = 0.0, 1.0, 2.0
-_DIRECTIONS = {"auto": 0.0, "ccw": 1.0, "cw": 2.0}
+BOUNDARY_STATE = ("direction", "d_tau", "has_start", "start_x", "start_y", "turn", "mode")
+_M = offsets(BOUNDARY_MODES)
+GO, FOLLOW, AVOID = float(_M.go_to_goal), float(_M.follow), float(_M.avoid)
+S = offsets(BOUNDARY_STATE)
+#: ``direction``'s choices, packed as their index (``DDC_BOUNDARY_AUTO``, ``_CCW``, ``_CW``).
+DIRECTIONS = ("auto", "ccw", "cw")
+_CCW, _CW = float(DIRECTIONS.index("ccw")), float(DIRECTIONS.index("cw"))
 _DELTA_MAX = math.pi / 3.0
 
 
-@dataclass(frozen=True)
-class BoundaryFollowingConfig(LimitsMixin):
-    """Boundary following with guard distances, a fixed direction and the d_tau rule.
+@declare
+class BoundaryFollowingConfig(GoalBlockConfig):
+    """Boundary following with guard distances, a fixed direction and the d_tau rule."""
 
-    Attributes
-    ----------
-    k_s, k_theta : float
-        Go-to-goal gains [1/s], > 0.
-    k_o : float
-        Speed gain [1/s] along the boundary and when avoiding, > 0 (``v = k_o d_o``).
-    k_theta_o : float
-        Turn gain [1/s] in follow and avoid, > 0. Too small and the robot cannot turn with
-        the boundary at corners.
-    d_avoid : float
-        Inner guard [m]: closer than this the robot avoids, > 0. Must exceed the footprint
-        radius.
-    d_follow : float
-        Outer guard [m]: inside it an obstacle that blocks the goal starts boundary following,
-        > ``d_avoid``.
-    k_d : float
-        Distance-keeping gain [rad/m], >= 0 (0 is the thesis's pure perpendicular heading).
-    direction : {"auto", "ccw", "cw"}
-        How the robot goes round: chosen at entry, or always one way.
-    progress : float
-        How much closer [m] than ``d_tau`` the robot must be to leave, >= 0.
-    hold_band : float
-        Held-turn band of avoid [rad], in ``[0, pi/2)``: while the obstacle point is within
-        this of dead ahead the avoid turn keeps the sense that goes round the boundary the
-        chosen way. 0 turns the rule off (eq 5.7 alone), and then the turn flips sign from
-        sample to sample when a single forward sensor puts the point dead ahead; a band
-        narrower than the jitter of the point's bearing still lets it flip. Wider bands make
-        the robot turn the long way round, through up to ``pi + hold_band``, when the point
-        lies just off the other side of dead ahead.
-    guard_distance, guard_gain : float
-        The approach guard (:mod:`diffdrive.behaviours.common`); 0 turns it off.
-    v_max, omega_max, stop_radius : float
-        The common limits.
-    """
+    guard_distance: float = param(
+        0.07,
+        unit="m",
+        ge=0,
+        doc="The approach guard's distance (see diffdrive.behaviours.common); 0 turns it off",
+    )
+    k_o: float = param(
+        0.5, unit="1/s", gt=0, doc="Speed gain along the boundary and when avoiding (v = k_o d_o)"
+    )
+    k_theta_o: float = param(
+        3.0,
+        unit="1/s",
+        gt=0,
+        doc="Turn gain in follow and avoid. Too small and the robot cannot turn with the "
+        "boundary at corners",
+    )
+    d_avoid: float = param(
+        0.09,
+        unit="m",
+        gt=0,
+        doc="Inner guard: closer than this the robot avoids. Must exceed the footprint radius",
+    )
+    d_follow: float = param(
+        0.15,
+        unit="m",
+        gt=0,
+        doc="Outer guard: inside it an obstacle that blocks the goal starts boundary "
+        "following, > d_avoid",
+    )
+    k_d: float = param(
+        10.0,
+        unit="rad/m",
+        ge=0,
+        doc="Distance-keeping gain (0 is the thesis's pure perpendicular heading)",
+    )
+    direction: str = param(
+        "auto",
+        kind="choice",
+        choices=DIRECTIONS,
+        doc="How the robot goes round: chosen at entry, or always one way",
+    )
+    progress: float = param(
+        0.01, unit="m", ge=0, doc="How much closer than d_tau the robot must be to leave"
+    )
+    mline_tolerance: float = fixed(0.0, unit="m", doc="Boundary following has no m-line")
+    hold_band: float = hold_band_param(
+        "Held-turn band of avoid: while the obstacle point is within this of dead ahead the "
+        "avoid turn keeps the sense that goes round the boundary the chosen way. A band "
+        "narrower than the jitter of the point's bearing still lets the turn flip; wider "
+        "bands make the robot turn the long way round, through up to pi + hold_band, when "
+        "the point lies just off the other side of dead ahead"
+    )
 
-    k_s: float = 0.3
-    k_theta: float = 1.0
-    k_o: float = 0.5
-    k_theta_o: float = 3.0
-    d_avoid: float = 0.09
-    d_follow: float = 0.15
-    k_d: float = 10.0
-    direction: Literal["auto", "ccw", "cw"] = "auto"
-    progress: float = 0.01
-    hold_band: float = 0.35
-    guard_distance: float = 0.07
-    guard_gain: float = 1.0
-    v_max: float = 0.15
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-
-    def __post_init__(self) -> None:
-        check_positive(self, "k_s", "k_theta", "k_o", "k_theta_o", "d_avoid", "d_follow")
-        check_nonnegative(self, "k_d", "progress")
-        check_guard(self)
-        check_hold_band(self)
-        self.check_limits()
+    def check(self) -> None:
+        """``d_follow > d_avoid``."""
         if self.d_follow <= self.d_avoid:
             raise ParameterError(
-                f"d_follow ({self.d_follow} m) must be larger than d_avoid ({self.d_avoid} m)"
-            )
-        if self.direction not in _DIRECTIONS:
-            raise ParameterError(
-                f"direction must be one of {', '.join(_DIRECTIONS)}, got {self.direction!r}"
+                f"d_follow ({self.d_follow} m) must be larger than d_avoid ({self.d_avoid} m)",
+                field="d_follow",
             )
 
-    def mline_tolerance_value(self) -> float:
-        """0: boundary following has no start-goal line."""
-        return 0.0
 
-    def pack(self) -> NDArray[np.float64]:
-        """Shared parameters, the cartesian block, then the boundary parameters."""
-        return np.array(
-            pack_common(self)
-            + goal_block(self.k_s, self.k_theta)
-            + [
-                self.k_o,
-                self.k_theta_o,
-                self.d_avoid,
-                self.d_follow,
-                self.k_d,
-                _DIRECTIONS[self.direction],
-                self.progress,
-                self.mline_tolerance_value(),
-                self.hold_band,
-            ]
-        )
-
-
-@dataclass(frozen=True)
+@declare
 class Bug2Config(BoundaryFollowingConfig):
-    """Bug2: boundary following that leaves on the start-goal line (the m-line).
+    """Bug2: boundary following that leaves on the start-goal line (the m-line)."""
 
-    Attributes
-    ----------
-    mline_tolerance : float
-        How near [m] the line the robot must be to leave the boundary, > 0. Smaller than
-        the distance the robot moves in one control sample and it may step over the line.
-    """
+    mline_tolerance: float = param(
+        0.02,
+        unit="m",
+        gt=0,
+        doc="How near the line the robot must be to leave the boundary. Smaller than the "
+        "distance the robot moves in one control sample and it may step over the line",
+    )
 
-    mline_tolerance: float = 0.02
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        check_positive(self, "mline_tolerance")
-
-    def mline_tolerance_value(self) -> float:
-        """The m-line tolerance [m]."""
-        return self.mline_tolerance
+P = index_of(BoundaryFollowingConfig)
+if index_of(Bug2Config) != P:  # one machine reads both
+    raise TypeError("Bug2Config must pack as BoundaryFollowingConfig does")
 
 
 @njit(cache=True)
@@ -228,22 +201,21 @@ def boundary_command(
     obs: NDArray[np.float64],
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """One sample of the boundary-following (or, with an m-line tolerance, Bug2) machine."""
-    ms = state.shape[0] - 1
-    g = params[P_FIRST:]
-    b = GOAL_BLOCK
-    k_o, k_theta_o, d_avoid, d_follow = g[b], g[b + 1], g[b + 2], g[b + 3]
-    k_d, direction, progress, mline = g[b + 4], g[b + 5], g[b + 6], g[b + 7]
-    hold_band = g[b + 8]
+    k_o, k_theta_o = params[P.k_o], params[P.k_theta_o]
+    d_avoid, d_follow = params[P.d_avoid], params[P.d_follow]
+    k_d, direction = params[P.k_d], params[P.direction]
+    progress, mline = params[P.progress], params[P.mline_tolerance]
+    hold_band = params[P.hold_band]
     gx, gy = goal[0], goal[1]
-    if mline > 0.0 and state[2] == 0.0:
-        state[2] = 1.0
-        state[3] = x
-        state[4] = y
+    if mline > 0.0 and state[S.has_start] == 0.0:
+        state[S.has_start] = 1.0
+        state[S.start_x] = x
+        state[S.start_y] = y
     d_goal = math.hypot(gx - x, gy - y)
     d_o, xo, yo = nearest_obstacle(obs, x, y, theta)
     seen = d_o < math.inf
     d_ref = 0.5 * (d_avoid + d_follow)
-    mode = state[ms]
+    mode = state[S.mode]
     new = mode
     if mode == GO:
         if seen and d_o < d_avoid:
@@ -251,24 +223,24 @@ def boundary_command(
         elif seen and d_o <= d_follow and _blocked(x, y, gx, gy, xo, yo):
             new = FOLLOW
         if new != GO:  # a boundary episode starts: d_tau and the direction
-            state[1] = d_goal
-            if direction == 1.0:
-                state[0] = 1.0
-            elif direction == 2.0:
-                state[0] = -1.0
+            state[S.d_tau] = d_goal
+            if direction == _CCW:
+                state[S.direction] = 1.0
+            elif direction == _CW:
+                state[S.direction] = -1.0
             else:
                 bearing = math.atan2(gy - y, gx - x)
                 bao = math.atan2(y - yo, x - xo)
                 ccw = abs(wrap_angle(bao + 0.5 * math.pi - bearing))
                 cw = abs(wrap_angle(bao - 0.5 * math.pi - bearing))
-                state[0] = 1.0 if ccw <= cw else -1.0
+                state[S.direction] = 1.0 if ccw <= cw else -1.0
     elif mode == FOLLOW:
         if not seen:
             new = GO
-        elif d_goal < state[1] - progress and not _blocked(x, y, gx, gy, xo, yo):
+        elif d_goal < state[S.d_tau] - progress and not _blocked(x, y, gx, gy, xo, yo):
             on_line = True
             if mline > 0.0:
-                sx, sy = state[3], state[4]
+                sx, sy = state[S.start_x], state[S.start_y]
                 lx, ly = gx - sx, gy - sy
                 length = math.hypot(lx, ly)
                 if length > 0.0:
@@ -282,18 +254,19 @@ def boundary_command(
             new = GO
         elif d_o > d_ref:
             new = FOLLOW
-    state[ms] = new
+    state[S.mode] = new
     if new != AVOID:
-        state[5] = 0.0
+        state[S.turn] = 0.0
     if new == GO:
-        v, omega = cartesian_command(g, x, y, theta, gx, gy)
+        v, omega = cartesian_command(params[GOAL_LAW:], x, y, theta, gx, gy)
         return finish_command(params, obs, x, y, theta, v, omega, d_goal)
     bao = math.atan2(y - yo, x - xo)
     if new == AVOID:
         e = away_error(x, y, theta, xo, yo)
-        e, state[5] = held_away_error(e, state[5], -1.0 if state[0] > 0.0 else 1.0, hold_band)
+        entry = -1.0 if state[S.direction] > 0.0 else 1.0
+        e, state[S.turn] = held_away_error(e, state[S.turn], entry, hold_band)
     else:
         delta = min(max(k_d * (d_o - d_ref), -_DELTA_MAX), _DELTA_MAX)
-        e = wrap_angle(bao + state[0] * (0.5 * math.pi + delta) - theta)
+        e = wrap_angle(bao + state[S.direction] * (0.5 * math.pi + delta) - theta)
     v = k_o * d_o * max(0.0, math.cos(e))
     return finish_command(params, obs, x, y, theta, v, k_theta_o * e, d_goal)

@@ -1,8 +1,9 @@
 """What the obstacle-avoidance behaviours share: the obstacle estimate, the guard and limits.
 
-Every behaviour's packed parameters start with the same five floats (``P_*`` below): the
-limits ``v_max``, ``omega_max``, ``stop_radius`` and the guard's ``guard_distance`` and
-``guard_gain``; its own parameters follow from :data:`P_FIRST`.
+Every behaviour's config derives from :class:`AvoidLimits`, the shared block declared once:
+the limits ``v_max``, ``omega_max``, ``stop_radius`` and the guard's ``guard_distance`` and
+``guard_gain``, packed first (their offsets ``P_*`` below come from the declaration, the C
+twins' ``ddc_avoid_limits_t``); a behaviour's own parameters follow from :data:`P_FIRST`.
 
 Obstacle estimate
     Each reading becomes a world point as the firmware computes it (``x_o = x + d cos(theta +
@@ -44,6 +45,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
+from ..law import declare, index_of, param
 from ..observation import (
     FLAG_NONE,
     FLAG_TOO_CLOSE,
@@ -52,58 +54,70 @@ from ..observation import (
     READINGS_AT,
     reading_point,
 )
-from ..params import ParameterError, check_nonnegative
 
 __all__ = [
+    "LIMITS",
     "P_FIRST",
     "P_GUARD",
     "P_GUARD_GAIN",
     "P_OMEGA_MAX",
     "P_STOP",
     "P_V_MAX",
+    "AvoidLimits",
     "away_error",
-    "check_guard",
-    "check_hold_band",
     "finish_command",
     "guard_speed",
     "held_away_error",
+    "hold_band_param",
     "nearest_obstacle",
     "obstacle_point",
-    "pack_common",
 ]
 
-P_V_MAX, P_OMEGA_MAX, P_STOP, P_GUARD, P_GUARD_GAIN = 0, 1, 2, 3, 4
-P_FIRST = 5
 _HALF_PI = 0.5 * math.pi
 
 
-def pack_common(config: object) -> list[float]:
-    """The five shared parameters of a behaviour config, in ``P_*`` order."""
-    return [
-        float(getattr(config, "v_max", math.inf)),
-        float(getattr(config, "omega_max", math.inf)),
-        float(getattr(config, "stop_radius", 0.0)),
-        float(getattr(config, "guard_distance", 0.0)),
-        float(getattr(config, "guard_gain", 1.0)),
-    ]
+@declare
+class AvoidLimits:
+    """The block every behaviour's parameters start with: the limits and the approach guard."""
+
+    v_max: float = param(0.15, unit="m/s", gt=0, inf=True, doc="Speed limit")
+    omega_max: float = param(math.inf, unit="rad/s", gt=0, inf=True, doc="Turn-rate limit")
+    stop_radius: float = param(
+        0.0, unit="m", ge=0, doc="Distance to the goal inside which the command is zero"
+    )
+    guard_distance: float = param(
+        0.075,
+        unit="m",
+        ge=0,
+        doc="Distance from the centre below which no obstacle point seen may be approached "
+        "(see diffdrive.behaviours.common; 0 turns the guard off). Smaller than the "
+        "footprint radius and the guard cannot prevent a touch",
+    )
+    guard_gain: float = param(
+        1.0,
+        unit="1/s",
+        gt=0,
+        doc="Rate at which an obstacle point may be approached beyond guard_distance",
+    )
 
 
-def check_guard(config: object) -> None:
-    """Validate ``guard_distance`` (>= 0, 0 is off) and ``guard_gain`` (> 0)."""
-    check_nonnegative(config, "guard_distance")
-    gain = getattr(config, "guard_gain", 1.0)
-    if isinstance(gain, bool) or not isinstance(gain, int | float) or not gain > 0:
-        raise ParameterError(f"guard_gain must be a number > 0 [1/s], got {gain!r}")
+#: Offsets of the shared block (``ddc_avoid_limits_t`` in C).
+LIMITS = index_of(AvoidLimits)
+P_V_MAX, P_OMEGA_MAX, P_STOP = LIMITS.v_max, LIMITS.omega_max, LIMITS.stop_radius
+P_GUARD, P_GUARD_GAIN = LIMITS.guard_distance, LIMITS.guard_gain
+#: Offset of a behaviour's first own parameter.
+P_FIRST = len(LIMITS)
 
 
-def check_hold_band(config: object) -> None:
-    """Validate ``hold_band``: a number of radians in ``[0, pi/2)``."""
-    band = getattr(config, "hold_band", 0.0)
-    if isinstance(band, bool) or not isinstance(band, int | float) or not 0.0 <= band < _HALF_PI:
-        raise ParameterError(
-            f"hold_band must be a number in [0, pi/2) [rad] (0 turns the held turn off), "
-            f"got {band!r}"
-        )
+def hold_band_param(doc: str) -> float:
+    """The held-turn band (module notes) of a behaviour that avoids: ``[0, pi/2)`` [rad]."""
+    return param(
+        0.35,
+        unit="rad",
+        ge=0,
+        lt=_HALF_PI,
+        doc=doc + "; 0 turns the rule off (eq 5.7 alone)",
+    )
 
 
 @njit(cache=True)

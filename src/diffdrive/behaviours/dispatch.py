@@ -15,10 +15,12 @@ from ..law import Law
 from ..observation import O_GOAL_X, O_THETA, O_X, O_Y, OBS_HEADER
 from .boundary import (
     BOUNDARY_MODES,
+    BOUNDARY_STATE,
     BoundaryFollowingConfig,
     Bug2Config,
     boundary_command,
 )
+from .boundary import S as BOUNDARY_S
 from .laws import (
     AvoidConfig,
     BlendingConfig,
@@ -27,8 +29,10 @@ from .laws import (
     blending_command,
     go_to_goal_command,
 )
-from .switching import SWITCHING_MODES, SwitchingConfig, switching_command
-from .vfh import VFH_MODES, VFHConfig, vfh_command
+from .switching import SWITCHING_MODES, SWITCHING_STATE, SwitchingConfig, switching_command
+from .switching import S as SWITCHING_S
+from .vfh import VFH_MODES, VFH_STATE, VFHConfig, vfh_command
+from .vfh import S as VFH_S
 
 __all__ = [
     "BEHAVIOURS",
@@ -74,37 +78,35 @@ def blending_step(
 def switching_step(
     params: NDArray[np.float64], state: NDArray[np.float64], obs: NDArray[np.float64], dt: float
 ) -> tuple[float, float, int]:  # pragma: no cover - compiled
-    """Go to goal or avoid, with hysteresis; the mode is the last state float."""
+    """Go to goal or avoid, with hysteresis; the mode is kept in the state."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = switching_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
-    return v, w, int(state[state.shape[0] - 1])
+    return v, w, int(state[SWITCHING_S.mode])
 
 
 @njit(**_STEP)
 def boundary_step(
     params: NDArray[np.float64], state: NDArray[np.float64], obs: NDArray[np.float64], dt: float
 ) -> tuple[float, float, int]:  # pragma: no cover - compiled
-    """Boundary following (and Bug2, by its leave rule); the mode is the last state float."""
+    """Boundary following (and Bug2, by its leave rule); the mode is kept in the state."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = boundary_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
-    return v, w, int(state[state.shape[0] - 1])
+    return v, w, int(state[BOUNDARY_S.mode])
 
 
 @njit(**_STEP)
 def vfh_step(
     params: NDArray[np.float64], state: NDArray[np.float64], obs: NDArray[np.float64], dt: float
 ) -> tuple[float, float, int]:  # pragma: no cover - compiled
-    """Vector Field Histogram; the mode is the last state float."""
+    """Vector Field Histogram; the mode is kept in the state."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = vfh_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
-    return v, w, int(state[state.shape[0] - 1])
+    return v, w, int(state[VFH_S.mode])
 
 
 #: Behaviours that claim safety: with their approach guard on (the default) and a sensor that
 #: sees the nearest obstacle, they keep the footprint off obstacles (diffdrive.behaviours.common).
 SAFE_BEHAVIOURS = ("avoid", "switching", "boundary_following", "vfh", "bug2")
-
-_BOUNDARY_STATE = ("direction", "d_tau", "episode", "x_hit", "y_hit", "held_turn", "mode")
 
 #: The built-in behaviours as laws, in the order the comparison lists them.
 BUILTIN_BEHAVIOURS = (
@@ -127,7 +129,7 @@ BUILTIN_BEHAVIOURS = (
         SwitchingConfig,
         "go to goal or avoid, with hysteresis (5.1)",
         switching_step,
-        state=("held_turn", "mode"),
+        state=SWITCHING_STATE,
         modes=SWITCHING_MODES,
     ),
     Law(
@@ -142,7 +144,7 @@ BUILTIN_BEHAVIOURS = (
         BoundaryFollowingConfig,
         "follow obstacle boundaries with the d_tau leave rule (5.3)",
         boundary_step,
-        state=_BOUNDARY_STATE,
+        state=BOUNDARY_STATE,
         modes=BOUNDARY_MODES,
     ),
     Law(
@@ -150,7 +152,7 @@ BUILTIN_BEHAVIOURS = (
         VFHConfig,
         "Vector Field Histogram (VFH+ style) from range readings",
         vfh_step,
-        state=("has_direction", "mask", "direction", "mode"),
+        state=VFH_STATE,
         modes=VFH_MODES,
     ),
     Law(
@@ -158,7 +160,7 @@ BUILTIN_BEHAVIOURS = (
         Bug2Config,
         "Bug2: follow boundaries, leave on the start-goal line",
         boundary_step,
-        state=_BOUNDARY_STATE,
+        state=BOUNDARY_STATE,
         modes=BOUNDARY_MODES,
     ),
 )

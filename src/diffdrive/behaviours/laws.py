@@ -36,22 +36,19 @@ None of the three has modes: the mode code stays 0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
-from ..controllers.cartesian import cartesian_command
-from ..params import LimitsMixin, check_nonnegative, check_positive
+from ..controllers.cartesian import CartesianConfig, cartesian_command
+from ..law import declare, fixed, index_of, param, require_prefix
 from .common import (
-    P_FIRST,
+    AvoidLimits,
     away_error,
-    check_guard,
     finish_command,
     nearest_obstacle,
-    pack_common,
 )
 
 __all__ = [
@@ -61,24 +58,16 @@ __all__ = [
     "AvoidConfig",
     "BlendingConfig",
     "GoToGoalConfig",
+    "GoalBlockConfig",
     "avoid_command",
     "blending_command",
     "blending_sigma",
     "go_to_goal_command",
-    "goal_block",
 ]
 
 GO_TO_GOAL_KIND = 20
 AVOID_KIND = 21
 BLENDING_KIND = 23
-
-#: Floats of the go-to-goal block (the cartesian law's own packing, limits left open).
-GOAL_BLOCK = 6
-
-
-def goal_block(k_s: float, k_theta: float) -> list[float]:
-    """The cartesian law's packed gains with open limits (its limits are applied after)."""
-    return [k_s, k_theta, math.inf, math.inf, 0.0, 1e-3]
 
 
 def blending_sigma(d_o: float | NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
@@ -92,130 +81,108 @@ def blending_sigma(d_o: float | NDArray[np.float64], gamma: float) -> NDArray[np
     return np.asarray(1.0 - np.exp(-gamma * np.asarray(d_o, dtype=float)))
 
 
-@dataclass(frozen=True)
-class GoToGoalConfig(LimitsMixin):
-    """Go to goal: the cartesian law (eqs 5.1-5.2, 4.20-4.29), blind to obstacles.
+_OPEN = "open: the behaviour applies the shared limits after"
 
-    Attributes
-    ----------
-    k_s : float
-        Distance gain [1/s], > 0.
-    k_theta : float
-        Heading gain [1/s], > 0; below ``k_s`` the robot circles the goal (eq 4.33).
-    v_max : float
-        Speed limit [m/s], > 0 (default 0.15; ``inf`` for none).
-    omega_max : float
-        Turn-rate limit [rad/s], > 0; ``inf`` means no limit.
-    stop_radius : float
-        Distance to the goal [m] inside which the command is zero, >= 0.
+
+@declare
+class GoalBlockConfig(AvoidLimits):
+    """The shared block, then the go-to-goal law's: the cartesian law's packing, limits open.
+
+    The behaviours that go to the goal hand the six floats from :data:`GOAL_LAW` on to
+    :func:`~diffdrive.controllers.cartesian.cartesian_command` (C: ``goal_law``, a
+    ``ddc_cartesian_config_t``); only the two gains are parameters.
     """
 
-    k_s: float = 0.3
-    k_theta: float = 1.0
-    v_max: float = 0.15
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-
-    def __post_init__(self) -> None:
-        check_positive(self, "k_s", "k_theta")
-        self.check_limits()
-
-    def pack(self) -> NDArray[np.float64]:
-        """Shared parameters, then the cartesian block."""
-        return np.array(pack_common(self) + goal_block(self.k_s, self.k_theta))
-
-
-@dataclass(frozen=True)
-class AvoidConfig(LimitsMixin):
-    """Avoid: drive away from the nearest obstacle point seen (eqs 5.3-5.7).
-
-    Attributes
-    ----------
-    k_o : float
-        Speed gain [1/s], >= 0: ``v = k_o d_o`` once pointing away.
-    k_theta_o : float
-        Turn gain [1/s], > 0, on the heading error to the avoid heading.
-    guard_distance : float
-        Distance [m] from the centre below which no obstacle point may be approached, >= 0
-        (0 turns the guard off). Smaller than the footprint radius and the guard cannot
-        prevent a touch.
-    guard_gain : float
-        Rate [1/s] at which an obstacle point may be approached beyond ``guard_distance``.
-    v_max, omega_max, stop_radius : float
-        The common limits (``stop_radius`` is measured to the goal).
-    """
-
-    k_o: float = 0.5
-    k_theta_o: float = 1.0
-    guard_distance: float = 0.075
-    guard_gain: float = 1.0
-    v_max: float = 0.15
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-
-    def __post_init__(self) -> None:
-        check_nonnegative(self, "k_o")
-        check_positive(self, "k_theta_o")
-        check_guard(self)
-        self.check_limits()
-
-    def pack(self) -> NDArray[np.float64]:
-        """Shared parameters, then ``k_o, k_theta_o``."""
-        return np.array([*pack_common(self), self.k_o, self.k_theta_o])
+    k_s: float = param(0.3, unit="1/s", gt=0, doc="Go-to-goal distance gain")
+    k_theta: float = param(
+        1.0,
+        unit="1/s",
+        gt=0,
+        doc="Go-to-goal heading gain; below k_s the robot circles the goal (eq 4.33)",
+    )
+    goal_v_max: float = fixed(
+        math.inf, unit="m/s", doc=f"The go-to-goal law's speed limit, {_OPEN}"
+    )
+    goal_omega_max: float = fixed(
+        math.inf, unit="rad/s", doc=f"The go-to-goal law's turn-rate limit, {_OPEN}"
+    )
+    goal_stop_radius: float = fixed(0.0, unit="m", doc=f"The go-to-goal law's stop radius, {_OPEN}")
+    goal_singular_radius: float = fixed(
+        1e-3, unit="m", doc="The go-to-goal law's singular radius (the cartesian default)"
+    )
 
 
-@dataclass(frozen=True)
-class BlendingConfig(LimitsMixin):
-    """Blending: go to goal and avoid weighed by ``sigma(d_o)`` (eqs 5.8-5.10).
+#: Offsets of the go-to-goal block's parameters.
+G = index_of(GoalBlockConfig)
+#: Offset of the packed cartesian law inside a behaviour's parameters.
+GOAL_LAW = G.k_s
+require_prefix(
+    GoalBlockConfig,
+    CartesianConfig,
+    at=GOAL_LAW,
+    names=(
+        "k_s",
+        "k_theta",
+        "goal_v_max",
+        "goal_omega_max",
+        "goal_stop_radius",
+        "goal_singular_radius",
+    ),
+)
 
-    Attributes
-    ----------
-    k_s, k_theta : float
-        The go-to-goal gains [1/s], > 0.
-    k_o : float
-        Gain [1/s] of the backing-off speed ``-k_o (1 - sigma) d_o``, >= 0.
-    k_theta_o : float
-        Turn gain [1/s] of the avoid term, > 0.
-    gamma : float
-        Rate [1/m] of the blending function, > 0. Large values let the goal term dominate
-        until the robot is almost on the obstacle (it then cuts corners and may touch);
-        small ones make it shy of obstacles far away. The thesis's 0.5 /cm is 50 /m;
-        listing A.7 uses 0.2 /cm = 20 /m, which suits its point robot; the default (10 /m,
-        with ``k_theta_o = 3``) keeps the default footprint off the thesis's wall.
-    guard_distance : float
-        Distance [m] from the centre below which no obstacle point seen may be approached,
-        >= 0 (0 turns the guard off; see :mod:`diffdrive.behaviours.common`). On by default:
-        the blend alone lets the goal term drive the robot into clutter.
-    guard_gain : float
-        Rate [1/s] at which an obstacle point may be approached beyond ``guard_distance``.
-    v_max, omega_max, stop_radius : float
-        The common limits.
-    """
 
-    k_s: float = 0.3
-    k_theta: float = 1.0
-    k_o: float = 0.1
-    k_theta_o: float = 3.0
-    gamma: float = 10.0
-    v_max: float = 0.15
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-    guard_distance: float = 0.075
-    guard_gain: float = 1.0
+@declare
+class GoToGoalConfig(GoalBlockConfig):
+    """Go to goal: the cartesian law (eqs 5.1-5.2, 4.20-4.29), blind to obstacles."""
 
-    def __post_init__(self) -> None:
-        check_positive(self, "k_s", "k_theta", "k_theta_o", "gamma")
-        check_nonnegative(self, "k_o")
-        check_guard(self)
-        self.check_limits()
+    guard_distance: float = fixed(0.0, unit="m", doc="Blind to obstacles: no guard")
+    guard_gain: float = fixed(1.0, unit="1/s", doc="Unused (no guard)")
 
-    def pack(self) -> NDArray[np.float64]:
-        """Shared parameters, the cartesian block, then ``k_o, k_theta_o, gamma``."""
-        return np.array(
-            pack_common(self)
-            + goal_block(self.k_s, self.k_theta)
-            + [self.k_o, self.k_theta_o, self.gamma]
-        )
+
+@declare
+class AvoidConfig(AvoidLimits):
+    """Avoid: drive away from the nearest obstacle point seen (eqs 5.3-5.7)."""
+
+    k_o: float = param(
+        0.5, unit="1/s", ge=0, doc="Speed gain: v = k_o d_o cos(e_ao)^+ once pointing away"
+    )
+    k_theta_o: float = param(
+        1.0, unit="1/s", gt=0, doc="Turn gain on the heading error to the avoid heading"
+    )
+
+
+A = index_of(AvoidConfig)
+
+
+@declare
+class BlendingConfig(GoalBlockConfig):
+    """Blending: go to goal and avoid weighed by ``sigma(d_o)`` (eqs 5.8-5.10)."""
+
+    guard_distance: float = param(
+        0.075,
+        unit="m",
+        ge=0,
+        doc="Distance from the centre below which no obstacle point seen may be approached "
+        "(0 turns the guard off; see diffdrive.behaviours.common). On by default: the blend "
+        "alone lets the goal term drive the robot into clutter",
+    )
+    k_o: float = param(
+        0.1, unit="1/s", ge=0, doc="Gain of the backing-off speed -k_o (1 - sigma) d_o"
+    )
+    k_theta_o: float = param(3.0, unit="1/s", gt=0, doc="Turn gain of the avoid term")
+    gamma: float = param(
+        10.0,
+        unit="1/m",
+        gt=0,
+        doc="Rate of the blending function. Large values let the goal term dominate until "
+        "the robot is almost on the obstacle (it then cuts corners and may touch); small ones "
+        "make it shy of obstacles far away. The thesis's 0.5 /cm is 50 /m; listing A.7 uses "
+        "0.2 /cm = 20 /m, which suits its point robot; the default (10 /m, with k_theta_o = 3) "
+        "keeps the default footprint off the thesis's wall",
+    )
+
+
+B = index_of(BlendingConfig)
 
 
 @njit(cache=True)
@@ -228,7 +195,7 @@ def go_to_goal_command(
     obs: NDArray[np.float64],
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """The cartesian law towards ``goal`` with the shared limits."""
-    v, omega = cartesian_command(params[P_FIRST:], x, y, theta, goal[0], goal[1])
+    v, omega = cartesian_command(params[GOAL_LAW:], x, y, theta, goal[0], goal[1])
     d_goal = math.hypot(goal[0] - x, goal[1] - y)
     return finish_command(params, obs, x, y, theta, v, omega, d_goal)
 
@@ -247,7 +214,7 @@ def avoid_command(
     d_goal = math.hypot(goal[0] - x, goal[1] - y)
     if not d_o < math.inf:
         return finish_command(params, obs, x, y, theta, 0.0, 0.0, d_goal)
-    k_o, k_theta_o = params[P_FIRST], params[P_FIRST + 1]
+    k_o, k_theta_o = params[A.k_o], params[A.k_theta_o]
     e = away_error(x, y, theta, xo, yo)
     v = k_o * d_o * max(0.0, math.cos(e))
     return finish_command(params, obs, x, y, theta, v, k_theta_o * e, d_goal)
@@ -263,12 +230,13 @@ def blending_command(
     obs: NDArray[np.float64],
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """Eqs 5.8-5.10: the blend of go to goal and avoid."""
-    g = params[P_FIRST:]
-    k_s, k_theta = g[0], g[1]
-    k_o, k_theta_o, gamma = g[GOAL_BLOCK], g[GOAL_BLOCK + 1], g[GOAL_BLOCK + 2]
+    k_s, k_theta = params[B.k_s], params[B.k_theta]
+    k_o, k_theta_o, gamma = params[B.k_o], params[B.k_theta_o], params[B.gamma]
     ex, ey = goal[0] - x, goal[1] - y
     d_goal = math.hypot(ex, ey)
-    e_goal = 0.0 if d_goal <= g[5] else wrap_angle(math.atan2(ey, ex) - theta)
+    e_goal = (
+        0.0 if d_goal <= params[B.goal_singular_radius] else wrap_angle(math.atan2(ey, ex) - theta)
+    )
     d_o, xo, yo = nearest_obstacle(obs, x, y, theta)
     if d_o < math.inf:
         sigma = 1.0 - math.exp(-gamma * d_o)

@@ -21,7 +21,6 @@ Transitions, checked once per control sample in this order::
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -29,90 +28,75 @@ from numpy.typing import NDArray
 
 from ..angles import wrap_angle
 from ..controllers.cartesian import cartesian_command
-from ..params import LimitsMixin, ParameterError, check_nonnegative, check_positive
+from ..law import declare, index_of, offsets, param
+from ..params import ParameterError
 from .common import (
-    P_FIRST,
     away_error,
-    check_guard,
-    check_hold_band,
     finish_command,
     held_away_error,
+    hold_band_param,
     nearest_obstacle,
-    pack_common,
 )
-from .laws import GOAL_BLOCK, goal_block
+from .laws import GOAL_LAW, GoalBlockConfig
 
-__all__ = ["SWITCHING_KIND", "SWITCHING_MODES", "SwitchingConfig", "switching_command"]
+__all__ = [
+    "SWITCHING_KIND",
+    "SWITCHING_MODES",
+    "SWITCHING_STATE",
+    "SwitchingConfig",
+    "switching_command",
+]
 
 SWITCHING_KIND = 22
 SWITCHING_MODES = ("go_to_goal", "avoid")
-GO, AVOID = 0.0, 1.0
+#: The state floats: the held sense of the avoid turn (+1, -1, 0 for none), then the mode
+#: (``ddc_switching_t``'s ``turn`` and ``mode``).
+SWITCHING_STATE = ("turn", "mode")
+_M = offsets(SWITCHING_MODES)
+GO, AVOID = float(_M.go_to_goal), float(_M.avoid)
+S = offsets(SWITCHING_STATE)
 
 
-@dataclass(frozen=True)
-class SwitchingConfig(LimitsMixin):
-    """Switching between go to goal and avoid, with a hysteresis band.
+@declare
+class SwitchingConfig(GoalBlockConfig):
+    """Switching between go to goal and avoid, with a hysteresis band."""
 
-    Attributes
-    ----------
-    k_s, k_theta : float
-        Go-to-goal gains [1/s], > 0.
-    k_o : float
-        Avoid speed gain [1/s], >= 0 (``v = k_o d_o`` once pointing away).
-    k_theta_o : float
-        Avoid turn gain [1/s], > 0.
-    d_avoid : float
-        Switch to avoid below this obstacle distance [m] (from the centre), > 0. It must leave
-        room to turn: at or below the footprint radius the robot touches before it switches.
-    d_clear : float
-        Switch back to go to goal above this distance [m], >= ``d_avoid``. Equal values make
-        a switch without hysteresis (as listing A.6), which chatters along an obstacle.
-    hold_band : float
-        Held-turn band [rad], in ``[0, pi/2)``: while the obstacle point is within this of
-        dead ahead the avoid turn keeps the sense chosen on entry (towards the goal's side).
-        0 turns the rule off (eq 5.7 alone), and then the turn flips sign from sample to
-        sample when a single forward sensor puts the point dead ahead; a band narrower than
-        the jitter of the point's bearing (sensor noise, heading noise) still lets it flip.
-        Wider bands make the robot turn the long way round, through up to ``pi +
-        hold_band``, when the point lies just off the other side of dead ahead.
-    guard_distance, guard_gain : float
-        The approach guard (see :mod:`diffdrive.behaviours.common`); ``guard_distance = 0``
-        turns it off, as the thesis has none.
-    v_max, omega_max, stop_radius : float
-        The common limits.
-    """
+    k_o: float = param(
+        0.5, unit="1/s", ge=0, doc="Avoid speed gain (v = k_o d_o once pointing away)"
+    )
+    k_theta_o: float = param(1.0, unit="1/s", gt=0, doc="Avoid turn gain")
+    d_avoid: float = param(
+        0.12,
+        unit="m",
+        gt=0,
+        doc="Switch to avoid below this obstacle distance (from the centre). It must leave "
+        "room to turn: at or below the footprint radius the robot touches before it switches",
+    )
+    d_clear: float = param(
+        0.15,
+        unit="m",
+        gt=0,
+        doc="Switch back to go to goal above this distance, >= d_avoid. Equal values make a "
+        "switch without hysteresis (as listing A.6), which chatters along an obstacle",
+    )
+    hold_band: float = hold_band_param(
+        "Held-turn band: while the obstacle point is within this of dead ahead the avoid turn "
+        "keeps the sense chosen on entry (towards the goal's side). A band narrower than the "
+        "jitter of the point's bearing (sensor noise, heading noise) still lets the turn "
+        "flip; wider bands make the robot turn the long way round, through up to pi + "
+        "hold_band, when the point lies just off the other side of dead ahead"
+    )
 
-    k_s: float = 0.3
-    k_theta: float = 1.0
-    k_o: float = 0.5
-    k_theta_o: float = 1.0
-    d_avoid: float = 0.12
-    d_clear: float = 0.15
-    hold_band: float = 0.35
-    guard_distance: float = 0.075
-    guard_gain: float = 1.0
-    v_max: float = 0.15
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
-
-    def __post_init__(self) -> None:
-        check_positive(self, "k_s", "k_theta", "k_theta_o", "d_avoid", "d_clear")
-        check_nonnegative(self, "k_o")
-        check_guard(self)
-        check_hold_band(self)
-        self.check_limits()
+    def check(self) -> None:
+        """``d_clear >= d_avoid``."""
         if self.d_clear < self.d_avoid:
             raise ParameterError(
-                f"d_clear ({self.d_clear} m) must be at least d_avoid ({self.d_avoid} m)"
+                f"d_clear ({self.d_clear} m) must be at least d_avoid ({self.d_avoid} m)",
+                field="d_clear",
             )
 
-    def pack(self) -> NDArray[np.float64]:
-        """Shared parameters, cartesian block, ``k_o, k_theta_o, d_avoid, d_clear, hold_band``."""
-        return np.array(
-            pack_common(self)
-            + goal_block(self.k_s, self.k_theta)
-            + [self.k_o, self.k_theta_o, self.d_avoid, self.d_clear, self.hold_band]
-        )
+
+P = index_of(SwitchingConfig)
 
 
 @njit(cache=True)
@@ -125,26 +109,26 @@ def switching_command(
     goal: NDArray[np.float64],
     obs: NDArray[np.float64],
 ) -> tuple[float, float]:  # pragma: no cover - compiled
-    """One sample of the switching machine: mode in ``state[-1]``, held turn in ``state[0]``."""
-    mode_slot = state.shape[0] - 1
-    g = params[P_FIRST:]
-    k_o, k_theta_o = g[GOAL_BLOCK], g[GOAL_BLOCK + 1]
-    d_avoid, d_clear = g[GOAL_BLOCK + 2], g[GOAL_BLOCK + 3]
-    hold_band = g[GOAL_BLOCK + 4]
+    """One sample of the switching machine (state :data:`SWITCHING_STATE`, by name)."""
+    k_o, k_theta_o = params[P.k_o], params[P.k_theta_o]
+    d_avoid, d_clear = params[P.d_avoid], params[P.d_clear]
+    hold_band = params[P.hold_band]
     d_o, xo, yo = nearest_obstacle(obs, x, y, theta)
-    mode = state[mode_slot]
+    mode = state[S.mode]
     if mode == GO and d_o < d_avoid:
         mode = AVOID
     elif mode == AVOID and d_o > d_clear:
         mode = GO
-    state[mode_slot] = mode
+    state[S.mode] = mode
     d_goal = math.hypot(goal[0] - x, goal[1] - y)
     if mode == AVOID:
         e = away_error(x, y, theta, xo, yo)
         side = wrap_angle(math.atan2(goal[1] - y, goal[0] - x) - theta)
-        e, state[0] = held_away_error(e, state[0], 1.0 if side >= 0.0 else -1.0, hold_band)
+        e, state[S.turn] = held_away_error(
+            e, state[S.turn], 1.0 if side >= 0.0 else -1.0, hold_band
+        )
         v = k_o * d_o * max(0.0, math.cos(e))
         return finish_command(params, obs, x, y, theta, v, k_theta_o * e, d_goal)
-    state[0] = 0.0
-    v, omega = cartesian_command(g, x, y, theta, goal[0], goal[1])
+    state[S.turn] = 0.0
+    v, omega = cartesian_command(params[GOAL_LAW:], x, y, theta, goal[0], goal[1])
     return finish_command(params, obs, x, y, theta, v, omega, d_goal)

@@ -33,79 +33,80 @@ Transitions (any state to any other, at each sample)::
     detour/blocked goal      the goal's bearing is free and has the least cost
     goal/detour    blocked   every sector is blocked
 
-The state floats: ``[0]`` 1 once a direction was chosen, ``[1]`` the binary histogram as a
-bit mask, ``[2]`` the previous direction, ``[-1]`` the mode.
+The state floats (:data:`VFH_STATE`, read by name): ``has_direction`` 1 once a direction was
+chosen, ``mask`` the binary histogram as a bit mask, ``direction`` the previous direction,
+``mode``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
 from ..angles import wrap_angle
+from ..law import declare, index_of, offsets, param
 from ..observation import N_READINGS_AT
-from ..params import LimitsMixin, ParameterError, check_nonnegative, check_positive
-from .common import P_FIRST, check_guard, finish_command, obstacle_point, pack_common
-from .laws import GOAL_BLOCK, goal_block
+from ..params import ParameterError
+from .common import P_V_MAX, finish_command, obstacle_point
+from .laws import GoalBlockConfig
 
-__all__ = ["MAX_SECTORS", "VFH_KIND", "VFH_MODES", "VFHConfig", "vfh_command"]
+__all__ = ["MAX_SECTORS", "VFH_KIND", "VFH_MODES", "VFH_STATE", "VFHConfig", "vfh_command"]
 
 VFH_KIND = 25
 VFH_MODES = ("goal", "detour", "blocked")
-GOAL, DETOUR, BLOCKED = 0.0, 1.0, 2.0
+VFH_STATE = ("has_direction", "mask", "direction", "mode")
+_M = offsets(VFH_MODES)
+GOAL, DETOUR, BLOCKED = float(_M.goal), float(_M.detour), float(_M.blocked)
+S = offsets(VFH_STATE)
 #: Most sectors: the binary histogram is a bit mask in one float (exact below 2^53).
 MAX_SECTORS = 48
 
 
-@dataclass(frozen=True)
-class VFHConfig(LimitsMixin):
-    """VFH+-style steering from a polar histogram of the range readings.
+@declare
+class VFHConfig(GoalBlockConfig):
+    """VFH+-style steering from a polar histogram of the range readings."""
 
-    Attributes
-    ----------
-    k_s, k_theta : float
-        Speed gain on the goal distance [1/s] and turn gain [1/s], > 0.
-    sectors : int
-        Histogram sectors, 8 to 48. Coarse sectors close narrow gaps; fine ones need many
-        readings to fill.
-    window : float
-        Readings further than this [m] are ignored, > 0.
-    enlarge : float
-        Robot radius plus margin [m] by which obstacles are enlarged, > 0. Below the
-        footprint radius the robot steers through gaps it does not fit.
-    tau_low, tau_high : float
-        Free and blocked thresholds of the density, ``0 <= tau_low <= tau_high < 1``.
-    s_max : int
-        Sectors of a wide valley, >= 1.
-    mu_goal, mu_heading, mu_previous : float
-        Cost weights, >= 0; VFH+ keeps ``mu_goal > mu_heading + mu_previous`` so that the goal
-        wins in open space.
-    guard_distance, guard_gain : float
-        The approach guard (:mod:`diffdrive.behaviours.common`); 0 turns it off.
-    v_max, omega_max, stop_radius : float
-        The common limits.
-    """
+    k_s: float = param(0.3, unit="1/s", gt=0, doc="Speed gain on the goal distance")
+    k_theta: float = param(2.0, unit="1/s", gt=0, doc="Turn gain: omega = k_theta e")
+    sectors: int = param(
+        36,
+        kind="int",
+        ge=8,
+        le=MAX_SECTORS,
+        doc="Histogram sectors. Coarse sectors close narrow gaps; fine ones need many "
+        "readings to fill",
+    )
+    window: float = param(0.6, unit="m", gt=0, doc="Readings further than this are ignored")
+    enlarge: float = param(
+        0.09,
+        unit="m",
+        gt=0,
+        doc="Robot radius plus margin by which obstacles are enlarged. Below the footprint "
+        "radius the robot steers through gaps it does not fit",
+    )
+    tau_low: float = param(0.4, ge=0, doc="Free threshold of the density, <= tau_high")
+    tau_high: float = param(0.6, ge=0, lt=1, doc="Blocked threshold of the density")
+    s_max: int = param(8, kind="int", ge=1, le=MAX_SECTORS, doc="Sectors of a wide valley")
+    mu_goal: float = param(
+        5.0,
+        ge=0,
+        doc="Cost weight of the goal direction; VFH+ keeps mu_goal > mu_heading + "
+        "mu_previous so that the goal wins in open space",
+    )
+    mu_heading: float = param(2.0, ge=0, doc="Cost weight of the present heading")
+    mu_previous: float = param(2.0, ge=0, doc="Cost weight of the previous direction")
 
-    k_s: float = 0.3
-    k_theta: float = 2.0
-    sectors: int = 36
-    window: float = 0.6
-    enlarge: float = 0.09
-    tau_low: float = 0.4
-    tau_high: float = 0.6
-    s_max: int = 8
-    mu_goal: float = 5.0
-    mu_heading: float = 2.0
-    mu_previous: float = 2.0
-    guard_distance: float = 0.075
-    guard_gain: float = 1.0
-    v_max: float = 0.15
-    omega_max: float = math.inf
-    stop_radius: float = 0.0
+    def check(self) -> None:
+        """``tau_low <= tau_high``."""
+        if not self.tau_low <= self.tau_high:
+            raise ParameterError(
+                f"thresholds must satisfy 0 <= tau_low <= tau_high < 1, got "
+                f"tau_low={self.tau_low}, tau_high={self.tau_high}",
+                field="tau_low",
+            )
 
     def check_sensors(self, sensors: tuple[object, ...]) -> None:
         """Refuse a sensor set VFH cannot work with: without readings it would run blind.
@@ -122,38 +123,8 @@ class VFHConfig(LimitsMixin):
                 "with none its histogram is empty and it drives blind"
             )
 
-    def __post_init__(self) -> None:
-        check_positive(self, "k_s", "k_theta", "window", "enlarge")
-        check_nonnegative(self, "tau_low", "tau_high", "mu_goal", "mu_heading", "mu_previous")
-        check_guard(self)
-        self.check_limits()
-        for name, lo, hi in (("sectors", 8, MAX_SECTORS), ("s_max", 1, MAX_SECTORS)):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
-                raise ParameterError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
-        if not self.tau_low <= self.tau_high < 1.0:
-            raise ParameterError(
-                f"thresholds must satisfy 0 <= tau_low <= tau_high < 1, got "
-                f"tau_low={self.tau_low}, tau_high={self.tau_high}"
-            )
 
-    def pack(self) -> NDArray[np.float64]:
-        """Shared parameters, the cartesian block, then the histogram parameters."""
-        return np.array(
-            pack_common(self)
-            + goal_block(self.k_s, self.k_theta)
-            + [
-                float(self.sectors),
-                self.window,
-                self.enlarge,
-                self.tau_low,
-                self.tau_high,
-                float(self.s_max),
-                self.mu_goal,
-                self.mu_heading,
-                self.mu_previous,
-            ]
-        )
+P = index_of(VFHConfig)
 
 
 @njit(cache=True)
@@ -174,14 +145,12 @@ def vfh_command(
     obs: NDArray[np.float64],
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """One sample of VFH+: histogram, candidates, the cheapest direction, the command."""
-    ms = state.shape[0] - 1
-    g = params[P_FIRST:]
-    b = GOAL_BLOCK
-    n = int(g[b])
-    window, enlarge, tau_low, tau_high = g[b + 1], g[b + 2], g[b + 3], g[b + 4]
-    s_max = int(g[b + 5])
-    mu_goal, mu_heading, mu_prev = g[b + 6], g[b + 7], g[b + 8]
-    k_s, k_theta = g[0], g[1]
+    n = int(params[P.sectors])
+    window, enlarge = params[P.window], params[P.enlarge]
+    tau_low, tau_high = params[P.tau_low], params[P.tau_high]
+    s_max = int(params[P.s_max])
+    mu_goal, mu_heading, mu_prev = params[P.mu_goal], params[P.mu_heading], params[P.mu_previous]
+    k_s, k_theta = params[P.k_s], params[P.k_theta]
     width = 2.0 * math.pi / n
     gx, gy = goal[0], goal[1]
     d_goal = math.hypot(gx - x, gy - y)
@@ -205,7 +174,7 @@ def vfh_command(
             if abs(wrap_angle(k * width - bearing)) <= half + 0.5 * width and m > density[k]:
                 density[k] = m
 
-    old = int(state[1])
+    old = int(state[S.mask])
     mask = 0
     n_free = 0
     for k in range(n):
@@ -215,10 +184,10 @@ def vfh_command(
             mask |= 1 << k
         else:
             n_free += 1
-    state[1] = float(mask)
+    state[S.mask] = float(mask)
 
     if n_free == 0:
-        state[ms] = BLOCKED
+        state[S.mode] = BLOCKED
         best = 0
         for k in range(n):
             if density[k] < density[best]:
@@ -226,7 +195,7 @@ def vfh_command(
         e = wrap_angle(best * width - theta)
         return finish_command(params, obs, x, y, theta, 0.0, k_theta * e, d_goal)
 
-    prev = state[2] if state[0] != 0.0 else theta
+    prev = state[S.direction] if state[S.has_direction] != 0.0 else theta
     best_cost, best_dir, best_is_goal = math.inf, theta, False
     goal_k = _sector_of(goal_bearing, n)
     # start scanning just after a blocked sector so that valleys do not wrap round
@@ -275,10 +244,10 @@ def vfh_command(
             if cost < best_cost:
                 best_cost, best_dir, best_is_goal = cost, direction, is_goal[c]
         k += run
-    state[0] = 1.0
-    state[2] = wrap_angle(best_dir)
-    state[ms] = GOAL if best_is_goal else DETOUR
+    state[S.has_direction] = 1.0
+    state[S.direction] = wrap_angle(best_dir)
+    state[S.mode] = GOAL if best_is_goal else DETOUR
     e = wrap_angle(best_dir - theta)
     h = density[_sector_of(best_dir, n)]
-    v = min(k_s * d_goal, params[0]) * max(0.0, math.cos(e)) * (1.0 - h)
+    v = min(k_s * d_goal, params[P_V_MAX]) * max(0.0, math.cos(e)) * (1.0 - h)
     return finish_command(params, obs, x, y, theta, v, k_theta * e, d_goal)

@@ -39,6 +39,10 @@ Read structs (:class:`FieldsLayout`)
     State structs and readings are written and read by name: each field the Python side uses
     must exist with its C type.
 
+State structs of the behaviours (:class:`StateLayout`)
+    Held to the law's declared state fields both ways: every declared field is a C field and
+    every C field a declared one, with its C type and natural offset.
+
 A mismatch raises :class:`LayoutError` listing every field that differs.
 """
 
@@ -60,17 +64,20 @@ __all__ = [
     "CONFIG_LAYOUTS",
     "FIELDS_LAYOUTS",
     "KEYWORD_LAYOUTS",
+    "STATE_LAYOUTS",
     "ConfigLayout",
     "FieldsLayout",
     "KeywordLayout",
     "LayoutError",
     "Leaf",
     "Slot",
+    "StateLayout",
     "avr_offset",
     "check_config",
     "check_fields",
     "check_keywords",
     "check_layouts",
+    "check_state",
     "leaves",
     "packed_fields",
 ]
@@ -141,6 +148,34 @@ class FieldsLayout:
 
 
 @dataclass(frozen=True)
+class StateLayout:
+    """A C state struct and a law's declared state fields (:attr:`diffdrive.law.Law.state`).
+
+    Every declared state field must be a C field and every C field a declared state field
+    (nested structs flattened, ``rename`` mapping a C path to the state name where they
+    differ), each of the C type the binding reads it as (``types``, by C path), at the
+    offset natural alignment gives. The order may differ: the C state keeps its mode first,
+    where a debugger or the emulator reads it.
+
+    Parameters
+    ----------
+    c_type : str
+        The C typedef.
+    state : str
+        ``"module:NAME"`` of the tuple of state names.
+    types : mapping of str to str
+        C field path -> its C type.
+    rename : mapping of str to str
+        C field path -> state name, where they differ.
+    """
+
+    c_type: str
+    state: str
+    types: Mapping[str, str]
+    rename: Mapping[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class Leaf:
     """One scalar (or pointer, or array) field of a C struct, nested structs flattened."""
 
@@ -160,12 +195,17 @@ class Slot:
     integer: bool
 
 
-_GOAL_LAW_OPEN = (
-    "goal_law.v_max",
-    "goal_law.omega_max",
-    "goal_law.stop_radius",
-    "goal_law.singular_radius",
-)
+#: The go-to-goal block of a behaviour (``goal_law``, a ``ddc_cartesian_config_t``): its
+#: gains are the behaviour's own ``k_s`` and ``k_theta``, its limits the declared fixed
+#: ``goal_*`` values (:class:`diffdrive.behaviours.laws.GoalBlockConfig`).
+_GOAL_LAW = {
+    "goal_law.k_s": "k_s",
+    "goal_law.k_theta": "k_theta",
+    "goal_law.v_max": "goal_v_max",
+    "goal_law.omega_max": "goal_omega_max",
+    "goal_law.stop_radius": "goal_stop_radius",
+    "goal_law.singular_radius": "goal_singular_radius",
+}
 _BEHAVIOURS = "diffdrive.behaviours"
 
 #: Every config struct with a Python config twin (the ``firmware.*`` controllers fill the
@@ -178,22 +218,21 @@ CONFIG_LAYOUTS: tuple[ConfigLayout, ...] = (
         "diffdrive.controllers.path:PathConfig",
         external={"waypoints": "ddc_point_t *", "count": "uint8_t"},
     ),
+    # the block every behaviour's parameters start with, declared once
+    ConfigLayout("ddc_avoid_limits_t", f"{_BEHAVIOURS}.common:AvoidLimits"),
     ConfigLayout(
-        "ddc_switching_config_t",
-        f"{_BEHAVIOURS}.switching:SwitchingConfig",
-        unnamed=_GOAL_LAW_OPEN,
+        "ddc_switching_config_t", f"{_BEHAVIOURS}.switching:SwitchingConfig", rename=_GOAL_LAW
     ),
     ConfigLayout(
         "ddc_boundary_config_t",
         f"{_BEHAVIOURS}.boundary:BoundaryFollowingConfig",
-        # boundary following packs 0 where Bug2 packs its m-line tolerance
-        unnamed=(*_GOAL_LAW_OPEN, "mline_tolerance"),
+        rename=_GOAL_LAW,
         last=("direction",),
     ),
     ConfigLayout(
         "ddc_boundary_config_t",
         f"{_BEHAVIOURS}.boundary:Bug2Config",
-        unnamed=_GOAL_LAW_OPEN,
+        rename=_GOAL_LAW,
         last=("direction",),
     ),
     ConfigLayout(
@@ -230,8 +269,29 @@ FIELDS_LAYOUTS: tuple[FieldsLayout, ...] = (
     FieldsLayout("ddc_limiter_t", {"value": "float"}),
     FieldsLayout("ddc_posture_t", {"direction": "int8_t", "mode": "uint8_t"}),
     FieldsLayout("ddc_path_t", {"index": "uint8_t"}),
-    FieldsLayout("ddc_switching_t", {"mode": "uint8_t"}),
-    FieldsLayout("ddc_boundary_t", {"mode": "uint8_t", "direction": "int8_t", "d_tau": "float"}),
+)
+
+#: C state structs held to a behaviour's declared state fields.
+STATE_LAYOUTS: tuple[StateLayout, ...] = (
+    StateLayout(
+        "ddc_switching_t",
+        f"{_BEHAVIOURS}.switching:SWITCHING_STATE",
+        {"mode": "uint8_t", "turn": "int8_t"},
+    ),
+    StateLayout(
+        "ddc_boundary_t",
+        f"{_BEHAVIOURS}.boundary:BOUNDARY_STATE",
+        {
+            "mode": "uint8_t",
+            "direction": "int8_t",
+            "has_start": "uint8_t",
+            "turn": "int8_t",
+            "d_tau": "float",
+            "start.x": "float",
+            "start.y": "float",
+        },
+        rename={"start.x": "start_x", "start.y": "start_y"},
+    ),
 )
 
 _INTEGERS = {"uint8_t": 1, "int8_t": 1, "uint16_t": 2, "int16_t": 2, "uint32_t": 4, "int32_t": 4}
@@ -491,6 +551,33 @@ def check_fields(ffi: Any, layout: FieldsLayout) -> None:
         raise LayoutError(f"{layout.c_type}: " + "; ".join(errors))
 
 
+def check_state(ffi: Any, layout: StateLayout) -> None:
+    """Check a C state struct against a law's declared state fields (:class:`StateLayout`)."""
+    names = tuple(_resolve(layout.state))
+    fields = leaves(ffi, layout.c_type)
+    have = {layout.rename.get(leaf.path, leaf.path): leaf for leaf in fields}
+    errors = [f"{n}: missing" for n in names if n not in have]
+    errors += [
+        f"{leaf.path}: not a declared state field of {layout.state}"
+        for n, leaf in have.items()
+        if n not in names
+    ]
+    for leaf in fields:
+        want = layout.types.get(leaf.path)
+        if want is not None and leaf.cname != want:
+            errors.append(f"{leaf.path}: C type {leaf.cname}, expected {want}")
+        elif want is None:
+            errors.append(f"{leaf.path}: no C type in the layout")
+    expected = _expected_offsets(ffi, layout.c_type, layout.types)
+    errors += [
+        f"{leaf.path}: at offset {leaf.offset}, expected {expected[leaf.path]}"
+        for leaf in fields
+        if leaf.offset != expected[leaf.path]
+    ]
+    if errors:
+        raise LayoutError(f"{layout.c_type}: " + "; ".join(errors))
+
+
 def check_layouts(ffi: Any) -> dict[str, list[Slot]]:
     """Check every struct the Python side uses; return the fill plan of each config class.
 
@@ -524,6 +611,11 @@ def check_layouts(ffi: Any) -> dict[str, list[Slot]]:
     for named in FIELDS_LAYOUTS:
         try:
             check_fields(ffi, named)
+        except LayoutError as exc:
+            errors.append(str(exc))
+    for state in STATE_LAYOUTS:
+        try:
+            check_state(ffi, state)
         except LayoutError as exc:
             errors.append(str(exc))
     if errors:

@@ -225,7 +225,7 @@ def build_config(cls: type, raw: Any, source: str, path: str, nested: Mapping[st
     if not isinstance(raw, Mapping):
         raise _fail(source, path, f"expected a mapping of keys, got {short(raw)}")
     hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls)]
+    names = [f.name for f in dataclasses.fields(cls) if f.init]
     kwargs: dict[str, Any] = {}
     for key, value in raw.items():
         sub = f"{path}.{key}" if path else str(key)

@@ -86,7 +86,7 @@ def _table(cls: type, skip: tuple[str, ...] = ()) -> list[str]:
     docs = attribute_docs(cls)
     rows = ["| key | default | meaning |", "| --- | --- | --- |"]
     for f in dataclasses.fields(cls):
-        if f.name in skip:
+        if f.name in skip or not f.init:  # a packed constant, not a key
             continue
         text = docs.get(f.name, "").replace("|", "\\|").replace("``", "`")
         rows.append(f"| `{f.name}` | {_default(f)} | {text} |")
