@@ -5,6 +5,14 @@ of truth per equation); the C tests read them from the generated header
 ``firmware/tests/vectors/ddc_vectors.h`` so they need no Python. Inputs are drawn from a fixed
 seed, so the file only changes when the Python side changes.
 
+Every column has a name, and the header defines its index (``DDC_VEC_<TABLE>_<COLUMN>``), so
+the C tests read a row by name, never by a hand-counted position. The names of a law's
+columns come from its declaration: its packed parameters (``index_of(Config)``, the order the
+C config struct keeps), its state fields (``Law.state``, the fields of the C state struct) and
+the fields of the C reading. The config and state structs are filled by generated functions
+whose field-to-column lines come from the layout the binding checks
+(:mod:`diffdrive.embedded.layout`).
+
 Inputs that sit within a hair of a discontinuity of the law (the +-pi wrap of a heading
 error, the stop and singular radii) are skipped: float and double could legitimately fall on
 different sides there.
@@ -19,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
@@ -28,13 +37,16 @@ import numpy as np
 
 from diffdrive.angles import wrap_angle, wrap_to_pi
 from diffdrive.behaviours import BoundaryFollowingConfig, Bug2Config, SwitchingConfig
+from diffdrive.behaviours.boundary import BOUNDARY_STATE
+from diffdrive.behaviours.common import LIMITS
+from diffdrive.behaviours.switching import SWITCHING_STATE
 from diffdrive.controllers.base import CONTROLLER_STATE_SIZE
 from diffdrive.controllers.cartesian import CartesianConfig, cartesian_command
 from diffdrive.controllers.path import PathConfig, path_command
 from diffdrive.controllers.posture import REVERSE_HYSTERESIS, PostureConfig, posture_command
 from diffdrive.controllers.wheel_pi import FirmwarePIConfig, wheel_pi_step
 from diffdrive.embedded import _build_ffi, layout
-from diffdrive.law import state_size
+from diffdrive.law import index_of, offsets, state_size
 from diffdrive.observation import pack_observation
 from diffdrive.odometry import odometry_increment
 from diffdrive.sensors import sharp
@@ -57,6 +69,22 @@ BEHAVIOUR_RTOL = 1e-4
 READINGS_MAX = 5
 
 
+def packed_names(cls: type) -> list[str]:
+    """The names of a declared config's packed values, in packing order."""
+    return list(index_of(cls)._fields)
+
+
+#: The cartesian law's packed values the C law reads (``ddc_cartesian_config_t``: all but
+#: the Python-only ``wrap_heading_error``, packed last).
+CARTESIAN_PARAMS = packed_names(CartesianConfig)[:6]
+SWITCHING_P = index_of(SwitchingConfig)
+BOUNDARY_P = index_of(BoundaryFollowingConfig)
+SWITCHING_S = offsets(SWITCHING_STATE)
+BOUNDARY_S = offsets(BOUNDARY_STATE)
+#: The fields of one reading, in the order of the observation's readings block.
+READING_FIELDS = tuple(next(x for x in layout.FIELDS_LAYOUTS if x.c_type == "ddc_reading_t").fields)
+
+
 def _fmt(value: float) -> str:
     if math.isinf(value):
         return "INFINITY" if value > 0 else "-INFINITY"
@@ -69,10 +97,13 @@ def _fmt(value: float) -> str:
 def _table(name: str, columns: Sequence[str], rows: Iterable[Sequence[float]]) -> str:
     rows = list(rows)
     upper = name.upper()
+    if len(set(columns)) != len(columns) or not all(c.isidentifier() for c in columns):
+        raise ValueError(f"{name}: columns must be distinct identifiers, got {columns}")
     lines = [
         f"/* {name}: {', '.join(columns)} */",
         f"#define DDC_VEC_{upper}_N {len(rows)}",
         f"#define DDC_VEC_{upper}_COLS {len(columns)}",
+        *(f"#define DDC_VEC_{upper}_{c.upper()} {j}" for j, c in enumerate(columns)),
         f"static const double ddc_vec_{name}[DDC_VEC_{upper}_N][DDC_VEC_{upper}_COLS] = {{",
     ]
     for row in rows:
@@ -141,7 +172,7 @@ def cartesian_rows(rng: np.random.Generator) -> list[list[float]]:
         )
     for i in range(400):
         cfg = configs[i % len(configs)]
-        params = cfg.pack()[:6]  # the six numbers the C law reads
+        params = cfg.pack()[: len(CARTESIAN_PARAMS)]  # the numbers the C law reads
         x, y = (float(v) for v in rng.uniform(-2.0, 2.0, 2))
         th = float(rng.uniform(-4.0, 4.0))
         if i % 4 == 0:  # near the goal: the stop and singular branches
@@ -359,19 +390,26 @@ def _near_seam(values: Iterable[float], eps: float) -> bool:
 
 
 def _seams(
-    params: np.ndarray, obs: np.ndarray, x: float, y: float, th: float, gx: float, gy: float
+    params: np.ndarray,
+    obs: np.ndarray,
+    x: float,
+    y: float,
+    th: float,
+    gx: float,
+    gy: float,
+    hold_band_at: int,
 ) -> list[float]:
     """Signed distances to the seams every behaviour shares (skip the sample near one).
 
-    The behaviours' last packed value is the held-turn band: with a band, the away error's
-    sign at +-pi no longer matters (the held turn decides), but the band's edge does.
+    With a held-turn band (``hold_band``, at the same offset in both behaviours) the away
+    error's sign at +-pi no longer matters (the held turn decides), but the band's edge does.
     """
     from diffdrive.behaviours.common import nearest_obstacle
 
     d_o, xo, yo = nearest_obstacle(obs, x, y, th)
     d_goal = math.hypot(gx - x, gy - y)
-    hold_band = params[-1]
-    seams = [d_goal - params[2], d_goal - 2e-3]
+    hold_band = params[hold_band_at]
+    seams = [d_goal - params[LIMITS.stop_radius], d_goal - 2e-3]
     seams.append(abs(wrap_angle(math.atan2(gy - y, gx - x) - th)) - math.pi)
     if d_o < math.inf:
         e = abs(wrap_angle(math.atan2(y - yo, x - xo) - th))
@@ -388,13 +426,16 @@ def _rollout(
     goal: Sequence[float],
     steps: int,
     extra_seams: Callable[..., list[float]],
-    state_cols: Callable[[np.ndarray], list[float]],
     rng: np.random.Generator,
 ) -> list[tuple[list[float], list[float], list[float], list[float]]]:
-    """Closed-loop samples ``(inputs, state before, state after, command)`` of one behaviour."""
+    """Closed-loop samples ``(inputs, state before, state after, command)`` of one behaviour.
+
+    The state columns are the law's declared state fields, in their order.
+    """
     from diffdrive.registry import get_controller
 
     step = get_controller(law).step
+    hold_band_at = index_of(get_controller(law).config_cls).hold_band
 
     x, y, th = start
     gx, gy = goal
@@ -404,12 +445,13 @@ def _rollout(
     for k in range(steps):
         readings = _sense(world, sensor, x, y, th)
         obs = _obs(readings)
-        before = state_cols(state)
-        seams = _seams(params, obs, x, y, th, gx, gy) + extra_seams(params, state, obs, x, y, th)
+        before = [float(v) for v in state]
+        seams = _seams(params, obs, x, y, th, gx, gy, hold_band_at)
+        seams += extra_seams(params, state, obs, x, y, th)
         v, omega, _ = step(params, state, pack_observation(0.1 * k, (x, y, th), g[:2], obs), 0.1)
         if not _near_seam(seams, 1e-3):
             inputs = [x, y, th, gx, gy, float(len(readings)), *_padded(readings)]
-            out.append((inputs, before, state_cols(state), [v, omega]))
+            out.append((inputs, before, [float(v) for v in state], [v, omega]))
         # a little heading noise, as odometry would give, so the runs do not repeat
         x, y, th = x + 0.1 * v * math.cos(th), y + 0.1 * v * math.sin(th), th + 0.1 * omega
         th += float(rng.normal(0.0, 0.01))
@@ -492,8 +534,8 @@ def switching_rows(rng: np.random.Generator) -> list[list[float]]:
         d_o = nearest_obstacle(obs, x, y, th)[0]
         if not d_o < math.inf:
             return []
-        out = [d_o - params[-3], d_o - params[-2]]
-        if state[0] == 0.0:  # the held turn may be chosen now: by the goal's side
+        out = [d_o - params[SWITCHING_P.d_avoid], d_o - params[SWITCHING_P.d_clear]]
+        if state[SWITCHING_S.turn] == 0.0:  # the held turn may be chosen now: goal's side
             out.append(wrap_angle(math.atan2(1.0 - y, 1.0 - x) - th))
         return out
 
@@ -510,7 +552,6 @@ def switching_rows(rng: np.random.Generator) -> list[list[float]]:
                 (1.0, 1.0),
                 40,
                 seams,
-                lambda s: [s[-1], s[0]],
                 rng,
             )
             for inputs, before, after, cmd in run[::3]:
@@ -522,8 +563,9 @@ def boundary_rows(rng: np.random.Generator) -> list[list[float]]:
     from diffdrive.behaviours.common import nearest_obstacle
 
     def seams(params, state, obs, x, y, th):
-        g = params[5 + 6 :]
-        d_avoid, d_follow, k_d, progress = g[2], g[3], g[4], g[6]
+        d_avoid, d_follow = params[BOUNDARY_P.d_avoid], params[BOUNDARY_P.d_follow]
+        k_d, progress = params[BOUNDARY_P.k_d], params[BOUNDARY_P.progress]
+        mline = params[BOUNDARY_P.mline_tolerance]
         d_o, xo, yo = nearest_obstacle(obs, x, y, th)
         if not d_o < math.inf:
             return []
@@ -531,31 +573,28 @@ def boundary_rows(rng: np.random.Generator) -> list[list[float]]:
         gx, gy = 1.0, 1.0
         out = [d_o - d_avoid, d_o - d_follow, d_o - d_ref]
         out.append(math.cos(math.atan2(gy - y, gx - x) - math.atan2(yo - y, xo - x)) * 10)
-        out.append(math.hypot(gx - x, gy - y) - (state[1] - progress))
+        out.append(math.hypot(gx - x, gy - y) - (state[BOUNDARY_S.d_tau] - progress))
         bearing, bao = math.atan2(gy - y, gx - x), math.atan2(y - yo, x - xo)
         ccw = abs(wrap_angle(bao + 0.5 * math.pi - bearing))
         cw = abs(wrap_angle(bao - 0.5 * math.pi - bearing))
         out.append(ccw - cw)
         out.append(abs(k_d * (d_o - d_ref)) - math.pi / 3.0)
-        s = state[0] if state[0] != 0.0 else 1.0
+        s = state[BOUNDARY_S.direction] if state[BOUNDARY_S.direction] != 0.0 else 1.0
         for sign in (s, -s):
             delta = min(max(k_d * (d_o - d_ref), -math.pi / 3), math.pi / 3)
             out.append(abs(wrap_angle(bao + sign * (0.5 * math.pi + delta) - th)) - math.pi)
-        if g[7] > 0.0 and state[2] != 0.0:
-            sx, sy = state[3], state[4]
+        if mline > 0.0 and state[BOUNDARY_S.has_start] != 0.0:
+            sx, sy = state[BOUNDARY_S.start_x], state[BOUNDARY_S.start_y]
             lx, ly = gx - sx, gy - sy
-            out.append(abs(lx * (y - sy) - ly * (x - sx)) / math.hypot(lx, ly) - g[7])
+            out.append(abs(lx * (y - sy) - ly * (x - sx)) / math.hypot(lx, ly) - mline)
         return out
-
-    def cols(s: np.ndarray) -> list[float]:
-        return [s[-1], s[0], s[1], s[2], s[3], s[4], s[5]]
 
     rows: list[list[float]] = []
     for ci, cfg in enumerate(boundary_configs()):
         kind = "bug2" if isinstance(cfg, Bug2Config) else "boundary_following"
         for w, _, sensor, start in _behaviour_runs():
             world = World.from_spec(BEHAVIOUR_WORLDS[w])
-            run = _rollout(kind, cfg.pack(), world, sensor, start, (1.0, 1.0), 60, seams, cols, rng)
+            run = _rollout(kind, cfg.pack(), world, sensor, start, (1.0, 1.0), 60, seams, rng)
             for inputs, before, after, cmd in run[::3]:
                 rows.append([float(ci), *inputs, *before, *after, *cmd])
     return rows
@@ -565,12 +604,14 @@ def _config_rows(configs: Sequence[object]) -> list[list[float]]:
     return [[float(v) for v in cfg.pack()] for cfg in configs]  # type: ignore[attr-defined]
 
 
-_READING_COLS = [f"r{i}_{f}" for i in range(READINGS_MAX) for f in "range angle mx my flag".split()]
-_SAMPLE_COLS = ["config", "x", "y", "theta", "gx", "gy", "n", *_READING_COLS]
-_LIMIT_COLS = "v_max omega_max stop_r guard_d guard_gain".split()
-_GOAL_COLS = "k_s k_theta g_v_max g_omega_max g_stop_r g_singular_r".split()
-_BOUNDARY_COLS = "k_o k_theta_o d_avoid d_follow k_d direction progress mline_tol hold_band".split()
-_BOUNDARY_STATE = "mode direction d_tau has_start start_x start_y turn".split()
+_READING_COLS = [f"r{i}_{f}" for i in range(READINGS_MAX) for f in READING_FIELDS]
+#: A behaviour sample: which config row, the pose, the goal, the reading count, the readings.
+_SAMPLE_COLS = ["config_row", "x", "y", "theta", "gx", "gy", "n_readings", *_READING_COLS]
+
+
+def _state_cols(names: Sequence[str]) -> list[str]:
+    return [f"{n}_in" for n in names] + [f"{n}_out" for n in names]
+
 
 SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[list[float]]]]] = [
     ("wrap", ["angle", "wrapped"], wrap_rows),
@@ -581,7 +622,7 @@ SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[li
     ),
     (
         "cartesian",
-        "k_s k_theta v_max omega_max stop_r singular_r x y theta gx gy v omega".split(),
+        [*CARTESIAN_PARAMS, *"x y theta gx gy v omega".split()],
         cartesian_rows,
     ),
     (
@@ -591,8 +632,11 @@ SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[li
     ),
     (
         "posture",
-        "k_s k_theta v_max omega_max stop_r singular_r allow_reverse direction_in".split()
-        + "x y theta gx gy gtheta has_theta direction_out mode v omega".split(),
+        [
+            *packed_names(PostureConfig),
+            "direction_in",
+            *"x y theta gx gy gtheta has_theta direction_out mode v omega".split(),
+        ],
         posture_rows,
     ),
     (
@@ -603,25 +647,22 @@ SECTIONS: list[tuple[str, Sequence[str], Callable[[np.random.Generator], list[li
     ("ir", ["adc", "distance", "flag"], ir_rows),
     (
         "switching_config",
-        [*_LIMIT_COLS, *_GOAL_COLS, "k_o", "k_theta_o", "d_avoid", "d_clear", "hold_band"],
+        packed_names(SwitchingConfig),
         lambda rng: _config_rows(switching_configs()),
     ),
     (
         "switching",
-        [*_SAMPLE_COLS, "mode_in", "turn_in", "mode_out", "turn_out", "v", "omega"],
+        [*_SAMPLE_COLS, *_state_cols(SWITCHING_STATE), "v", "omega"],
         switching_rows,
     ),
     (
         "boundary_config",
-        [*_LIMIT_COLS, *_GOAL_COLS, *_BOUNDARY_COLS],
+        packed_names(BoundaryFollowingConfig),
         lambda rng: _config_rows(boundary_configs()),
     ),
     (
         "boundary",
-        [*_SAMPLE_COLS]
-        + [f"{c}_in" for c in _BOUNDARY_STATE]
-        + [f"{c}_out" for c in _BOUNDARY_STATE]
-        + ["v", "omega"],
+        [*_SAMPLE_COLS, *_state_cols(BOUNDARY_STATE), "v", "omega"],
         boundary_rows,
     ),
 ]
@@ -645,6 +686,14 @@ CONFIG_TABLES = {
 }
 
 
+def column(table: str, name: str) -> int:
+    """Index of column ``name`` of ``table`` (as ``DDC_VEC_<TABLE>_<NAME>`` in C)."""
+    for t, columns, _ in SECTIONS:
+        if t == table:
+            return list(columns).index(name)
+    raise KeyError(table)
+
+
 def render_fills() -> str:
     """The C fill functions of :data:`CONFIG_TABLES`, from the checked C-Python layout."""
     ffi = cffi.FFI()
@@ -662,6 +711,55 @@ def render_fills() -> str:
         for slot in plans[config]:
             path = ".".join(slot.path)
             out.append(f"    c->{path} = ({ctypes[path]})p[{slot.index}];")
+        out += ["}", ""]
+    return "\n".join(out)
+
+
+#: Behaviour tables whose rows hold a state before and after the sample: table -> C state
+#: struct (held to the law's declared state by :data:`~diffdrive.embedded.layout.STATE_LAYOUTS`).
+STATE_TABLES = {"switching": "ddc_switching_t", "boundary": "ddc_boundary_t"}
+#: Where a sample's pose and goal come from: C field -> column.
+_POSE_COLS = {"x": "x", "y": "y", "theta": "theta"}
+_GOAL_COLS = {"x": "gx", "y": "gy"}
+
+
+def render_state_fills() -> str:
+    """C functions that read a behaviour row's inputs and state by column name.
+
+    ``ddc_vec_<table>_sample`` fills the pose, goal and readings and returns the reading
+    count; ``ddc_vec_<table>_state_in`` fills the C state struct from the ``*_in`` columns,
+    one line per declared state field.
+    """
+    ffi = cffi.FFI()
+    ffi.cdef(_build_ffi.cdef_source())
+    reading_types = {leaf.path: leaf.cname for leaf in layout.leaves(ffi, "ddc_reading_t")}
+    out: list[str] = []
+    for table, c_type in STATE_TABLES.items():
+        t = f"DDC_VEC_{table.upper()}"
+        out += [
+            f"/* pose, goal and readings of a row of {table}; returns the reading count */",
+            f"static inline uint8_t ddc_vec_{table}_sample(const double *r, ddc_pose_t *pose,",
+            "    ddc_point_t *goal, ddc_reading_t *readings)",
+            "{",
+        ]
+        out += [f"    pose->{f} = (float)r[{t}_{c.upper()}];" for f, c in _POSE_COLS.items()]
+        out += [f"    goal->{f} = (float)r[{t}_{c.upper()}];" for f, c in _GOAL_COLS.items()]
+        for i in range(READINGS_MAX):
+            out += [
+                f"    readings[{i}].{f} = ({reading_types[f]})r[{t}_R{i}_{f.upper()}];"
+                for f in READING_FIELDS
+            ]
+        out += [f"    return (uint8_t)r[{t}_N_READINGS];", "}", ""]
+        spec = next(x for x in layout.STATE_LAYOUTS if x.c_type == c_type)
+        layout.check_state(ffi, spec)
+        out += [
+            f"/* {c_type} from the *_in columns of a row of {table} (its declared state) */",
+            f"static inline void ddc_vec_{table}_state_in(const double *r, {c_type} *s)",
+            "{",
+        ]
+        for leaf in layout.leaves(ffi, c_type):
+            name = spec.rename.get(leaf.path, leaf.path)
+            out.append(f"    s->{leaf.path} = ({leaf.cname})r[{t}_{name.upper()}_IN];")
         out += ["}", ""]
     return "\n".join(out)
 
@@ -694,8 +792,14 @@ def render() -> str:
     for name, columns, make in SECTIONS:
         parts.append(_table(name, columns, make(rng)))
     parts.append(render_fills())
+    parts.append(render_state_fills())
     parts.append("#endif /* DDC_VECTORS_H */")
-    return "\n".join(parts) + "\n"
+    text = "\n".join(parts) + "\n"
+    defined = re.findall(r"^#define (\w+)", text, re.M)
+    twice = sorted({d for d in defined if defined.count(d) > 1})
+    if twice:  # a column named like a table's own define (``n``, ``cols``)
+        raise ValueError(f"names defined twice: {', '.join(twice)}")
+    return text
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -385,24 +385,6 @@ void test_boundary_held_turn(void)
     CHECK(st.turn == 0);
 }
 
-/* The sample's inputs of a vector row: pose, goal, readings (columns from `first`). */
-static uint8_t row_inputs(const double *r, int first, ddc_pose_t *pose, ddc_point_t *goal,
-                          ddc_reading_t *readings)
-{
-    int i;
-    uint8_t n = (uint8_t)r[first + 5];
-    pose->x = (float)r[first];
-    pose->y = (float)r[first + 1];
-    pose->theta = (float)r[first + 2];
-    goal->x = (float)r[first + 3];
-    goal->y = (float)r[first + 4];
-    for (i = 0; i < DDC_VEC_READINGS_MAX; ++i) {
-        const double *q = &r[first + 6 + 5 * i];
-        readings[i] = reading((float)q[0], (float)q[1], (float)q[2], (float)q[3], (uint8_t)q[4]);
-    }
-    return n;
-}
-
 void test_switching_vectors(void)
 {
     int i;
@@ -413,24 +395,27 @@ void test_switching_vectors(void)
     }
     for (i = 0; i < DDC_VEC_SWITCHING_N; ++i) {
         const double *r = ddc_vec_switching[i];
-        const int out = 7 + 5 * DDC_VEC_READINGS_MAX;
         ddc_reading_t readings[DDC_VEC_READINGS_MAX];
         ddc_pose_t pose;
         ddc_point_t goal;
         ddc_twist_t cmd;
         ddc_switching_t st;
-        uint8_t n = row_inputs(r, 1, &pose, &goal, readings);
+        /* the row's inputs and state, read by column name (generated from the declarations) */
+        uint8_t n = ddc_vec_switching_sample(r, &pose, &goal, readings);
         uint8_t mode;
-        st.mode = (uint8_t)r[out];
-        st.turn = (int8_t)r[out + 1];
-        mode = ddc_switching_step(&cfg[(int)r[0]], &st, &pose, &goal, readings, n, &cmd);
-        if (mode != (uint8_t)r[out + 2] || st.turn != (int8_t)r[out + 3]) {
+        ddc_vec_switching_state_in(r, &st);
+        mode = ddc_switching_step(&cfg[(int)r[DDC_VEC_SWITCHING_CONFIG_ROW]], &st, &pose, &goal,
+                                  readings, n, &cmd);
+        if (mode != (uint8_t)r[DDC_VEC_SWITCHING_MODE_OUT]
+            || st.turn != (int8_t)r[DDC_VEC_SWITCHING_TURN_OUT]) {
             DDC_FAIL_AT("switching row %d: mode %u turn %d, expected %u %d", i, mode, st.turn,
-                        (unsigned)r[out + 2], (int)r[out + 3]);
+                        (unsigned)r[DDC_VEC_SWITCHING_MODE_OUT],
+                        (int)r[DDC_VEC_SWITCHING_TURN_OUT]);
         }
         CHECK(st.mode == mode);
-        CHECK_CLOSE(cmd.v, r[out + 4], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
-        CHECK_CLOSE(cmd.omega, r[out + 5], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.v, r[DDC_VEC_SWITCHING_V], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.omega, r[DDC_VEC_SWITCHING_OMEGA], DDC_VEC_BEHAVIOUR_ATOL,
+                    DDC_VEC_BEHAVIOUR_RTOL);
     }
 }
 
@@ -443,35 +428,31 @@ void test_boundary_vectors(void)
     }
     for (i = 0; i < DDC_VEC_BOUNDARY_N; ++i) {
         const double *r = ddc_vec_boundary[i];
-        const int in = 7 + 5 * DDC_VEC_READINGS_MAX;
-        const int out = in + 7;
         ddc_reading_t readings[DDC_VEC_READINGS_MAX];
         ddc_pose_t pose;
         ddc_point_t goal;
         ddc_twist_t cmd;
         ddc_boundary_t st;
-        uint8_t n = row_inputs(r, 1, &pose, &goal, readings);
+        uint8_t n = ddc_vec_boundary_sample(r, &pose, &goal, readings);
         uint8_t mode;
-        st.mode = (uint8_t)r[in];
-        st.direction = (int8_t)r[in + 1];
-        st.d_tau = (float)r[in + 2];
-        st.has_start = (uint8_t)r[in + 3];
-        st.start.x = (float)r[in + 4];
-        st.start.y = (float)r[in + 5];
-        st.turn = (int8_t)r[in + 6];
-        mode = ddc_boundary_step(&cfg[(int)r[0]], &st, &pose, &goal, readings, n, &cmd);
-        if (mode != (uint8_t)r[out] || st.direction != (int8_t)r[out + 1]
-            || st.turn != (int8_t)r[out + 6]) {
+        ddc_vec_boundary_state_in(r, &st);
+        mode = ddc_boundary_step(&cfg[(int)r[DDC_VEC_BOUNDARY_CONFIG_ROW]], &st, &pose, &goal,
+                                 readings, n, &cmd);
+        if (mode != (uint8_t)r[DDC_VEC_BOUNDARY_MODE_OUT]
+            || st.direction != (int8_t)r[DDC_VEC_BOUNDARY_DIRECTION_OUT]
+            || st.turn != (int8_t)r[DDC_VEC_BOUNDARY_TURN_OUT]) {
             DDC_FAIL_AT("boundary row %d: mode %u direction %d turn %d, expected %u %d %d", i,
-                        mode, st.direction, st.turn, (unsigned)r[out], (int)r[out + 1],
-                        (int)r[out + 6]);
+                        mode, st.direction, st.turn, (unsigned)r[DDC_VEC_BOUNDARY_MODE_OUT],
+                        (int)r[DDC_VEC_BOUNDARY_DIRECTION_OUT],
+                        (int)r[DDC_VEC_BOUNDARY_TURN_OUT]);
         }
         CHECK(st.mode == mode);
-        CHECK_CLOSE(st.d_tau, r[out + 2], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK(st.has_start == (uint8_t)r[out + 3]);
-        CHECK_CLOSE(st.start.x, r[out + 4], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK_CLOSE(st.start.y, r[out + 5], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK_CLOSE(cmd.v, r[out + 7], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
-        CHECK_CLOSE(cmd.omega, r[out + 8], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(st.d_tau, r[DDC_VEC_BOUNDARY_D_TAU_OUT], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK(st.has_start == (uint8_t)r[DDC_VEC_BOUNDARY_HAS_START_OUT]);
+        CHECK_CLOSE(st.start.x, r[DDC_VEC_BOUNDARY_START_X_OUT], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(st.start.y, r[DDC_VEC_BOUNDARY_START_Y_OUT], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(cmd.v, r[DDC_VEC_BOUNDARY_V], DDC_VEC_BEHAVIOUR_ATOL, DDC_VEC_BEHAVIOUR_RTOL);
+        CHECK_CLOSE(cmd.omega, r[DDC_VEC_BOUNDARY_OMEGA], DDC_VEC_BEHAVIOUR_ATOL,
+                    DDC_VEC_BEHAVIOUR_RTOL);
     }
 }

@@ -1,4 +1,6 @@
-/* The C core against the golden vectors generated from the Python implementations. */
+/* The C core against the golden vectors generated from the Python implementations.
+ * Every column is read by its name (DDC_VEC_<TABLE>_<COLUMN>, defined by the generator from
+ * the declarations), the config structs by the generated fill functions. */
 #include "ddc.h"
 #include "ddc_test.h"
 #include "tests.h"
@@ -9,10 +11,11 @@ void test_wrap_vectors(void)
     int i;
     for (i = 0; i < DDC_VEC_WRAP_N; ++i) {
         const double *r = ddc_vec_wrap[i];
-        float w = ddc_wrap_to_pi((float)r[0]);
+        const double angle = r[DDC_VEC_WRAP_ANGLE];
+        float w = ddc_wrap_to_pi((float)angle);
         CHECK(w > -DDC_PI && w <= DDC_PI);
         /* the input's own float rounding grows with |angle| */
-        CHECK_ANGLE_CLOSE(w, r[1], DDC_VEC_ATOL + DDC_VEC_RTOL * fabs(r[0]));
+        CHECK_ANGLE_CLOSE(w, r[DDC_VEC_WRAP_WRAPPED], DDC_VEC_ATOL + DDC_VEC_RTOL * fabs(angle));
     }
 }
 
@@ -23,16 +26,17 @@ void test_odometry_vectors(void)
         const double *r = ddc_vec_odometry[i];
         ddc_odometry_config_t cfg;
         ddc_pose_t pose;
-        cfg.metres_per_tick = (float)r[5];
-        cfg.wheel_separation = (float)r[6];
-        cfg.method = (uint8_t)r[7];
-        pose.x = (float)r[0];
-        pose.y = (float)r[1];
-        pose.theta = (float)r[2];
-        ddc_odometry_step(&cfg, &pose, (float)r[3], (float)r[4]);
-        CHECK_CLOSE(pose.x, r[8], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK_CLOSE(pose.y, r[9], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK_ANGLE_CLOSE(pose.theta, r[10], DDC_VEC_ATOL);
+        cfg.metres_per_tick = (float)r[DDC_VEC_ODOMETRY_M_PER_TICK];
+        cfg.wheel_separation = (float)r[DDC_VEC_ODOMETRY_SEP];
+        cfg.method = (uint8_t)r[DDC_VEC_ODOMETRY_METHOD];
+        pose.x = (float)r[DDC_VEC_ODOMETRY_X];
+        pose.y = (float)r[DDC_VEC_ODOMETRY_Y];
+        pose.theta = (float)r[DDC_VEC_ODOMETRY_THETA];
+        ddc_odometry_step(&cfg, &pose, (float)r[DDC_VEC_ODOMETRY_TICKS_L],
+                          (float)r[DDC_VEC_ODOMETRY_TICKS_R]);
+        CHECK_CLOSE(pose.x, r[DDC_VEC_ODOMETRY_X_OUT], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(pose.y, r[DDC_VEC_ODOMETRY_Y_OUT], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_ANGLE_CLOSE(pose.theta, r[DDC_VEC_ODOMETRY_THETA_OUT], DDC_VEC_ATOL);
         CHECK(pose.theta > -DDC_PI && pose.theta <= DDC_PI);
     }
 }
@@ -48,14 +52,14 @@ void test_cartesian_vectors(void)
         ddc_twist_t cmd;
         /* the config columns are CartesianConfig.pack(), filled by the generated function */
         ddc_vec_cartesian_fill(r, &cfg);
-        pose.x = (float)r[6];
-        pose.y = (float)r[7];
-        pose.theta = (float)r[8];
-        goal.x = (float)r[9];
-        goal.y = (float)r[10];
+        pose.x = (float)r[DDC_VEC_CARTESIAN_X];
+        pose.y = (float)r[DDC_VEC_CARTESIAN_Y];
+        pose.theta = (float)r[DDC_VEC_CARTESIAN_THETA];
+        goal.x = (float)r[DDC_VEC_CARTESIAN_GX];
+        goal.y = (float)r[DDC_VEC_CARTESIAN_GY];
         (void)ddc_cartesian_step(&cfg, &pose, &goal, &cmd);
-        CHECK_CLOSE(cmd.v, r[11], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK_CLOSE(cmd.omega, r[12], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(cmd.v, r[DDC_VEC_CARTESIAN_V], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(cmd.omega, r[DDC_VEC_CARTESIAN_OMEGA], DDC_VEC_ATOL, DDC_VEC_RTOL);
     }
 }
 
@@ -67,17 +71,19 @@ void test_wheel_pi_vectors(void)
         ddc_wheel_pi_config_t cfg;
         ddc_wheel_pi_t st;
         float u;
-        cfg.kp = (float)r[0];
-        cfg.ki = (float)r[1];
-        cfg.out_max = (float)r[2];
-        cfg.out_min = r[3] != 0.0 ? -(float)r[2] : 0.0f;
-        st.output = (float)r[4];
-        st.last_error = (float)r[5];
-        u = ddc_wheel_pi_step(&cfg, &st, (float)r[6], (float)r[7]);
+        const double pwm_max = r[DDC_VEC_WHEEL_PI_PWM_MAX];
+        cfg.kp = (float)r[DDC_VEC_WHEEL_PI_KP];
+        cfg.ki = (float)r[DDC_VEC_WHEEL_PI_KI];
+        cfg.out_max = (float)pwm_max;
+        cfg.out_min = r[DDC_VEC_WHEEL_PI_SIGNED] != 0.0 ? -(float)pwm_max : 0.0f;
+        st.output = (float)r[DDC_VEC_WHEEL_PI_U_IN];
+        st.last_error = (float)r[DDC_VEC_WHEEL_PI_E_IN];
+        u = ddc_wheel_pi_step(&cfg, &st, (float)r[DDC_VEC_WHEEL_PI_REFERENCE],
+                              (float)r[DDC_VEC_WHEEL_PI_MEASURED]);
         /* PWM counts: scale the tolerance to the output range */
-        CHECK_CLOSE(u, r[8], DDC_VEC_ATOL * r[2], DDC_VEC_RTOL);
-        CHECK_CLOSE(st.output, r[8], DDC_VEC_ATOL * r[2], DDC_VEC_RTOL);
-        CHECK_CLOSE(st.last_error, r[9], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(u, r[DDC_VEC_WHEEL_PI_U_OUT], DDC_VEC_ATOL * pwm_max, DDC_VEC_RTOL);
+        CHECK_CLOSE(st.output, r[DDC_VEC_WHEEL_PI_U_OUT], DDC_VEC_ATOL * pwm_max, DDC_VEC_RTOL);
+        CHECK_CLOSE(st.last_error, r[DDC_VEC_WHEEL_PI_E_OUT], DDC_VEC_ATOL, DDC_VEC_RTOL);
     }
 }
 
@@ -92,29 +98,34 @@ void test_posture_vectors(void)
         ddc_pose_t goal;
         ddc_twist_t cmd;
         uint8_t mode;
+        uint8_t has_theta = (uint8_t)(r[DDC_VEC_POSTURE_HAS_THETA] != 0.0);
         ddc_vec_posture_fill(r, &cfg);
-        st.direction = (int8_t)r[7];
+        st.direction = (int8_t)r[DDC_VEC_POSTURE_DIRECTION_IN];
         st.mode = 0;
-        pose.x = (float)r[8];
-        pose.y = (float)r[9];
-        pose.theta = (float)r[10];
-        goal.x = (float)r[11];
-        goal.y = (float)r[12];
-        goal.theta = (float)r[13];
-        mode = ddc_posture_step(&cfg, &st, &pose, &goal, (uint8_t)(r[14] != 0.0), &cmd);
+        pose.x = (float)r[DDC_VEC_POSTURE_X];
+        pose.y = (float)r[DDC_VEC_POSTURE_Y];
+        pose.theta = (float)r[DDC_VEC_POSTURE_THETA];
+        goal.x = (float)r[DDC_VEC_POSTURE_GX];
+        goal.y = (float)r[DDC_VEC_POSTURE_GY];
+        goal.theta = (float)r[DDC_VEC_POSTURE_GTHETA];
+        mode = ddc_posture_step(&cfg, &st, &pose, &goal, has_theta, &cmd);
         /* the direction is only decided (and stored) outside the final turn and the stop */
-        CHECK(mode == (uint8_t)r[16]);
+        CHECK(mode == (uint8_t)r[DDC_VEC_POSTURE_MODE]);
         CHECK(mode == st.mode);
-        CHECK((double)st.direction == r[15]);
-        CHECK_CLOSE(cmd.v, r[17], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK((double)st.direction == r[DDC_VEC_POSTURE_DIRECTION_OUT]);
+        CHECK_CLOSE(cmd.v, r[DDC_VEC_POSTURE_V], DDC_VEC_ATOL, DDC_VEC_RTOL);
         {
             /* the pointing angle comes from a difference of coordinates: with float inputs
              * its error grows like eps * |coordinates| / distance near the goal (twice, as
              * the law uses 2 beta) */
-            double d = hypot(r[11] - r[8], r[12] - r[9]);
-            double mag = fabs(r[8]) + fabs(r[9]) + fabs(r[11]) + fabs(r[12]);
+            double ex = r[DDC_VEC_POSTURE_GX] - r[DDC_VEC_POSTURE_X];
+            double ey = r[DDC_VEC_POSTURE_GY] - r[DDC_VEC_POSTURE_Y];
+            double d = hypot(ex, ey);
+            double mag = fabs(r[DDC_VEC_POSTURE_X]) + fabs(r[DDC_VEC_POSTURE_Y])
+                         + fabs(r[DDC_VEC_POSTURE_GX]) + fabs(r[DDC_VEC_POSTURE_GY]);
             double angle_tol = DDC_VEC_ATOL + 2.0 * 1.2e-7 * mag / d;
-            CHECK_CLOSE(cmd.omega, r[18], r[1] * angle_tol, DDC_VEC_RTOL);
+            CHECK_CLOSE(cmd.omega, r[DDC_VEC_POSTURE_OMEGA], r[DDC_VEC_POSTURE_K_THETA] * angle_tol,
+                        DDC_VEC_RTOL);
         }
     }
 }
@@ -143,15 +154,15 @@ void test_path_vectors(void)
         ddc_pose_t pose;
         ddc_twist_t cmd;
         uint8_t index;
-        st.index = (uint8_t)r[0];
-        pose.x = (float)r[1];
-        pose.y = (float)r[2];
-        pose.theta = (float)r[3];
+        st.index = (uint8_t)r[DDC_VEC_PATH_INDEX_IN];
+        pose.x = (float)r[DDC_VEC_PATH_X];
+        pose.y = (float)r[DDC_VEC_PATH_Y];
+        pose.theta = (float)r[DDC_VEC_PATH_THETA];
         index = ddc_path_step(&cfg, &st, &pose, &cmd);
-        CHECK((double)index == r[4]);
+        CHECK((double)index == r[DDC_VEC_PATH_INDEX_OUT]);
         CHECK(st.index == index);
-        CHECK_CLOSE(cmd.v, r[5], DDC_VEC_ATOL, DDC_VEC_RTOL);
-        CHECK_CLOSE(cmd.omega, r[6], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(cmd.v, r[DDC_VEC_PATH_V], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        CHECK_CLOSE(cmd.omega, r[DDC_VEC_PATH_OMEGA], DDC_VEC_ATOL, DDC_VEC_RTOL);
     }
 }
 
@@ -163,8 +174,8 @@ void test_ir_vectors(void)
     for (i = 0; i < DDC_VEC_IR_N; ++i) {
         const double *r = ddc_vec_ir[i];
         float d = -1.0f;
-        uint8_t flag = ddc_ir_distance(&cfg, (uint16_t)r[0], &d);
-        CHECK((double)flag == r[2]);
-        CHECK_CLOSE(d, r[1], DDC_VEC_ATOL, DDC_VEC_RTOL);
+        uint8_t flag = ddc_ir_distance(&cfg, (uint16_t)r[DDC_VEC_IR_ADC], &d);
+        CHECK((double)flag == r[DDC_VEC_IR_FLAG]);
+        CHECK_CLOSE(d, r[DDC_VEC_IR_DISTANCE], DDC_VEC_ATOL, DDC_VEC_RTOL);
     }
 }
