@@ -169,3 +169,21 @@ def test_one_forward_sensor_head_on_c_and_python_agree_with_the_held_turn(fw):
     assert position < POSITION_TOL, f"positions differ by {position:.3e} m"
     assert all(r.status == "goal" and not r.collided for r in runs)
     assert runs[0].min_clearance == pytest.approx(runs[1].min_clearance, abs=POSITION_TOL)
+
+
+@pytest.mark.parametrize(("name", "mode", "turn"), [("cw", "avoid", 1.0), ("ccw", "avoid", -1.0)])
+def test_the_c_state_is_mirrored_into_the_declared_state_by_name(name, mode, turn):
+    # head-on at 5 cm, goal 1 m ahead: avoid, d_tau = 1, s = -1 for cw (+1 for ccw) and the
+    # held turn opposite to s (diffdrive.behaviours.boundary), in C as in Python
+    obs = make_observation([(0.05, 0.0)])
+    c = make_controller("firmware.boundary_following", direction=name, hold_band=0.35)
+    py = make_controller("boundary_following", direction=name, hold_band=0.35)
+    for ctl in (c, py):
+        command(ctl, 0.0, [0.0, 0.0, 0.0], [1.0, 0.0], 0.01, obs)
+    s = get_controller("boundary_following").state_index
+    for ctl in (c, py):
+        assert ctl.state[s.mode] == BOUNDARY_MODES.index(mode)
+        assert ctl.state[s.turn] == turn
+        assert ctl.state[s.direction] == -turn
+        assert ctl.state[s.d_tau] == pytest.approx(1.0)
+        assert ctl.state[s.has_start] == 0.0  # boundary following records no start

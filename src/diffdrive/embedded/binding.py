@@ -551,10 +551,13 @@ class _BehaviourC(_Unit):
 
     _kind = ""
     _state_type = ""
-    _count = 0
 
     def __init__(self, params: Iterable[float]) -> None:
-        p = _floats(params, self._count, self._what)
+        from ..law import index_of
+        from .layout import _resolve
+
+        declared = _resolve(_CONFIGS[self._kind])  # the count and name from the declaration
+        p = _floats(params, len(index_of(declared)), declared.__name__)
         super().__init__()
         ffi = self._core.ffi
         self.config = _config(self._core, self._kind, p)
@@ -563,8 +566,6 @@ class _BehaviourC(_Unit):
         self._c_reset = getattr(self._lib, f"ddc_{self._kind}_reset")
         self._c_step = getattr(self._lib, f"ddc_{self._kind}_step")
         self.reset()
-
-    _what = ""
 
     @property
     def mode(self) -> int:
@@ -624,8 +625,6 @@ class SwitchingC(_BehaviourC):
 
     _kind = "switching"
     _state_type = "ddc_switching_t"
-    _count = 16
-    _what = "SwitchingConfig"
 
 
 class BoundaryC(_BehaviourC):
@@ -639,5 +638,3 @@ class BoundaryC(_BehaviourC):
 
     _kind = "boundary"
     _state_type = "ddc_boundary_t"
-    _count = 20
-    _what = "BoundaryFollowingConfig"

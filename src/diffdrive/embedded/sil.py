@@ -18,10 +18,11 @@ The heading is wrapped to (-pi, pi] in double precision before it reaches the C 
 firmware's odometry keeps it: the simulator's heading is continuous and, in float, would lose
 precision as the robot turns round and round.
 
-Each object mirrors its state into ``state`` (8 floats) the way the compiled controller keeps
-it, so the conformance check and the mode codes read the same: for ``posture`` the driving
-direction in ``state[0]`` and the mode code in ``state[-1]``, for ``path`` the waypoint index in
-both.
+Each object mirrors its state into ``state`` the way the compiled controller keeps it, so the
+conformance check and the mode codes read the same: for ``posture`` the driving direction in
+``state[0]`` and the mode code in ``state[-1]``, for ``path`` the waypoint index in both; a
+behaviour mirrors every field of its C state struct into the declared state field of the same
+name (:data:`diffdrive.embedded.layout.STATE_LAYOUTS`).
 """
 
 from __future__ import annotations
@@ -116,11 +117,29 @@ class FirmwareController:
 class FirmwareBehaviour(FirmwareController):
     """A C obstacle-avoidance behaviour: the observation's readings reach the C code.
 
-    The mode code is mirrored into ``state[-1]``. The single-precision command is clamped to
-    the config's ``v_max`` and ``omega_max`` in double: ``float(0.15)`` is a hair above 0.15.
+    After each step the C state struct is mirrored into ``state`` by name, each C field into
+    the declared state field it is checked against (the mode into ``mode``). The
+    single-precision command is clamped to the config's ``v_max`` and ``omega_max`` in double:
+    ``float(0.15)`` is a hair above 0.15.
     """
 
     _c: Any
+    _state_type = ""
+
+    def __init__(self, spec: ControllerSpec, config: Any) -> None:
+        from .layout import STATE_LAYOUTS
+
+        super().__init__(spec, config)
+        c_state = next(x for x in STATE_LAYOUTS if x.c_type == self._state_type)
+        index = {name: i for i, name in enumerate(spec.state)}
+        self._plan = [(tuple(p.split(".")), index[c_state.rename.get(p, p)]) for p in c_state.types]
+
+    def _mirror(self) -> None:
+        for path, i in self._plan:
+            value: Any = self._c.state
+            for part in path:
+                value = getattr(value, part)
+            self.state[i] = float(value)
 
     def reset(self) -> None:
         """Back to go to goal, forgetting what the behaviour remembers; gains are kept."""
@@ -139,7 +158,7 @@ class FirmwareBehaviour(FirmwareController):
             float(g[1]),
             obs.readings,
         )
-        self.state[-1] = self._c.mode
+        self._mirror()
         v_max, omega_max = float(self.config.v_max), float(self.config.omega_max)
         v, omega = min(max(v, -v_max), v_max), min(max(omega, -omega_max), omega_max)
         return Command(v, omega, int(self._c.mode))
@@ -148,26 +167,19 @@ class FirmwareBehaviour(FirmwareController):
 class FirmwareSwitching(FirmwareBehaviour):
     """``firmware.switching``: the C switching behaviour (``ddc_switching_step``)."""
 
+    _state_type = "ddc_switching_t"
+
     def _setup(self) -> None:
         self._c = firmware.SwitchingC(self.params)
 
 
 class FirmwareBoundary(FirmwareBehaviour):
-    """``firmware.boundary_following``: the C boundary follower (``ddc_boundary_step``).
+    """``firmware.boundary_following``: the C boundary follower (``ddc_boundary_step``)."""
 
-    The direction ``s`` and ``d_tau`` are mirrored into ``state[0]`` and ``state[1]``, as the
-    compiled behaviour keeps them.
-    """
+    _state_type = "ddc_boundary_t"
 
     def _setup(self) -> None:
         self._c = firmware.BoundaryC(self.params)
-
-    def __call__(self, obs: Observation) -> Command:
-        """The command; see :class:`FirmwareBehaviour`."""
-        command = super().__call__(obs)
-        self.state[0] = self._c.state.direction
-        self.state[1] = self._c.state.d_tau
-        return command
 
 
 class FirmwareCartesian(FirmwareController):
