@@ -11,6 +11,23 @@ Each is run as one robot of 100,000 steps (``simulate``) and as a batch of 2,000
 1,000 steps (``simulate_batch``), recording off. The target (issue 10) is >= 0.8x the
 built-in law's steps per second, single and batch.
 
+The single run is timed in its thread's CPU time (``time.thread_time``; it runs on one
+thread), so that other work on a shared machine does not enter its few milliseconds; the
+batch, parallel, in wall-clock time.
+
+All three laws drive at the same speed limit to goals they cannot reach within the run
+(:data:`V_MAX`), so that each step does the same kind of work: the cartesian law without a
+limit reached its goal within a third of the single run and idled, and an idle step costs
+the plant far less, which made ``turn_then_drive`` look 0.72x as fast alone (it is 1.27x
+with no limit, and the built-in cartesian 0.65x of itself with a 0.2 m/s limit).
+
+The user copy must compute what the built-in law computes, branch for branch: an earlier
+copy still drove on at ``v = k_s d`` inside ``singular_radius`` (eqs 4.28-4.29), where the
+built-in law now stops, and that one branch, never taken in this run, made the copy's loop
+about 20 % slower alone (0.79-0.81x; 1.02x without it, the same saturation written with
+``min``/``max`` or with ``if``, the same compile options or the package's; see
+``bench/RESULTS.md``).
+
 Usage: ``python bench/bench_user_law.py [--write]``; ``--write`` records the ``bench_user_law``
 section of ``bench/RESULTS.md``.
 """
@@ -65,8 +82,8 @@ def user_cartesian_step(params, state, obs, dt):  # type: ignore[no-untyped-def]
     d = math.sqrt(ex * ex + ey * ey)
     if d <= params[U.stop_radius]:
         return 0.0, 0.0, 0
-    if d <= params[U.singular_radius]:
-        return _sat(params[U.k_s] * d, params[U.v_max]), 0.0, 0
+    if d <= params[U.singular_radius]:  # the built-in law stops here (its module notes)
+        return 0.0, 0.0, 0
     e = wrap_angle(math.atan2(ey, ex) - obs[O_THETA])
     v = params[U.k_s] * d * math.cos(e)
     return _sat(v, params[U.v_max]), _sat(params[U.k_theta] * e, params[U.omega_max]), 0
@@ -83,20 +100,28 @@ def _load_example() -> Any:
     return module
 
 
+#: Every law drives at this speed limit [m/s] (turn_then_drive's default), so that every robot
+#: of every law is still driving at the last step: a cartesian law without a limit reaches its
+#: goal within a third of the single run and then idles, and an idle step (zero twist) costs
+#: the plant far less than a driving one, which made the faster law look like the mechanism.
+V_MAX = 0.2
+
+
 def _scenarios(name: str, n: int, steps: int) -> list[Scenario]:
     sim = SimConfig(dt=0.001, duration=steps * 0.001, stop_at_goal=False)
-    ctrl = make_controller(name)
+    ctrl = make_controller(name, v_max=V_MAX)
     rng = np.random.default_rng(1)
-    goals = rng.uniform(5.0, 50.0, size=(n, 2))  # far away: every robot runs every step
+    # at least 42 m away: beyond the 20 m a robot covers at V_MAX in the single run
+    goals = rng.uniform(30.0, 50.0, size=(n, 2))
     return [Scenario(ctrl, goal=(float(g[0]), float(g[1])), sim=sim) for g in goals]
 
 
-def _best(fn: Any, rounds: int) -> float:
+def _best(fn: Any, rounds: int, clock: Any = time.perf_counter) -> float:
     best = math.inf
     for _ in range(rounds):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
     return best
 
 
@@ -125,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     times: dict[tuple[str, str], float] = {}
     for _ in range(args.rounds):  # interleaved: the machine's noise hits every law alike
         for law in laws:
-            t1 = _best(lambda law=law: simulate(single[law], record=False), 1)
+            t1 = _best(lambda law=law: simulate(single[law], record=False), 1, time.thread_time)
             t2 = _best(lambda law=law: simulate_batch(batch[law], record=False), 1)
             times[(law, "single")] = min(times.get((law, "single"), math.inf), t1)
             times[(law, "batch")] = min(times.get((law, "batch"), math.inf), t2)
@@ -142,7 +167,8 @@ def main(argv: list[str] | None = None) -> int:
         "## bench_user_law: a law registered from outside the package",
         "",
         f"`python bench/bench_user_law.py --write` on {platform.processor() or platform.machine()}"
-        f", {platform.python_version()}; best of {args.rounds} interleaved rounds; recording off. "
+        f", {platform.python_version()}; best of {args.rounds} interleaved rounds; recording off; "
+        "single runs in CPU time, batches in wall-clock time. "
         "Target: >= 0.8x the built-in `cartesian`, single (100,000 steps) and batch "
         "(2,000 robots x 1,000 steps).",
         "",
@@ -151,7 +177,26 @@ def main(argv: list[str] | None = None) -> int:
     ]
     for law, kind, rate, ratio in rows:
         lines.append(f"| `{law}` | {kind} | {rate / 1e6:.2f} M | {ratio:.2f}x |")
-    lines += ["", f"Target met: {'yes' if ok else 'no'}."]
+    lines += [
+        "",
+        f"Target met: {'yes' if ok else 'no'}.",
+        "",
+        f"Every law drives at v_max = {V_MAX} m/s towards a goal it cannot reach in the run. "
+        "The earlier record (single 0.79x for `user_cartesian`, 0.72x for `turn_then_drive`) "
+        "compared different work, not the mechanism: the built-in cartesian had no speed "
+        "limit, reached its goal within a third of the single run and then idled (an idle "
+        "step costs the plant far less; with a 0.2 m/s limit the built-in law runs at 0.65x "
+        "of itself, `turn_then_drive` without one at 1.27x), and the user copy still drove "
+        "on inside `singular_radius` (eqs 4.28-4.29), where the built-in law stops: that "
+        "branch, never taken, cost its loop about 20 % (0.80x with it, 1.02x without, thread "
+        "CPU time, best of 20). Compile options made no difference (`error_model` python or "
+        "numpy, with or without the package's `_nrt` flag: 0.78-0.80x each), nor did "
+        "`min`/`max` against `if` saturation, nor calling the package's `cartesian_command` "
+        "from the user's module (1.01x); the step is inlined into its loop copy either way "
+        "(no call to it in the loop's machine code). Single runs are timed in thread CPU "
+        "time: on a shared machine their few milliseconds of wall-clock time are mostly "
+        "other work.",
+    ]
     text = "\n".join(lines)
     print(text)
     if args.write:
