@@ -17,7 +17,7 @@ the goal, "handles concave obstacles" by runs that reach it there and in the Fig
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, replace
+from dataclasses import asdict, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -67,7 +67,12 @@ def _run(name: str, controller: str | None = None, **params: Any) -> tuple[Any, 
     elif params:
         ctrl: Any = sc.controller
         cfg = replace(ctrl.config, **params)
-        sc = sc.replace(controller=make_controller(ctrl.name, **asdict(cfg)))
+        keys = {f.name for f in fields(cfg) if f.init}  # not a law's fixed packed values
+        sc = sc.replace(
+            controller=make_controller(
+                ctrl.name, **{k: v for k, v in asdict(cfg).items() if k in keys}
+            )
+        )
     return sc, simulate(sc)
 
 
