@@ -268,7 +268,7 @@ def tune(
             "tune() needs a registered law's controller (make_controller(...)), not a "
             f"Python callable ({type(controller).__name__})"
         )
-    fields = {f.name: f for f in declared_fields(type(config))}
+    fields = {f.name: f for f in declared_fields(type(config)) if f.init}  # not fixed values
     names = list(fields) if params is None else list(params)
     ranges = dict(ranges or {})
     for name in [*names, *ranges]:

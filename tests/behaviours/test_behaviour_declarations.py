@@ -172,3 +172,13 @@ def test_the_state_and_modes_are_named_on_each_law():
     )
     c = make_controller("bug2", d_avoid=0.05, d_follow=0.1)
     np.testing.assert_array_equal(c.state, np.zeros(7))
+
+
+def test_the_tuner_offers_parameters_not_fixed_values():
+    pytest.importorskip("ipywidgets")
+    from diffdrive.interactive import tune
+
+    with pytest.raises(ParameterError, match="has no parameter 'goal_v_max'"):
+        tune("thesis/fig5.4", params=["goal_v_max"])
+    tuner = tune("thesis/fig5.4", params=["k_o", "d_avoid"])
+    assert tuner is not None
