@@ -23,7 +23,7 @@ from diffdrive.sweep import (
 # k_s < k_theta throughout (inside the stability region, so no warnings); 20 s is too short
 # for k_s = 0.1 to reach (1, 1), long enough for the others: the grid mixes both outcomes
 PARAMS = ["controller.k_s=0.1:0.4:4", "controller.k_theta=0.5,1.0"]
-SETS = ["simulation.duration=20"]
+SETS = ["simulation.duration=30"]  # k_s = 0.4 arrives (19 s at the top speed), 0.1 not
 
 
 def _read(path):
@@ -105,7 +105,7 @@ def test_grid_is_the_product_in_order():
     axes, points = build_grid("go-to-point", PARAMS, SETS)
     assert [k for k, _ in axes] == ["controller.k_s", "controller.k_theta"]
     assert len(points) == 8
-    assert points[0] == ["simulation.duration=20", "controller.k_s=0.1", "controller.k_theta=0.5"]
+    assert points[0] == ["simulation.duration=30", "controller.k_s=0.1", "controller.k_theta=0.5"]
     assert points[1][-1] == "controller.k_theta=1.0"
     assert points[-1][1] == "controller.k_s=0.4"
 

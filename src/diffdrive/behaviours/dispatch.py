@@ -21,6 +21,7 @@ from .boundary import (
     boundary_command,
 )
 from .boundary import S as BOUNDARY_S
+from .common import guard_period
 from .laws import (
     AvoidConfig,
     BlendingConfig,
@@ -61,6 +62,7 @@ def avoid_step(
     """Drive away from the nearest obstacle point seen."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = avoid_command(params, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, 0
 
 
@@ -71,6 +73,7 @@ def blending_step(
     """Go to goal and avoid, blended by the distance to the nearest obstacle point."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = blending_command(params, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, 0
 
 
@@ -81,6 +84,7 @@ def switching_step(
     """Go to goal or avoid, with hysteresis; the mode is kept in the state."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = switching_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[SWITCHING_S.mode])
 
 
@@ -91,6 +95,7 @@ def boundary_step(
     """Boundary following (and Bug2, by its leave rule); the mode is kept in the state."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = boundary_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[BOUNDARY_S.mode])
 
 
@@ -101,12 +106,14 @@ def vfh_step(
     """Vector Field Histogram; the mode is kept in the state."""
     g, r = obs[O_GOAL_X : O_GOAL_X + 4], obs[OBS_HEADER:]
     v, w = vfh_command(params, state, obs[O_X], obs[O_Y], obs[O_THETA], g, r)
+    v, w = guard_period(params, r, obs[O_X], obs[O_Y], obs[O_THETA], v, w, dt)
     return v, w, int(state[VFH_S.mode])
 
 
-#: Behaviours that claim safety: with their approach guard on (the default) and a sensor that
-#: sees the nearest obstacle, they keep the footprint off obstacles (diffdrive.behaviours.common).
-SAFE_BEHAVIOURS = ("avoid", "switching", "boundary_following", "vfh", "bug2")
+#: Behaviours that claim safety: with their guard on (the default: the approach guard and the
+#: period guard, diffdrive.behaviours.common) and a sensor that sees the nearest obstacle, they
+#: keep the footprint off obstacles.
+SAFE_BEHAVIOURS = ("avoid", "switching", "blending", "boundary_following", "vfh", "bug2")
 
 #: The built-in behaviours as laws, in the order the comparison lists them.
 BUILTIN_BEHAVIOURS = (

@@ -30,12 +30,11 @@ from __future__ import annotations
 
 import ctypes
 import functools
-import json
 import math
 import os
 import re
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -64,6 +63,7 @@ __all__ = [
     "elf_path",
     "elf_symbols",
     "encoder_interrupt_load",
+    "exercise_link",
     "fault_names",
     "library_path",
     "path_deviation",
@@ -79,6 +79,8 @@ __all__ = [
 EXAMPLES = ("go_to_point", "go_to_pose", "avoid_obstacles")
 #: Clock of the emulated ATmega328P [Hz].
 F_CPU = 16_000_000
+#: The emulated board's step [s]: the harness runs the CPU a millisecond a call.
+_DT = 0.001
 #: Supply and ADC reference [mV].
 VCC_MV = 5000
 #: An awake burst with at least this many main-program cycles is a control step.
@@ -89,14 +91,15 @@ SOURCE_ENV = "DIFFDRIVE_SOURCE"
 ELF_ENV = "DIFFDRIVE_HIL_ELF_DIR"
 _BUILD_HINT = "build it with `make -C hil` (simavr: `hil/install-deps.sh`)"
 _ELF_HINT = "build the examples with `make -C firmware avr`"
-_ABI_VERSION = 1
+_ABI_VERSION = 2
 _N_VECTORS = 32
 # ATmega328P interrupt vectors
 VEC_INT0, VEC_INT1, VEC_TIMER2_COMPA, VEC_TIMER0_OVF = 1, 2, 7, 16
-_MODE_NAMES = {
-    "go_to_point": ("go-to-goal", "", "stopped"),
-    "go_to_pose": ("forward", "reverse", "final-turn", "stopped"),
-    "avoid_obstacles": ("go-to-goal", "follow", "avoid"),
+#: The law each sketch runs, as the simulator declares it: its modes name the recorded ones.
+_TWIN_LAW = {
+    "go_to_point": "cartesian",
+    "go_to_pose": "posture",
+    "avoid_obstacles": "boundary_following",
 }
 # where each sketch keeps its mode: (symbol, its C type); the byte offset of ``mode`` in it
 # comes from the headers (binding.mode_offset)
@@ -129,6 +132,13 @@ class HILError(RuntimeError):
     """The harness, an ELF or a sketch is missing or unusable; the message names the fix."""
 
 
+def _twin_modes(example: str) -> tuple[str, ...]:
+    """The mode names of the law the sketch runs, from its declaration."""
+    from ..registry import get_controller
+
+    return tuple(get_controller(_TWIN_LAW[example]).modes)
+
+
 def _mode_symbol(example: str) -> tuple[str, int] | None:
     """The sketch's variable holding its mode and the mode's byte offset in it on the AVR."""
     entry = _MODE_SYMBOL.get(example)
@@ -144,19 +154,90 @@ def _repo_root() -> Path:
     """The source tree the harness, the sketches and their builds live in.
 
     ``$DIFFDRIVE_SOURCE`` if set, else the checkout this module lives in (an editable
-    install). An installed package carries no ``firmware/`` or ``hil/``: the HIL then needs
-    the variable.
+    install), else, for an installed package, its own copy of ``firmware/`` and ``hil/``
+    built once into a cache folder (:func:`_installed_tree`).
     """
     env = os.environ.get(SOURCE_ENV)
     root = Path(env) if env else Path(__file__).resolve().parents[3]
-    if not (root / "firmware" / "examples").is_dir() or not (root / "hil").is_dir():
-        where = f"${SOURCE_ENV}={env}" if env else f"{root} (the installed package)"
+    if (root / "firmware" / "examples").is_dir() and (root / "hil").is_dir():
+        return root
+    if env:
         raise HILError(
             f"hardware in the loop needs the diffdrive source tree (firmware/, hil/), not "
-            f"found at {where}: set ${SOURCE_ENV} to a checkout where `make -C firmware avr` "
+            f"found at ${SOURCE_ENV}={env}: set it to a checkout where `make -C firmware avr` "
             "and `make -C hil` have been run"
         )
-    return root
+    return _installed_tree()
+
+
+#: The installed package's copy of the firmware and harness sources (setup.py puts it there).
+NATIVE_DIR = Path(__file__).resolve().parents[1] / "_native"
+_NATIVE_NEEDS = (
+    "make, gcc, gcc-avr, avr-libc, the Arduino AVR core (arduino-core-avr) and simavr's "
+    "library and headers (libsimavr-dev, libelf-dev)"
+)
+
+
+@functools.lru_cache(maxsize=1)
+def _installed_tree() -> Path:
+    """The packaged ``firmware/`` and ``hil/`` with the ELFs and the harness built.
+
+    The build runs once per source version into ``$XDG_CACHE_HOME/diffdrive/native-HASH``
+    (``~/.cache`` by default): a copy of :data:`NATIVE_DIR` where ``make -C firmware avr``
+    and ``make -C hil build/libhil.so`` have been run, renamed into place when complete.
+    """
+    import hashlib
+    import shutil
+    import subprocess
+    import tempfile
+
+    src = NATIVE_DIR
+    if not (src / "firmware" / "examples").is_dir() or not (src / "hil" / "hil.c").is_file():
+        raise HILError(
+            f"hardware in the loop needs the diffdrive source tree (firmware/, hil/): not in "
+            f"the installed package ({src}) nor in a checkout; reinstall diffdrive from a "
+            f"wheel or an sdist, or set ${SOURCE_ENV} to a checkout"
+        )
+    digest = hashlib.sha256()
+    for path in sorted(p for p in src.rglob("*") if p.is_file()):
+        digest.update(path.relative_to(src).as_posix().encode() + b"\0" + path.read_bytes())
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "diffdrive"
+    target = base / f"native-{digest.hexdigest()[:16]}"
+    if (target / ".built").is_file():
+        return target
+    base.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=".native-", dir=base))
+    try:
+        tree = work / "tree"
+        shutil.copytree(src, tree)
+        for args in (["-C", "firmware", "avr"], ["-C", "hil", "build/libhil.so"]):
+            try:
+                done = subprocess.run(
+                    ["make", "--no-print-directory", *args],
+                    cwd=tree,
+                    capture_output=True,
+                    text=True,
+                    check=False,
+                )
+            except OSError as exc:
+                raise HILError(
+                    f"cannot run make ({exc}); hardware in the loop needs {_NATIVE_NEEDS}"
+                ) from None
+            if done.returncode != 0:
+                last = (done.stderr or done.stdout).strip().splitlines()[-3:]
+                raise HILError(
+                    f"building the firmware for hardware in the loop failed (make {' '.join(args)}:"
+                    f" {' / '.join(last)[:300]}); it needs {_NATIVE_NEEDS}"
+                )
+        (tree / ".built").write_text("ok\n")
+        try:
+            tree.rename(target)
+        except OSError:  # another process finished first: use its build
+            if not (target / ".built").is_file():
+                raise
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return target
 
 
 def library_path() -> Path:
@@ -227,6 +308,9 @@ def _load(path: str) -> ctypes.CDLL:
         "hil_take_bursts": (u32, [ctypes.c_void_p, P(_Burst), u32]),
         "hil_read_data": (ctypes.c_int, [ctypes.c_void_p, u16, P(ctypes.c_uint8), u16]),
         "hil_cpu_state": (ctypes.c_int, [ctypes.c_void_p]),
+        "hil_uart_write": (u32, [ctypes.c_void_p, P(ctypes.c_uint8), u32]),
+        "hil_uart_read": (u32, [ctypes.c_void_p, P(ctypes.c_uint8), u32]),
+        "hil_uart_dropped": (ctypes.c_uint64, [ctypes.c_void_p]),
     }
     for name, (restype, argtypes) in sigs.items():
         try:
@@ -272,6 +356,7 @@ class Emulator:
         self._h = h
         self._duty = (ctypes.c_int16 * 2)()
         self._bursts = (_Burst * 256)()
+        self._uart = (ctypes.c_uint8 * 4096)()
         self.symbols = elf_symbols(elf)
 
     def close(self) -> None:
@@ -331,6 +416,22 @@ class Emulator:
             out.extend((b.start, b.end, b.main_cycles) for b in self._bursts[:n])
             if n < len(self._bursts):
                 return out
+
+    def uart_write(self, data: bytes) -> int:
+        """Queue bytes for the firmware's serial receiver; returns how many were taken."""
+        if not data:
+            return 0
+        buf = (ctypes.c_uint8 * len(data)).from_buffer_copy(data)
+        return int(self._lib.hil_uart_write(self.handle, buf, len(data)))
+
+    def uart_read(self) -> bytes:
+        """The bytes the firmware transmitted since the last call."""
+        out = bytearray()
+        while True:
+            n = self._lib.hil_uart_read(self.handle, self._uart, len(self._uart))
+            out += bytes(self._uart[:n])
+            if n < len(self._uart):
+                return bytes(out)
 
     def read(self, symbol: str, size: int | None = None, offset: int = 0) -> bytes:
         """Bytes of a static variable of the program (``size`` defaults to its own)."""
@@ -453,7 +554,9 @@ def read_sketch(example: str) -> SketchConstants:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise HILError(f"cannot read the sketch {path}: {exc}") from None
-    pattern = r"static\s+const\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    pattern = (
+        r"static\s+(?:const|constexpr)\s+(?:float|u?int\d+_t|int)\s+(\w+)\s*=\s*([-+0-9.eE]+)f?\s*;"
+    )
     values = {m.group(1): float(m.group(2)) for m in re.finditer(pattern, text)}
     need = ("GOAL_X", "GOAL_Y", "STOP_RADIUS", "TICK_MS")
     missing = [k for k in need if k not in values]
@@ -716,6 +819,7 @@ def simulate_hil(
     plant_options: HILPlant | None = None,
     faults: Sequence[HILFault] = (),
     library: str | os.PathLike[str] | None = None,
+    uart: Callable[[float, bytes], bytes | None] | None = None,
 ) -> HILResult:
     """Run an example's AVR program in the loop with the scenario's robot and world.
 
@@ -733,12 +837,17 @@ def simulate_hil(
         The run ends once the firmware has held both motors off for this long [s] after
         driving, with the wheels at rest.
     plant_options : HILPlant, optional
-        Dead band, L293D drop, supply, IR mount, update period, noise and floor; ideal
-        (but for the IR floor) when omitted.
+        Dead band, L293D drop, supply, IR mount, update period, noise and floor; when
+        omitted, the scenario's ``hil`` block, else ideal (but for the IR floor).
     faults : sequence of HILFault
         Faults injected during the run.
     library : path-like, optional
         The harness library; default :func:`library_path`.
+    uart : callable, optional
+        The board's serial line: called after every emulated millisecond as
+        ``uart(t, sent)`` with the time [s] and the bytes the firmware transmitted in it;
+        returns the bytes for the firmware to receive (``b""``: none), or None to end the
+        run there.
 
     Returns
     -------
@@ -755,8 +864,8 @@ def simulate_hil(
         high-water mark over the run, :func:`peak_stack`) and ``static_ram_bytes``
         (``.data`` + ``.bss``).
     """
+    from ..sim.kernel import N_REC
     from ..sim.stepper import PlantStepper
-    from ..world.queries import world_distance_kernel
 
     _check_example(example)
     sc = _scenario(example, scenario)
@@ -769,7 +878,12 @@ def simulate_hil(
     dur = float(sc.sim.duration if duration is None else duration)
     if not (math.isfinite(dur) and dur > 0.0):
         raise ParameterError(f"duration must be a positive number of seconds, got {duration!r}")
-    n_ms = round(dur * 1000.0)
+    if abs(sc.sim.dt - _DT) > 1e-12:
+        raise ParameterError(
+            f"{sc.name}: hardware in the loop steps the plant with the emulated board's 1 ms "
+            f"tick, so simulation.dt must be {_DT} s (got {sc.sim.dt:g} s)"
+        )
+    n_ms = round(dur / _DT)
     start = sc.start
     goal = _world_goal(start, k.goal)
     world = sc.world
@@ -778,14 +892,13 @@ def simulate_hil(
     obstacles = world.n_segments + world.n_circles + len(world.polygons) > 0 or (
         world.bounds is not None
     )
-    radius = sc.robot.footprint_radius
     sensor = _sensor(sc)
     rng = np.random.default_rng(sc.sim.seed)
-    record_every = max(1, round((sc.sim.record_dt or 0.01) / 0.001))
+    record_every = max(1, round((sc.sim.record_dt or 0.01) / _DT))
     heading_tol = sc.sim.heading_tolerance
     mode_sym = _mode_symbol(example)
 
-    opts = plant_options or HILPlant()
+    opts = plant_options or sc.hil or HILPlant()
     for f in faults:
         if not isinstance(f, HILFault):
             raise ParameterError(f"faults must be HILFault objects, got {f!r}")
@@ -800,19 +913,28 @@ def simulate_hil(
     vcc_mv = round(opts.supply * 1000.0)
     held_mv = 0
 
-    plant = PlantStepper(sc.robot, list(start), dt=0.001, faults=sc.faults, seed=sc.sim.seed)
+    # the simulator's goal test (the sketch's stop radius), collision test, record and
+    # trajectory, around the emulated board instead of a compiled law
+    plant = PlantStepper(
+        sc.robot,
+        list(start),
+        dt=_DT,
+        faults=sc.faults,
+        seed=sc.sim.seed,
+        goal_tolerance=k.stop_radius,
+        heading_tolerance=heading_tol,
+    )
     emu = Emulator(elf_path(example), library=library, vcc_mv=vcc_mv)
-    rows: list[list[float]] = []
+    rec = np.zeros((n_ms // record_every + 2, N_REC))
+    row = 0
     odo_rows: list[list[float]] = []
     steps: list[list[float]] = []
-    events: list[tuple[float, int, int]] = []
     fw_pose: tuple[float, ...] = (0.0, 0.0, 0.0)
     cmd: tuple[float, ...] = (0.0, 0.0)
     mode = 0
     duty = (0, 0)
-    t_goal: float | None = None
-    min_clear = math.inf
-    status = "timeout"
+    status = "running"
+    odo_th = float(start[2])
     driven = False
     idle_ms = 0
     stopped_at: float | None = None
@@ -824,6 +946,8 @@ def simulate_hil(
     first = True
     try:
         for ms in range(n_ms):
+            if ms % record_every == 0:  # the state at t = ms, before the step, as simulate
+                row = plant.record(rec, row)
             duty = emu.duty()
             pose_before = plant.pose
             if sensor is not None and ms % ir_every == 0:
@@ -853,7 +977,13 @@ def simulate_hil(
                 elif f.kind == "stall-right":
                     plant.hold_wheel(1)
             emu.step(el, er, max(0, min(mv, vcc_mv)))
-            t = (ms + 1) * 0.001
+            t = (ms + 1) * _DT
+            if uart is not None:
+                reply = uart(t, emu.uart_read())
+                if reply is None:
+                    break
+                if reply:
+                    emu.uart_write(reply)
             bursts = emu.take_bursts()
             if first and bursts:  # reset to the first sleep: start-up, not a control step
                 bursts = bursts[1:]
@@ -864,10 +994,7 @@ def simulate_hil(
                 fw_pose = emu.read_floats("pose", 3)
                 cmd = emu.read_floats("limiter", 2)
                 if mode_sym is not None:
-                    new_mode = emu.read(mode_sym[0], 1, mode_sym[1])[0]
-                    if new_mode != mode:
-                        events.append((t, mode, new_mode))
-                    mode = new_mode
+                    mode = emu.read(mode_sym[0], 1, mode_sym[1])[0]
                 odo_rows.append([t, *fw_pose])
                 if has_arrival and arrived_at is None and emu.read("arrival", 1)[0] != 0:
                     arrived_at = t
@@ -876,24 +1003,10 @@ def simulate_hil(
                     if now and not fw_faults:
                         fault_at = t
                     fw_faults = now
-            pose = plant.pose
-            if obstacles:  # as collides(): the disc touches or overlaps an obstacle
-                d_obs = world_distance_kernel(wa, float(pose[0]), float(pose[1]))[0]
-                min_clear = min(min_clear, d_obs - radius)
-                if d_obs <= radius:
-                    status = "collided"
-            d = math.hypot(pose[0] - goal[0], pose[1] - goal[1])
-            ok = d < k.stop_radius
-            if ok and len(goal) > 2 and heading_tol is not None:
-                ok = abs(float(wrap_to_pi(pose[2] - goal[2]))) <= heading_tol
-            if ok and t_goal is None:
-                t_goal = t
-            if (ms + 1) % record_every == 0 or status == "collided":
-                odo_world = _compose(start, fw_pose)
-                ws = plant.wheel_speed
-                rows.append(
-                    [t, *pose, *odo_world, *cmd, ws[0], ws[1], duty[0], duty[1], float(mode)]
-                )
+            ox, oy, oth = _compose(start, fw_pose)
+            odo_th += float(wrap_to_pi(oth - odo_th))  # unwrapped, as the simulator records
+            plant.observe((ox, oy, odo_th), cmd, mode, duty)
+            status = plant.check(wa if obstacles else None, goal)
             if status == "collided":
                 break
             if duty != (0, 0):
@@ -901,40 +1014,20 @@ def simulate_hil(
             elif driven:
                 idle_ms += 1
                 if idle_ms >= settle * 1000.0 and float(np.abs(plant.wheel_speed).max()) < 1e-3:
-                    stopped_at = t - idle_ms * 0.001
+                    stopped_at = t - idle_ms * _DT
                     break
         stats = emu.stats()
         stack = peak_stack(emu, elf_path(example))
     finally:
         emu.close()
 
-    if status != "collided" and t_goal is not None:
-        status = "goal"
-    rec = np.array(rows, dtype=float).reshape(-1, 14)
-    if len(rec):
-        rec[:, 6] = np.unwrap(rec[:, 6])
-    final = plant.pose
-    last_odo = _compose(start, fw_pose)
-    traj = Trajectory(
-        time=rec[:, 0].copy(),
-        pose=rec[:, 1:4].copy(),
-        pose_odom=rec[:, 4:7].copy(),
-        command=rec[:, 7:9].copy(),
-        wheel_speed=rec[:, 9:11].copy(),
-        pwm=rec[:, 11:13].copy(),
-        mode=rec[:, 13].copy(),
-        events=tuple(events),
-        status=status,
-        time_to_goal=t_goal,
-        path_length=plant.path_length,
-        min_clearance=None if math.isinf(min_clear) else min_clear,
-        final_pose=(float(final[0]), float(final[1]), float(final[2])),
-        final_pose_odom=last_odo,
+    traj = plant.trajectory(
+        rec,
+        row,
         goal=goal,
         seed=sc.sim.seed,
-        scenario=f"{sc.name} (hil {example})",
-        mode_names=_MODE_NAMES[example],
-        ranges=np.zeros((len(rec), 0)),
+        name=f"{sc.name} (hil {example})",
+        mode_names=_twin_modes(example),
     )
     ctrl = np.array(steps, dtype=float).reshape(-1, 3)
     return HILResult(
@@ -989,6 +1082,52 @@ def _cycle_stats(
         "timer0_interrupts": entries[VEC_TIMER0_OVF],
         "firmware_stopped_at": stopped_at,
     }
+
+
+def exercise_link(example: str, at: float = 3.0) -> Callable[[float, bytes], bytes]:
+    """A serial line for :func:`simulate_hil` that works every receive path of the link.
+
+    At ``at`` [s] it sends (MAVLink 2, pymavlink's ``common``) a heartbeat, a
+    PARAM_REQUEST_LIST, a PARAM_REQUEST_READ by name, a PARAM_SET of ``K_S`` to its own
+    default (answered, nothing changes), a command the firmware does not know (answered
+    UNSUPPORTED) and a frame with a broken CRC: the parser, the parameter answers and the
+    command path run, and the deepest stack and the longest step count them, while the run
+    itself stays the one without a link. What the firmware sends is collected in the
+    returned callable's ``received`` attribute.
+    """
+    from pymavlink.dialects.v20 import common
+
+    class _Sink:
+        def __init__(self) -> None:
+            self.data = bytearray()
+
+        def write(self, b: bytes) -> None:
+            self.data += b
+
+    sink = _Sink()
+    mav = common.MAVLink(sink, srcSystem=255, srcComponent=190)
+    mav.heartbeat_send(6, 8, 0, 0, 0)
+    mav.param_request_list_send(1, 1)
+    mav.param_request_read_send(1, 1, b"K_S", -1)
+    mav.param_set_send(1, 1, b"K_S", read_sketch(example).values["K_S"], 9)  # its default
+    frames = bytes(sink.data)
+    sink.data.clear()
+    mav.command_long_send(1, 1, 511, 0, 0, 0, 0, 0, 0, 0, 0)
+    bad = bytearray(sink.data)
+    bad[12] ^= 0xFF  # the same frame with a payload byte broken: dropped on its CRC
+    frames += bytes(sink.data) + bytes(bad)
+    sent = [False]
+    received = bytearray()
+
+    def uart(t: float, data: bytes) -> bytes:
+        received.extend(data)
+        if sent[0] or t < at:
+            return b""
+        sent[0] = True
+        return frames
+
+    uart.received = received  # type: ignore[attr-defined]
+    return uart
 
 
 def encoder_interrupt_load(
@@ -1059,6 +1198,9 @@ def run_hil(
     scenario: Scenario | str | os.PathLike[str] | None,
     out_dir: str | os.PathLike[str],
     duration: float | None = None,
+    *,
+    settle: float = 1.0,
+    uart: Callable[[float, bytes], bytes | None] | None = None,
 ) -> dict[str, Any]:
     """Run :func:`simulate_hil` and write its results under ``out_dir``.
 
@@ -1071,12 +1213,14 @@ def run_hil(
     dict
         The summary as written, with ``written`` (the paths, as strings) added.
     """
-    res = simulate_hil(example, scenario, duration)
+    res = simulate_hil(example, scenario, duration, settle=settle, uart=uart)
     out = Path(out_dir)
     written = [res.trajectory.to_csv(out / "trajectory.csv")]
     summary = res.trajectory.summary()
     summary["hil"] = {"example": example, "elf": str(elf_path(example)), **res.stats}
-    written.append(atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n"))
+    from ..cli import strict_json  # NaN / Infinity as null with a reason, as `run` writes
+
+    written.append(atomic_write_text(out / "summary.json", strict_json(summary)))
     lines = ["t,x,y,theta"]
     lines.extend(",".join(f"{v:.9g}" for v in row) for row in res.firmware_odometry)
     written.append(atomic_write_text(out / "firmware_odometry.csv", "\n".join(lines) + "\n"))

@@ -157,6 +157,7 @@ class FirmwareBehaviour(FirmwareController):
             float(g[0]),
             float(g[1]),
             obs.readings,
+            obs.dt,
         )
         self._mirror()
         v_max, omega_max = float(self.config.v_max), float(self.config.omega_max)

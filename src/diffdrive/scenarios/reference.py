@@ -1,8 +1,9 @@
 """The scenario-file reference, generated from the parameter classes' docstrings.
 
-``python -m diffdrive.scenarios.reference`` prints it as Markdown;
-``--write README.md`` replaces the README's section between the markers
-``<!-- scenario-reference:start -->`` and ``<!-- scenario-reference:end -->``.
+``python -m diffdrive.scenarios.reference`` prints it as Markdown; the documentation site's
+scenario page is generated from it on every build (``docs/_pages.py``). ``--write FILE``
+replaces a file's section between the markers ``<!-- scenario-reference:start -->`` and
+``<!-- scenario-reference:end -->``.
 """
 
 from __future__ import annotations
@@ -150,6 +151,17 @@ def scenario_reference() -> str:
         summary = (inspect.getdoc(cls) or "").split("\n", 1)[0]
         out += [f"#### `type: {name}`: {summary.replace('``', '`')}", "", *_table(cls), ""]
     out += _estimation_reference()
+    from ..embedded.hil import HILPlant
+
+    out += [
+        "### `hil`",
+        "",
+        "How rough the emulated robot is when `diffdrive hil` runs a firmware example on the "
+        "scenario (every option off by default); other commands ignore it.",
+        "",
+        *_table(HILPlant),
+        "",
+    ]
     return "\n".join(out).rstrip() + "\n"
 
 

@@ -18,14 +18,15 @@ from ..law import Command, Observation, as_controller, goal_vector, state_size
 from ..motors import MotorParams, motor_discrete
 from ..observation import OBS_HEADER, obs_size
 from ..params import ParameterError
-from ..robot import PLANT_MODELS
+from ..robot import PLANT_MODELS, Robot
 from . import kernel as K
+from .config import Faults, SimConfig
 from .scenario import Scenario
-from .sensing import pack_sensors, sense_all
+from .sensing import pack_sensors
 from .slices import run_batch_sliced, run_one_sliced
 from .trajectory import Trajectory
 
-__all__ = ["pack_params", "run_key", "simulate", "simulate_batch"]
+__all__ = ["pack_params", "run_key", "simulate", "simulate_batch", "trajectory_from_state"]
 
 _STATUS = {
     K.STATUS_GOAL: "goal",
@@ -36,8 +37,13 @@ _STATUS = {
 }
 
 
+@functools.lru_cache(maxsize=4096)
 def run_key(seed: int) -> np.uint64:
-    """The run's noise key, drawn from its ``numpy.random.Generator(seed)``."""
+    """The run's noise key, drawn from its ``numpy.random.Generator(seed)``.
+
+    A pure function of the seed, remembered for the last few thousand seeds (a batch's
+    robots often share one, and a generator costs tens of microseconds to make).
+    """
     rng = np.random.default_rng(seed)
     return np.uint64(rng.integers(0, 2**63 - 1, dtype=np.int64))
 
@@ -51,8 +57,21 @@ def _motor_discrete(
 
 
 def pack_params(scenario: Scenario) -> NDArray[np.float64]:
-    """The plant parameter vector (layout ``kernel.P_*``) of a scenario."""
+    """The plant parameter vector (layout ``kernel.P_*``) of a scenario (a new array)."""
     r, s, f = scenario.robot, scenario.sim, scenario.faults
+    try:
+        return _packed_params(r, s, f).copy()
+    except TypeError:  # a config holding something unhashable: pack it afresh
+        return _pack(r, s, f)
+
+
+@functools.lru_cache(maxsize=256)
+def _packed_params(r: Robot, s: SimConfig, f: Faults) -> NDArray[np.float64]:
+    # a pure function of three immutable configs: a batch's robots often share them
+    return _pack(r, s, f)
+
+
+def _pack(r: Robot, s: SimConfig, f: Faults) -> NDArray[np.float64]:
     p = np.zeros(K.PARAM_SIZE)
     p[K.P_R] = r.wheel_radius
     p[K.P_SEP] = r.wheel_separation
@@ -82,6 +101,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     p[K.P_TICKS_PER_RAD] = r.ticks_per_rev / (2.0 * math.pi)
     p[K.P_INV_R] = 1.0 / r.wheel_radius
     p[K.P_INV_SEP] = 1.0 / (r.wheel_separation * (1.0 + f.wheel_separation_error))  # plant only
+    p[K.P_WMAX] = r.wheel_speed_limit
     wl = r.wheel_loop
     if isinstance(wl, FirmwarePIConfig):
         p[K.P_WLOOP] = K.WHEEL_FIRMWARE
@@ -93,7 +113,7 @@ def pack_params(scenario: Scenario) -> NDArray[np.float64]:
     else:
         p[K.P_WLOOP] = K.WHEEL_P
         packed = np.zeros(0)
-    if len(packed) > K.PARAM_SIZE - K.P_WPARAMS:
+    if len(packed) > K.P_WMAX - K.P_WPARAMS:
         raise ParameterError("wheel loop has too many parameters for the kernel")
     p[K.P_WPARAMS : K.P_WPARAMS + len(packed)] = packed
     return p
@@ -150,9 +170,10 @@ def _has_world(w: Any) -> bool:
     return bool(w.segments.shape[0] + w.circles.shape[0] > 0 or math.isfinite(w.bounds[0]))
 
 
-def _loop_for(law: Any, w: Any, sensors: NDArray[np.float64]) -> K.Loop:
+def _loop_for(law: Any, w: Any, sensors: NDArray[np.float64], ep: NDArray[np.float64]) -> K.Loop:
     """The compiled loop copy for ``law`` and the features the scenario has."""
-    return K.specialised(law.step, sensors.shape[0] > 0, _has_world(w))
+    # ``ep`` is 2-D in a batch (one row per robot); any filter parameters at all mean a filter
+    return K.specialised(law.step, sensors.shape[0] > 0, _has_world(w), ep.size > 0)
 
 
 def _trajectory(
@@ -163,6 +184,37 @@ def _trajectory(
     events: NDArray[np.float64],
     erec: NDArray[np.float64] | None = None,
 ) -> Trajectory:
+    return trajectory_from_state(
+        st,
+        rec,
+        rows,
+        events,
+        goal=scenario.goal,
+        seed=scenario.sim.seed,
+        name=scenario.name,
+        mode_names=_mode_names(scenario),
+        erec=erec,
+    )
+
+
+def trajectory_from_state(
+    st: NDArray[np.float64],
+    rec: NDArray[np.float64],
+    rows: int,
+    events: NDArray[np.float64],
+    *,
+    goal: tuple[float, ...],
+    seed: int,
+    name: str,
+    mode_names: tuple[str, ...],
+    erec: NDArray[np.float64] | None = None,
+) -> Trajectory:
+    """The :class:`Trajectory` of a run from the kernel's state, record and events.
+
+    The one place a run's status, goal time, clearance and final poses are read from the
+    state (``kernel.S_*``): the simulator's runs and the hardware-in-the-loop runs
+    (:mod:`diffdrive.embedded.hil`) both end here.
+    """
     tg = st[K.S_TGOAL]
     mc = st[K.S_MINCLR]
     return Trajectory.from_record(
@@ -175,10 +227,10 @@ def _trajectory(
         min_clearance=None if math.isinf(mc) else float(mc),
         final_pose=(float(st[K.S_X]), float(st[K.S_Y]), float(st[K.S_TH])),
         final_pose_odom=(float(st[K.S_XO]), float(st[K.S_YO]), float(st[K.S_THO])),
-        goal=scenario.goal,
-        seed=scenario.sim.seed,
-        scenario=scenario.name,
-        mode_names=_mode_names(scenario),
+        goal=goal,
+        seed=seed,
+        scenario=name,
+        mode_names=mode_names,
         estimate=None if erec is None or erec.shape[0] == 0 else erec[:rows].copy(),
     )
 
@@ -209,6 +261,20 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     >>> sc = Scenario(make_controller("cartesian", k_s=0.4, k_theta=0.5), goal=(1.0, 1.0))
     >>> simulate(sc).reached_goal
     True
+
+    Open loop, ``v = 0.1`` m/s and ``omega = 0.5`` rad/s drive a circle of radius
+    ``v / omega = 0.2`` m about ``(0, 0.2)``: its top is at ``y = 0.4`` m, and after one
+    period ``2 pi / omega`` the robot is back at the start, having driven ``2 pi 0.2 = 1.2566``
+    m (the goal is far away, so the run times out):
+
+    >>> import math
+    >>> from diffdrive.sim import SimConfig
+    >>> circle = make_controller("constant", v=0.1, omega=0.5)
+    >>> traj = simulate(Scenario(circle, goal=(5.0, 5.0), sim=SimConfig(duration=4 * math.pi)))
+    >>> traj.status, round(traj.path_length, 4), round(float(traj.pose[:, 1].max()), 3)
+    ('timeout', 1.2566, 0.4)
+    >>> math.hypot(traj.final_pose[0], traj.final_pose[1]) < 1e-3
+    True
     """
     if not isinstance(scenario, Scenario):
         raise ParameterError(f"simulate() takes a Scenario, got {type(scenario).__name__}")
@@ -229,7 +295,7 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     if isinstance(ctrl, CompiledController):
         ctrl.reset()
         rows = run_one_sliced(  # in slices: Ctrl-C is honoured between two
-            _loop_for(ctrl.law, w, sensors),
+            _loop_for(ctrl.law, w, sensors, ep),
             st,
             p,
             ctrl.params,
@@ -346,78 +412,58 @@ def _run_python(
     """
     controller = as_controller(ctrl)
     controller.reset()
-    empty = np.zeros(1)
     g_user = np.array(scenario.goal)
-    feedback_odom = scenario.sim.feedback == "odometry"
     dt = scenario.sim.dt
     dt_ctrl = dt * ce
     K.init_state(st, start)
-    k, row = 0, 0
-    lo = K.S_XO if feedback_odom else K.S_X
     est, ep, erec = estimation
     if ep.shape[0] > 0:  # estimation: a pose filter steps at each sample, as in the kernel
-        from ..estimation.filters import estimator_init, estimator_step
+        from ..estimation.filters import estimator_init
 
         estimator_init(est, ep, key)
-    on_estimate = scenario.sim.feedback == "estimate"
-    advance, sample, set_command, note_mode = (
-        K.advance,
-        K.sample_odometry,
-        K.set_command,
-        K.note_mode,
-    )
-    sensing = sensors.shape[0] > 0
     block = obs[OBS_HEADER:]
-    while k < n_steps:
-        if sensing:
-            sense_all(
-                w, sensors, st[K.S_X], st[K.S_Y], st[K.S_TH], key, K.SENSE_COUNTER + k * 128, block
-            )
-        sample(st, p)
-        if ep.shape[0] > 0:
-            tl, tr = st[K.S_SAMPLE_TL], st[K.S_SAMPLE_TR]
-            estimator_step(est, ep, tl, tr, st[K.S_X], st[K.S_Y], st[K.S_TH], key, k)
-        pose = est[:3].copy() if on_estimate else st[lo : lo + 3].copy()
-        t = k * dt
-        out = controller(Observation(t, dt_ctrl, pose, g_user, block.copy()))
+    pose = np.zeros(3)
+    step = K.python_sample  # one compiled call a control period: plant, then the next sample
+    k, row = step(
+        st, p, goal, 0, 0, re, key, rec, 0, events, w, sensors, obs, est, ep, erec,
+        0.0, 0.0, 0.0, pose, n_steps,
+    )  # fmt: skip
+    step = _entry_point(step, (st, p, goal, k, k, re, key, rec, row, events, w, sensors, obs,
+                               est, ep, erec, 0.0, 0.0, 0.0, pose, n_steps))  # fmt: skip
+    while k < n_steps and st[K.S_STATUS] == K.STATUS_RUNNING:
+        out = controller(Observation(k * dt, dt_ctrl, pose.copy(), g_user, block.copy()))
         v, omega, mode = _command(out)
-        set_command(st, p, v, omega)
-        note_mode(st, events, t, float(mode))
-        k, row = advance(
-            st,
-            p,
-            0,
-            empty,
-            empty,
-            goal,
-            k,
-            min(k + ce, n_steps),
-            ce,
-            re,
-            key,
-            rec,
-            row,
-            events,
-            w,
-            sensors,
-            obs,
-            est,
-            ep,
-            erec,
-        )
-        if st[K.S_STATUS] != K.STATUS_RUNNING:
-            break
+        k, row = step(
+            st, p, goal, k, min(k + ce, n_steps), re, key, rec, row, events, w, sensors, obs,
+            est, ep, erec, v, omega, float(mode), pose, n_steps,
+        )  # fmt: skip
     return int(K.finish(st, n_steps, k, rec, row, obs))
+
+
+def _entry_point(dispatcher: Any, args: tuple[Any, ...]) -> Any:
+    """The machine code ``dispatcher`` runs for ``args``, without the per-call type dispatch.
+
+    A call through a numba dispatcher first works out the type of every argument (ten arrays
+    of the world among them) to pick the compiled version; a Python controller's loop calls
+    the same version many times with arguments of the same types, so it looks it up once.
+    Falls back to the dispatcher itself when the version cannot be found.
+    """
+    try:
+        sig = tuple(dispatcher.typeof_pyval(a) for a in args)
+        return dispatcher.overloads[sig].entry_point
+    except (KeyError, AttributeError):
+        return dispatcher
 
 
 def _command(out: Any) -> tuple[float, float, int]:
     """A controller's output as ``(v, omega, mode)``, or a clear error."""
-    if isinstance(out, Command):
-        return out.v, out.omega, out.mode
     try:
-        v, omega = float(out[0]), float(out[1])
-        mode = int(out[2]) if len(out) > 2 else 0
-    except (TypeError, IndexError, ValueError):
+        if isinstance(out, Command):
+            v, omega, mode = float(out.v), float(out.omega), int(out.mode)
+        else:
+            v, omega = float(out[0]), float(out[1])
+            mode = int(out[2]) if len(out) > 2 else 0
+    except (TypeError, IndexError, ValueError, OverflowError):
         text = repr(out)
         raise ParameterError(
             "the Python controller must return a Command (v, omega[, mode]), got "
@@ -486,7 +532,7 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
     for i, sc in enumerate(items):
         groups.setdefault(sc.controller.law, []).append(i)  # type: ignore[union-attr]
     for law, idx in groups.items():
-        loop = _loop_for(law, w, sensors)
+        loop = _loop_for(law, w, sensors, ep)
         if len(idx) < SMALL_BATCH:
             # a few robots: one after another (the parallel loop's compile and thread start
             # cost more than they save); the same code per robot, so the same bits
