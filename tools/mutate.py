@@ -142,6 +142,13 @@ _BIND = "tests/firmware/test_binding_behaviour.py"
 
 KNOWN: tuple[Known, ...] = (
     Known(
+        "compiled ADC count clipped at 2^bits instead of 2^bits - 1 (sampled survivor)",
+        "src/diffdrive/sensors/sharp.py",
+        "top = (1 << bits) - 1",
+        "top = (1 << bits) - 0",
+        ("tests/sensors/test_sensors_sharp.py::test_adc_quantisation",),
+    ),
+    Known(
         "recorded wheel_left/wheel_right swapped (record_row)",
         "src/diffdrive/sim/kernel.py",
         "rec[row, 9] = st[S_WL]\n    rec[row, 10] = st[S_WR]",

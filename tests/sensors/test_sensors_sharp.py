@@ -69,6 +69,11 @@ def test_adc_quantisation():
     assert voltage_to_count([2.45, 5.0, 7.0, -0.1, 0.0]).tolist() == [501, 1023, 1023, 0, 0]
     assert adc_count_kernel(2.45, 5.0, 10) == 501
     assert adc_count_kernel(1.0, 5.0, 8) == 51  # 1 * 256 / 5 = 51.2
+    # the compiled count clips too: at and above the reference the largest code, 2^bits - 1
+    # (0x3FF for the ATmega328P's 10-bit ADC), never 2^bits
+    assert adc_count_kernel(5.0, 5.0, 10) == 1023
+    assert adc_count_kernel(7.0, 5.0, 10) == 1023
+    assert adc_count_kernel(5.0, 5.0, 8) == 255
 
 
 def test_inverse_round_trips_within_one_count():
