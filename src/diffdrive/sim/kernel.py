@@ -456,6 +456,35 @@ def feedback_pose(
     return st[S_XO], st[S_YO], st[S_THO]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def take_sample(
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    k: int,
+    key: np.uint64,
+    w: WorldArrays,
+    sensors: NDArray[np.float64],
+    block: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """A control sample at step ``k``: readings, odometry, the filter; the pose to drive on.
+
+    The readings go into the observation's readings ``block``; the odometry integrates the
+    ticks since the last sample and the filter (with ``ep`` not empty) steps on them; the
+    pose returned is the truth, the odometry's or the filter's estimate (``P_FEEDBACK``).
+    """
+    if sensors.shape[0] > 0:
+        law_sense(w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, block)
+    sample_odometry(st, p)
+    if ep.shape[0] > 0:  # --- estimation: the filter steps on the sample's ticks
+        law_estimate(est, ep, st[S_SAMPLE_TL], st[S_SAMPLE_TR], st[S_X], st[S_Y], st[S_TH], key, k)
+    x, y, th = feedback_pose(st, p)
+    if p[P_FEEDBACK] == 2.0:  # --- estimation: drive on the filter's estimate
+        x, y, th = est[0], est[1], est[2]
+    return x, y, th
+
+
 @njit(**_LOOP_OPTIONS)
 def advance(
     st: NDArray[np.float64],
@@ -497,18 +526,7 @@ def advance(
     next_record = k0 + (-k0) % record_every  # the first multiple of record_every >= k0
     while k < k1:
         if run_law != 0 and (control_every == 1 or k % control_every == 0):
-            if sensors.shape[0] > 0:
-                law_sense(
-                    w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k * 128, block
-                )
-            sample_odometry(st, p)
-            if ep.shape[0] > 0:  # --- estimation: the filter steps on the sample's ticks
-                law_estimate(
-                    est, ep, st[S_SAMPLE_TL], st[S_SAMPLE_TR], st[S_X], st[S_Y], st[S_TH], key, k
-                )
-            x, y, th = feedback_pose(st, p)
-            if p[P_FEEDBACK] == 2.0:  # --- estimation: drive on the filter's estimate
-                x, y, th = est[0], est[1], est[2]
+            x, y, th = take_sample(st, p, k, key, w, sensors, block, est, ep)
             fill_header(obs, k * dt, x, y, th, goal)
             v, om, mode = law_step(cparams, cstate, obs, dt * control_every)
             set_command(st, p, v, om)
@@ -579,15 +597,7 @@ def python_sample(
         )  # fmt: skip
     if st[S_STATUS] != STATUS_RUNNING or k0 >= n_steps:
         return k0, row
-    if sensors.shape[0] > 0:
-        block = obs[OBS_HEADER:]
-        law_sense(w, sensors, st[S_X], st[S_Y], st[S_TH], key, SENSE_COUNTER + k0 * 128, block)
-    sample_odometry(st, p)
-    if ep.shape[0] > 0:
-        law_estimate(est, ep, st[S_SAMPLE_TL], st[S_SAMPLE_TR], st[S_X], st[S_Y], st[S_TH], key, k0)
-    x, y, th = feedback_pose(st, p)
-    if p[P_FEEDBACK] == 2.0:
-        x, y, th = est[0], est[1], est[2]
+    x, y, th = take_sample(st, p, k0, key, w, sensors, obs[OBS_HEADER:], est, ep)
     pose[0] = x
     pose[1] = y
     pose[2] = th
@@ -801,6 +811,7 @@ class Loop(NamedTuple):
 
 
 _LOOP_NAMES: dict[str, dict[str, Any]] = {
+    "take_sample": {"cache": True, "inline": "always", "error_model": "numpy"},
     "start_run": {"cache": True, "error_model": "numpy"},
     "advance": _LOOP_OPTIONS,
     "run_one": _LOOP_OPTIONS,
@@ -855,6 +866,7 @@ def specialised(step: Any, sensing: bool, world: bool, estimating: bool = False)
         dispatcher = njit(**options)(fn)
         g[name] = dispatcher
         made[name] = dispatcher
+    del made["take_sample"]  # inlined into the loop functions, not one of them
     out = Loop(**made)
     _COPIES[key] = out
     return out
