@@ -99,6 +99,17 @@ def test_final_turn_and_limits():
     assert abs(om) <= 0.3
 
 
+def test_the_singular_radius_is_inside():
+    # "inside" includes the circle itself: a goal exactly singular_radius = 0.5 m ahead (rho
+    # is exactly 0.5 in floats) takes the final turn, v = k_rho rho = 0.25 and
+    # omega = (k_alpha - k_rho) 0.2 = 0.2, not the polar law (alpha = 0, beta = 0.2:
+    # omega = k_beta beta = -0.1)
+    c = make_controller("astolfi", **K, singular_radius=0.5, v_max=1.0, omega_max=1.0)
+    out = command(c, 0.0, [0, 0, 0], [0.5, 0.0, 0.2], DT)
+    assert out[:2] == pytest.approx((0.25, 0.2))
+    assert ASTOLFI_MODES[out[2]] == "final-turn"
+
+
 coord = st.floats(-2.0, 2.0, allow_nan=False)
 angle = st.floats(-math.pi, math.pi, allow_nan=False)
 
