@@ -294,3 +294,26 @@ def test_eq_4_9_numerator_row(results):
     assert rows["numerator of H/s"].thesis == 24570
     assert rows["numerator of H/s"].verdict == "differs"
     assert any("24570" in e.text and "24750" in e.text for e in results[1]["fig4.9"].errata)
+
+
+@pytest.mark.parametrize(
+    ("path_fig", "time_figs"),
+    [
+        ("fig4.16", ("fig4.17", "fig4.18", "fig4.19")),
+        ("fig4.24", ("fig4.25", "fig4.26", "fig4.27")),
+    ],
+)
+def test_time_figures_show_the_listing_runs_beside_ours(results, path_fig, time_figs):
+    # the listing's runs are drawn in x(t), y(t), theta(t) too, with the same distances as the
+    # path figure judges, given there for information (the path figure carries the verdict)
+    from diffdrive.report.jobs import LISTING_SOURCE
+
+    _, res = results
+    judged = [r for r in res[path_fig].rows if r.source == LISTING_SOURCE]
+    assert len(judged) == 4
+    assert all(r.rule == "at_most" for r in judged)
+    for fig_id in time_figs:
+        shown = [r for r in res[fig_id].rows if r.source == LISTING_SOURCE]
+        assert [r.ours for r in shown] == [r.ours for r in judged]
+        assert all(r.rule == "info" for r in shown)
+        assert any(name.startswith("listing/") for name in res[fig_id].scenarios)

@@ -122,7 +122,11 @@ def sweep_path_figure(
 
 
 def sweep_time_figure(
-    trajectories: Sequence[Trajectory], labels: Sequence[str], component: str, title: str
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    component: str,
+    title: str,
+    listing: Sequence[Trajectory] | None = None,
 ) -> Any:
     """One pose component against time for each run of a sweep.
 
@@ -136,6 +140,8 @@ def sweep_time_figure(
         What to draw: ``x`` and ``y`` in cm, ``theta`` (unwrapped) in rad.
     title : str
         Figure title.
+    listing : sequence of Trajectory, optional
+        The thesis listing's own runs of the same gains, drawn dashed in each run's colour.
 
     Returns
     -------
@@ -144,10 +150,22 @@ def sweep_time_figure(
     _check_labels(trajectories, labels)
     if component not in _COMPONENTS:
         raise ValueError(f"component must be one of {sorted(_COMPONENTS)}, got {component!r}")
+    if listing is not None and len(listing) != len(trajectories):
+        raise ValueError("listing: one run per trajectory")
     col, ylabel, scale = _COMPONENTS[component]
     fig, ax = _figure(6.4, 4.0)
-    for traj, label in zip(trajectories, labels, strict=True):
-        ax.plot(traj.time, traj.pose[:, col] * scale, label=label)
+    for i, (traj, label) in enumerate(zip(trajectories, labels, strict=True)):
+        (line,) = ax.plot(traj.time, traj.pose[:, col] * scale, label=label)
+        if listing is not None:
+            ref = listing[i]
+            ax.plot(
+                ref.time,
+                ref.pose[:, col] * scale,
+                ls="--",
+                lw=1.0,
+                color=line.get_color(),
+                label="listing" if i == 0 else None,
+            )
     goal = trajectories[0].goal
     if col < len(goal):
         ax.axhline(goal[col] * scale, color="k", ls=":", lw=1, label="goal")
@@ -167,19 +185,33 @@ def fig_4_16(
     return sweep_path_figure(trajectories, labels, "Cartesian stabilisation: path", listing)
 
 
-def fig_4_17(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
+def fig_4_17(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
     """Fig 4.17: cartesian stabilisation, ``x(t)``."""
-    return sweep_time_figure(trajectories, labels, "x", "Cartesian stabilisation: x(t)")
+    return sweep_time_figure(trajectories, labels, "x", "Cartesian stabilisation: x(t)", listing)
 
 
-def fig_4_18(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
+def fig_4_18(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
     """Fig 4.18: cartesian stabilisation, ``y(t)``."""
-    return sweep_time_figure(trajectories, labels, "y", "Cartesian stabilisation: y(t)")
+    return sweep_time_figure(trajectories, labels, "y", "Cartesian stabilisation: y(t)", listing)
 
 
-def fig_4_19(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
+def fig_4_19(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
     """Fig 4.19: cartesian stabilisation, ``theta(t)``."""
-    return sweep_time_figure(trajectories, labels, "theta", "Cartesian stabilisation: theta(t)")
+    return sweep_time_figure(
+        trajectories, labels, "theta", "Cartesian stabilisation: theta(t)", listing
+    )
 
 
 def fig_4_24(
@@ -191,19 +223,33 @@ def fig_4_24(
     return sweep_path_figure(trajectories, labels, "Posture stabilisation: path", listing)
 
 
-def fig_4_25(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
+def fig_4_25(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
     """Fig 4.25: posture stabilisation, ``x(t)``."""
-    return sweep_time_figure(trajectories, labels, "x", "Posture stabilisation: x(t)")
+    return sweep_time_figure(trajectories, labels, "x", "Posture stabilisation: x(t)", listing)
 
 
-def fig_4_26(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
+def fig_4_26(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
     """Fig 4.26: posture stabilisation, ``y(t)`` (the thesis captions it "y vs x")."""
-    return sweep_time_figure(trajectories, labels, "y", "Posture stabilisation: y(t)")
+    return sweep_time_figure(trajectories, labels, "y", "Posture stabilisation: y(t)", listing)
 
 
-def fig_4_27(trajectories: Sequence[Trajectory], labels: Sequence[str]) -> Any:
+def fig_4_27(
+    trajectories: Sequence[Trajectory],
+    labels: Sequence[str],
+    listing: Sequence[Trajectory] | None = None,
+) -> Any:
     """Fig 4.27: posture stabilisation, ``theta(t)``."""
-    return sweep_time_figure(trajectories, labels, "theta", "Posture stabilisation: theta(t)")
+    return sweep_time_figure(
+        trajectories, labels, "theta", "Posture stabilisation: theta(t)", listing
+    )
 
 
 def fig_4_29(trajectory: Trajectory, waypoints: Sequence[Sequence[float]], lookahead: float) -> Any:

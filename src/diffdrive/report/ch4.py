@@ -1102,14 +1102,16 @@ def _sweep_job(
     explanation += _listing_comparison(name, scenarios, trajs)
     table = _sweep_table(rows, system, focus)
     listing_runs: tuple[Trajectory, ...] | None = None
-    if focus == "xy" and name in _LISTING:
-        # the listing's own runs in the same axes, and how far ours are from them
+    if name in _LISTING:
+        # the listing's own runs in the same axes, and how far ours are from them: judged on
+        # the path (Figs 4.16, 4.24), the same numbers for information beside x, y, theta(t)
         listing_runs = _sweep(_LISTING[name])[1]
         for r, ours, theirs in zip(rows, trajs, listing_runs, strict=True):
             n = min(len(ours.time), len(theirs.time))
             gap = float(np.hypot(*(ours.pose[:n, :2] - theirs.pose[:n, :2]).T).max())
             case = f"k_s = {r['k_s']:g}, k_theta = {r['k_theta']:g}"
-            table.append(listing_row(case, gap, LISTING_TOLERANCE_M))
+            row = listing_row(case, gap, LISTING_TOLERANCE_M)
+            table.append(row if focus == "xy" else replace(row, rule="info"))
     labels = _labels(scenarios)
     figure_ = (
         draw(list(trajs), labels)
