@@ -101,7 +101,9 @@ GROUPS: dict[str, Group] = {
         ("src/diffdrive/controllers",),
         ("tests/controllers", "tests/test_cartesian.py"),
     ),
-    "behaviours": Group(("src/diffdrive/behaviours",), ("tests/behaviours",)),
+    "behaviours": Group(
+        ("src/diffdrive/behaviours",), ("tests/behaviours", "tests/test_listings.py")
+    ),
     "sensors": Group(("src/diffdrive/sensors",), ("tests/sensors",)),
     "binding": Group(
         ("src/diffdrive/embedded/binding.py",),

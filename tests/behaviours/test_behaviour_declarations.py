@@ -182,3 +182,13 @@ def test_the_tuner_offers_parameters_not_fixed_values():
         tune("thesis/fig5.4", params=["goal_v_max"])
     tuner = tune("thesis/fig5.4", params=["k_o", "d_avoid"])
     assert tuner is not None
+
+
+def test_vfh_cost_weights_default_to_the_vfh_plus_paper():
+    # Ulrich and Borenstein (1998), VFH+: mu1 = 5 (target), mu2 = 2 (present heading),
+    # mu3 = 2 (previous direction) for a goal-oriented robot, which keeps mu1 > mu2 + mu3
+    from diffdrive.behaviours.vfh import VFHConfig
+
+    c = VFHConfig()
+    assert (c.mu_goal, c.mu_heading, c.mu_previous) == (5.0, 2.0, 2.0)
+    assert c.mu_goal > c.mu_heading + c.mu_previous
