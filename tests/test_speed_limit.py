@@ -106,5 +106,6 @@ def test_every_packaged_scenario_loads_and_the_thesis_ones_say_they_need_no_limi
         if name.startswith(("thesis/", "listing/")) and robot.model == "kinematic":
             kinematic_thesis.append(name)
             assert robot.max_wheel_speed == math.inf, name
-    # the thesis's kinematic figures (4.16, 4.24, 4.29, 5.4, 5.7, 5.9) and listings A.4-A.8
-    assert len(kinematic_thesis) == 11
+    # the thesis's kinematic figures (4.16, 4.24, 4.29, 5.4, 5.7, 5.9 and its ccw variant)
+    # and listings A.4-A.8
+    assert len(kinematic_thesis) == 12

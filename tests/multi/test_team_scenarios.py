@@ -1,11 +1,14 @@
 """The packaged team scenarios, the robots: list's validation, swaps and formations."""
 
+import math
+
 import numpy as np
 import pytest
 
 from diffdrive.angles import wrap_to_pi
 from diffdrive.multi import Team, simulate_team, simulate_teams
 from diffdrive.registry import make_controller
+from diffdrive.robot import Robot
 from diffdrive.scenarios import ScenarioError, load_scenario, parse_scenario
 from diffdrive.scenarios.team import list_teams, load_team, parse_team
 from diffdrive.sim import Scenario, SimConfig
@@ -78,14 +81,21 @@ def test_formation_errors_decay_as_exp_minus_k_t(omega):
     # T = 10 ms under a zero-order hold it departs from that by O(k T) of e(0)
     l_d, psi_d, d, k_l, k_psi = 0.4, 2.6, 0.05, 0.8, 0.5
     sim = SimConfig(dt=0.005, control_period=0.01, duration=8.0, stop_at_goal=False)
+    # the analysis is the ideal unicycle's: no wheel-speed limit (the default robot has one)
+    ideal = Robot(max_wheel_speed=math.inf)
     leader = Scenario(
-        make_controller("constant", v=0.05, omega=omega), start=(0, 0, 0), goal=(9.0, 9.0), sim=sim
+        make_controller("constant", v=0.05, omega=omega),
+        start=(0, 0, 0),
+        goal=(9.0, 9.0),
+        sim=sim,
+        robot=ideal,
     )
     follower = Scenario(
         make_controller("formation", l_d=l_d, psi_d=psi_d, d=d, k_l=k_l, k_psi=k_psi),
         start=(-0.55, -0.05, 0.4),
         goal=(9.0, -9.0),
         sim=sim,
+        robot=ideal,
     )
     result = simulate_team(Team((leader, follower), leaders=(-1, 0)))
     t, e_l, e_psi = _formation_errors(result, l_d, psi_d, d)

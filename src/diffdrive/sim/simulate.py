@@ -262,15 +262,16 @@ def simulate(scenario: Scenario, *, record: bool = True) -> Trajectory:
     >>> simulate(sc).reached_goal
     True
 
-    Open loop, ``v = 0.1`` m/s and ``omega = 0.5`` rad/s drive a circle of radius
-    ``v / omega = 0.2`` m about ``(0, 0.2)``: its top is at ``y = 0.4`` m, and after one
-    period ``2 pi / omega`` the robot is back at the start, having driven ``2 pi 0.2 = 1.2566``
-    m (the goal is far away, so the run times out):
+    Open loop, ``v = 0.05`` m/s and ``omega = 0.25`` rad/s drive a circle of radius
+    ``v / omega = 0.2`` m about ``(0, 0.2)`` (the outer wheel at ``v + omega L / 2``, well
+    below the default robot's top speed): its top is at ``y = 0.4`` m, and after one period
+    ``2 pi / omega`` the robot is back at the start, having driven ``2 pi 0.2 = 1.2566`` m
+    (the goal is far away, so the run times out):
 
     >>> import math
     >>> from diffdrive.sim import SimConfig
-    >>> circle = make_controller("constant", v=0.1, omega=0.5)
-    >>> traj = simulate(Scenario(circle, goal=(5.0, 5.0), sim=SimConfig(duration=4 * math.pi)))
+    >>> circle = make_controller("constant", v=0.05, omega=0.25)
+    >>> traj = simulate(Scenario(circle, goal=(5.0, 5.0), sim=SimConfig(duration=8 * math.pi)))
     >>> traj.status, round(traj.path_length, 4), round(float(traj.pose[:, 1].max()), 3)
     ('timeout', 1.2566, 0.4)
     >>> math.hypot(traj.final_pose[0], traj.final_pose[1]) < 1e-3
