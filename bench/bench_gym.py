@@ -287,13 +287,18 @@ def main(argv: list[str] | None = None) -> int:
     )
     g = cpu_rates.get(("diffdrive/GoToPose-v0", 1024), math.nan)
     nav_ns = parts["Navigate, 16 readings"]
+    g_pass = "would pass" if g >= TARGETS[("diffdrive/GoToPose-v0", 1024)] else "would miss"
+    nav_idle = 2e9 / nav_ns
+    nav_target = TARGETS[("diffdrive/Navigate-v0", 1024)]
+    nav_pass = "which passes" if nav_idle >= nav_target else "short of"
     verdict_note = (
-        "The verdicts compare wall-clock rates, which the other work on this shared machine "
-        "(load average above, 2 cores) cuts to a fraction of a core. Per CPU-second at 1,024 "
-        f"robots GoToPose runs {g:,.0f} env-steps on one thread (an idle core alone would "
-        f"pass the 2,000,000 target). Navigate's compiled step takes {nav_ns:,.0f} CPU ns "
-        f"per robot-step (below), so two idle cores would give about {2e9 / nav_ns:,.0f} "
-        "env-steps/s, short of 500,000: the 16 readings are the cost."
+        "The verdicts compare wall-clock rates, which other work on this shared machine "
+        "(load average above, 2 cores) can cut to a fraction of a core. Per CPU-second at 1,024 "
+        f"robots GoToPose runs {g:,.0f} env-steps on one thread (an idle core alone {g_pass} "
+        f"the {TARGETS[('diffdrive/GoToPose-v0', 1024)]:,.0f} target). Navigate's compiled "
+        f"step takes {nav_ns:,.0f} CPU ns per robot-step (below), so two idle cores would give "
+        f"about {nav_idle:,.0f} env-steps/s, {nav_pass} {nav_target:,.0f}; the 16 readings are "
+        "most of that cost."
     )
     text = (
         f"## Gymnasium environments (`bench/bench_gym.py`)\n\n{machine}\n\n{method}\n\n"
