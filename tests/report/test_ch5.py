@@ -1,4 +1,5 @@
 import json
+import math
 
 import numpy as np
 import pytest
@@ -81,6 +82,26 @@ def test_path_distance_of_parallel_and_crossing_paths():
     assert path_distance(dense, detour) == pytest.approx(0.3)
 
 
+def test_path_distance_of_a_robot_at_rest_and_of_long_paths():
+    from diffdrive.report.ch5 import path_distance
+
+    # a robot that stops repeats its last point: the repeats change nothing
+    line = [[0.0, 0.0], [1.0, 0.0]]
+    resting = [[0.0, 0.1], [1.0, 0.1], [1.0, 0.1], [1.0, 0.1]]
+    assert path_distance(resting, line) == pytest.approx(0.1)
+    # a path that never moves is a point: (0.3, 0.4) is 0.5 m from the line's start (0, 0)
+    # and from everything of the line at most hypot(0.7, 0.4) = 0.806 m away (its end)
+    still = [[0.3, 0.4]] * 5
+    assert path_distance(still, line) == pytest.approx(math.hypot(0.7, 0.4))
+    # a spiral of 20,000 points against a copy shifted by (3 mm, 4 mm): every point of
+    # either is at most 5 mm from the other (the shift), and the spiral's far end is exactly
+    # that far from the copy's (their ends are each other's nearest points there)
+    t = np.linspace(0.0, 20.0, 20_000)
+    spiral = np.c_[np.cos(t) * t / 10, np.sin(t) * t / 10]
+    gap = path_distance(spiral, spiral + np.array([0.003, 0.004]))
+    assert 0.0 < gap <= 0.005 + 1e-12
+
+
 def test_route_rule_agrees_on_the_listings_route_and_differs_on_the_other():
     from diffdrive.report.ch5 import route_rows
 
@@ -116,3 +137,20 @@ def test_fig5_6_rows_come_out_differs_for_a_wrong_sigma(tmp_path, monkeypatch):
     decays = next(r for r in result.rows if r.quantity == "sigma as d_o grows")
     assert decays.verdict == "agrees"
     assert result.verdict != "agrees"
+
+
+def test_path_distance_equals_a_brute_force_over_every_pair():
+    from diffdrive.report.ch5 import path_distance
+
+    def to_line(points, line):  # every point against every piece
+        a, b = line[:-1], line[1:]
+        ab = b - a
+        t = np.clip(((points[:, None] - a) * ab).sum(axis=2) / (ab * ab).sum(axis=1), 0, 1)
+        return np.hypot(*(a + t[..., None] * ab - points[:, None]).transpose(2, 0, 1)).min(1)
+
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        p = np.cumsum(rng.normal(0.0, 0.05, (300, 2)), axis=0)
+        q = np.cumsum(rng.normal(0.0, 0.05, (200, 2)), axis=0)
+        brute = max(to_line(p, q).max(), to_line(q, p).max())
+        assert path_distance(p, q) == pytest.approx(brute, rel=1e-12, abs=1e-15)

@@ -24,6 +24,8 @@ from typing import Any
 import numpy as np
 
 from ..compare import heading_reversals
+from ..world import World
+from ..world.queries import distance as world_distance
 from .jobs import Erratum, FigureResult, Row, figure, save_figure_files
 
 __all__ = ["ROUTE_TOLERANCE_M", "enters_pocket", "path_distance", "route_rows"]
@@ -37,17 +39,19 @@ POCKET = (0.3, 0.5, 0.3, 0.7)
 
 
 def _to_polyline(points: Any, line: Any) -> Any:
-    """Distance [m] from each of ``points`` (n, 2) to the polyline ``line`` (m, 2)."""
-    a, b = line[:-1], line[1:]
-    ab = b - a
-    length2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
-    out = np.empty(len(points))
-    for i0 in range(0, len(points), 256):
-        p = points[i0 : i0 + 256, None, :]
-        t = np.clip(((p - a) * ab).sum(axis=2) / length2, 0.0, 1.0)
-        foot = a + t[..., None] * ab
-        out[i0 : i0 + 256] = np.hypot(*(foot - p).transpose(2, 0, 1)).min(axis=1)
-    return out
+    """Distance [m] from each of ``points`` (n, 2) to the polyline ``line`` (m, 2).
+
+    The polyline's pieces become the segments of a :class:`~diffdrive.world.World`, whose
+    grid finds each point's nearest piece without trying all of them (the runs have tens of
+    thousands of points). Repeated points (a robot at rest) are dropped first: a piece of
+    length zero adds no distance its neighbours do not, and a world refuses one.
+    """
+    keep = np.ones(len(line), dtype=bool)
+    keep[1:] = np.any(line[1:] != line[:-1], axis=1)
+    pts = line[keep]
+    if len(pts) < 2:  # the whole polyline is one point
+        return np.hypot(points[:, 0] - pts[0, 0], points[:, 1] - pts[0, 1])
+    return world_distance(World(segments=np.stack([pts[:-1], pts[1:]], axis=1)), points)
 
 
 def path_distance(path: Any, other: Any) -> float:
