@@ -13,6 +13,7 @@ resident memory stays under :data:`BASE_BYTES` plus this estimate.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -21,7 +22,14 @@ from . import kernel as K
 from .scenario import Scenario
 from .sensing import pack_sensors
 
-__all__ = ["BASE_BYTES", "MAX_RUN_BYTES", "SHOW_ABOVE_BYTES", "Budget", "recording_budget"]
+__all__ = [
+    "BASE_BYTES",
+    "MAX_RUN_BYTES",
+    "SHOW_ABOVE_BYTES",
+    "Budget",
+    "available_memory",
+    "recording_budget",
+]
 
 #: What the program itself takes before recording anything (Python, numpy, numba) [bytes].
 BASE_BYTES = 600 * 2**20
@@ -75,3 +83,18 @@ def recording_budget(scenarios: Sequence[Scenario], *, record: bool = True) -> B
             field="simulation.record_dt",
         )
     return budget
+
+
+def available_memory() -> int | None:
+    """Memory [bytes] the system can give without swapping (``MemAvailable``), if known."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, ValueError, OSError):
+        return None

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import replace
-from typing import Any
+from typing import Any, overload
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
@@ -20,10 +22,12 @@ from ..observation import OBS_HEADER, obs_size
 from ..params import ParameterError
 from ..robot import PLANT_MODELS, Robot
 from . import kernel as K
+from .budget import available_memory
 from .config import Faults, SimConfig
 from .scenario import Scenario
 from .sensing import pack_sensors
 from .slices import run_batch_sliced, run_one_sliced
+from .stream import BatchRecording, BatchWriter, load_batch
 from .trajectory import Trajectory
 
 __all__ = ["pack_params", "run_key", "simulate", "simulate_batch", "trajectory_from_state"]
@@ -122,6 +126,9 @@ def _pack(r: Robot, s: SimConfig, f: Faults) -> NDArray[np.float64]:
 #: Below this many robots of one law a batch runs them one after another.
 SMALL_BATCH = 8
 
+#: A recorded batch runs in chunks of robots whose record takes about this much [bytes].
+RECORD_CHUNK_BYTES = 64 * 2**20
+
 #: Most recorded rows one run may keep in memory (about 1.6 GB with 20 columns).
 MAX_ROWS = 10_000_000
 
@@ -218,7 +225,7 @@ def trajectory_from_state(
     tg = st[K.S_TGOAL]
     mc = st[K.S_MINCLR]
     return Trajectory.from_record(
-        rec[:rows].copy(),
+        rec[:rows],  # a view: from_record copies each column
         events=events,
         n_events=int(st[K.S_NSWITCH]),
         status=_STATUS[int(st[K.S_STATUS])],
@@ -231,7 +238,7 @@ def trajectory_from_state(
         seed=seed,
         scenario=name,
         mode_names=mode_names,
-        estimate=None if erec is None or erec.shape[0] == 0 else erec[:rows].copy(),
+        estimate=None if erec is None or erec.shape[0] == 0 else erec[:rows],
     )
 
 
@@ -473,16 +480,44 @@ def _command(out: Any) -> tuple[float, float, int]:
     return v, omega, mode
 
 
-def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> list[Trajectory]:
+@overload
+def simulate_batch(
+    scenarios: Sequence[Scenario], *, record: bool = True, stream: None = None
+) -> list[Trajectory]: ...
+@overload
+def simulate_batch(
+    scenarios: Sequence[Scenario], *, record: bool = True, stream: str | os.PathLike[str]
+) -> BatchRecording: ...
+def simulate_batch(
+    scenarios: Sequence[Scenario],
+    *,
+    record: bool = True,
+    stream: str | os.PathLike[str] | None = None,
+) -> list[Trajectory] | BatchRecording:
     """Run many scenarios in one compiled, parallel batch.
 
     Every scenario must use a built-in controller and share ``dt``, ``duration``,
     ``control_period`` and ``record_dt``; robots, gains, starts, goals, faults and seeds may
     differ. Each result equals ``simulate(scenario)`` bit for bit.
+
+    A recorded batch runs in chunks of robots, so its peak memory is that of its results
+    plus one chunk's record (:data:`RECORD_CHUNK_BYTES`). One whose results would not fit in
+    the memory available is refused before it starts, unless it streams: with ``stream`` (a
+    path ending in ``.npz``) each chunk's trajectories go to that file
+    (:mod:`diffdrive.sim.stream`) and the result is a :class:`BatchRecording` that reads each
+    trajectory back from it when asked for.
     """
     items = list(scenarios)
+    if stream is not None:
+        if not record:
+            raise ParameterError("stream: a batch streams its recording; drop record=False")
+        writer = BatchWriter(stream)  # checks the path before any work
     if not items:
-        return []
+        if stream is None:
+            return []
+        with writer:
+            pass
+        return load_batch(stream)
     first = items[0].sim
     for i, sc in enumerate(items):
         if not isinstance(sc, Scenario):
@@ -503,11 +538,6 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
                 f"scenario {i} ({sc.name}) has a different dt, duration, control_period or "
                 "record_dt from scenario 0; a batch shares them"
             )
-    n = len(items)
-    p = np.stack([pack_params(sc) for sc in items])
-    goals = np.stack([goal_vector(sc.goal) for sc in items])
-    starts = np.array([sc.start for sc in items])
-    keys = np.array([run_key(sc.sim.seed) for sc in items], dtype=np.uint64)
     w, sensors = _world_and_sensors(items[0])
     for i, sc in enumerate(items):
         same = (sc.obstacles, sc.bounds, sc.sensors) == (
@@ -520,6 +550,53 @@ def simulate_batch(scenarios: Sequence[Scenario], *, record: bool = True) -> lis
                 f"scenario {i} ({sc.name}) has other obstacles or sensors than scenario 0; "
                 "a batch shares its world and sensors"
             )
+    if not record:
+        return _run_batch(items, False, w, sensors)
+    # recorded: in chunks of robots, each chunk's record freed once its trajectories have
+    # copied their columns out, so the peak is the results plus one chunk's record
+    rows = _n_rows(items[0])
+    per_robot = 8 * rows * (K.N_REC + sensors.shape[0] + _estimate_columns(items[0]))
+    chunk = max(SMALL_BATCH, 4 * numba.get_num_threads(), RECORD_CHUNK_BYTES // per_robot)
+    chunks = range(0, len(items), chunk)
+    if stream is None:
+        need = per_robot * len(items) + per_robot * chunk
+        free = available_memory()
+        if free is not None and need > free:
+            raise ParameterError(
+                f"recording {len(items):,} runs of {rows:,} rows takes about {need / 1e9:.3g} GB,"
+                f" more than the {free / 1e9:.3g} GB of memory available; stream it to disk "
+                "(simulate_batch(..., stream='runs.npz')), run without recording, or raise "
+                "simulation.record_dt",
+                field="simulation.record_dt",
+            )
+        out: list[Trajectory] = []
+        for start in chunks:
+            out += _run_batch(items[start : start + chunk], True, w, sensors)
+        return out
+    with writer:
+        for start in chunks:
+            for traj in _run_batch(items[start : start + chunk], True, w, sensors):
+                writer.add(traj)
+    return load_batch(stream)
+
+
+def _estimate_columns(scenario: Scenario) -> int:
+    """Columns of a run's filter record (0 without a pose filter)."""
+    from ..estimation.filters import EST_COLUMNS
+
+    return len(EST_COLUMNS) if scenario.estimation is not None else 0
+
+
+def _run_batch(
+    items: list[Scenario], record: bool, w: Any, sensors: NDArray[np.float64]
+) -> list[Trajectory]:
+    """Run validated ``items`` (sharing their settings, world and sensors) in one batch."""
+    first = items[0].sim
+    n = len(items)
+    p = np.stack([pack_params(sc) for sc in items])
+    goals = np.stack([goal_vector(sc.goal) for sc in items])
+    starts = np.array([sc.start for sc in items])
+    keys = np.array([run_key(sc.sim.seed) for sc in items], dtype=np.uint64)
     width = K.N_REC + sensors.shape[0]
     rows_per = _n_rows(items[0]) if record else 0
     rec = np.zeros((n, rows_per, width))

@@ -22,7 +22,13 @@ __all__ = ["Trajectory", "atomic_write_text"]
 
 
 def _frozen(a: NDArray[Any]) -> NDArray[Any]:
-    a = np.ascontiguousarray(a)
+    """``a`` read-only and owning its data.
+
+    A view (a column of a record, even an empty one) is copied, so that a trajectory never
+    keeps a whole record, or a whole batch's, alive.
+    """
+    if a.base is not None or not a.flags.c_contiguous:
+        a = np.array(a, order="C")
     a.setflags(write=False)
     return a
 
