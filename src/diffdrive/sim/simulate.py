@@ -504,8 +504,9 @@ def simulate_batch(
     plus one chunk's record (:data:`RECORD_CHUNK_BYTES`). One whose results would not fit in
     the memory available is refused before it starts, unless it streams: with ``stream`` (a
     path ending in ``.npz``) each chunk's trajectories go to that file
-    (:mod:`diffdrive.sim.stream`) and the result is a :class:`BatchRecording` that reads each
-    trajectory back from it when asked for.
+    (:mod:`diffdrive.sim.stream`), and the result is a
+    :class:`~diffdrive.sim.stream.BatchRecording`, which reads each trajectory back from it
+    when asked for.
     """
     items = list(scenarios)
     if stream is not None:
