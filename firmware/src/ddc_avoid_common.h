@@ -29,6 +29,18 @@
  * turn keeps the sense taken when e entered that band (ddc_avoid_hold_turn; each behaviour
  * says which sense it takes). hold_band < pi/2 confines the rule to headings where the avoid
  * speed k_o d_o cos(e)^+ is zero; hold_band = 0 turns the rule off.
+ *
+ * Memory (beyond the thesis; ddc_avoid_memory_step): a forward beam sees only what lies
+ * ahead; a wall's end it has turned past is out of its sight while the robot turns back
+ * towards the goal and its side sweeps towards that end. The memory keeps the points of the
+ * last DDC_AVOID_MEMORY_SIZE valid readings (flag DDC_READING_VALID; a "too close" one has
+ * no point where the obstacle is), in the frame of the pose it is fed (the odometry's), each
+ * new one over the oldest (a ring), and hands back the nearest. A point is handed back in
+ * the sample that stored it and in the max_age - 1 samples after it, and forgotten in the
+ * next, or as soon as it is farther than reach from the centre. The caller applies the two
+ * point guards below to the nearest while it is near: the period guard's turn rule
+ * (ddc_avoid_guard_turn) and the approach rule with a distance of its own
+ * (ddc_avoid_guard_point).
  */
 #ifndef DDC_AVOID_COMMON_H
 #define DDC_AVOID_COMMON_H
@@ -93,6 +105,46 @@ void ddc_avoid_finish(const ddc_avoid_limits_t *limits, const ddc_reading_t *rea
 void ddc_avoid_guard_period(const ddc_avoid_limits_t *limits, const ddc_reading_t *readings,
                             uint8_t count, const ddc_pose_t *pose, float period,
                             ddc_twist_t *command);
+
+/* How many obstacle points the memory keeps. */
+#define DDC_AVOID_MEMORY_SIZE 6
+
+/* The memory's parameters (see above). */
+typedef struct {
+    float reach;     /* points farther than this from the centre are forgotten [m], > 0 */
+    uint8_t max_age; /* samples a point is kept, 1..254 */
+} ddc_avoid_memory_config_t;
+
+/* What the memory holds: the points, in the order stored (a ring), and their ages in
+ * samples (0: the slot is free). */
+typedef struct {
+    ddc_point_t points[DDC_AVOID_MEMORY_SIZE];
+    uint8_t age[DDC_AVOID_MEMORY_SIZE];
+    uint8_t newest; /* the slot stored last */
+} ddc_avoid_memory_t;
+
+/* Forget every point. */
+void ddc_avoid_memory_reset(ddc_avoid_memory_t *memory);
+
+/* One sample (above) with this sample's readings[0..count) and pose: writes the nearest
+ * remembered point to *nearest and returns its squared distance [m^2] from the centre;
+ * returns INFINITY, *nearest untouched, when the memory is empty. */
+float ddc_avoid_memory_step(const ddc_avoid_memory_config_t *config, ddc_avoid_memory_t *memory,
+                            const ddc_reading_t *readings, uint8_t count, const ddc_pose_t *pose,
+                            ddc_point_t *nearest);
+
+/* v [m/s] limited by the guard's approach rule (above) for one point, with its own distance
+ * [m] (>= 0) and gain [1/s] (> 0): no approach faster than gain (d - distance), none inside
+ * distance (for a remembered point, ddc_avoid_memory_step). */
+float ddc_avoid_guard_point(const ddc_point_t *point, const ddc_pose_t *pose, float distance,
+                            float gain, float v);
+
+/* The period guard's turn rule alone, for a point the caller found near (a remembered one,
+ * ddc_avoid_memory_step): omega is kept from turning the direction of travel (the heading,
+ * reversed when v < 0; the heading when v = 0 too, where a forward-only robot pivots
+ * forward) towards point within period [s] (> 0); v is left alone. */
+void ddc_avoid_guard_turn(const ddc_point_t *point, const ddc_pose_t *pose, float period,
+                          ddc_twist_t *command);
 
 /* Distance [m] from pose to goal. */
 float ddc_avoid_goal_distance(const ddc_pose_t *pose, const ddc_point_t *goal);

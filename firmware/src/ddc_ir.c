@@ -4,11 +4,10 @@
 
 void ddc_ir_config_sharp(ddc_ir_config_t *config)
 {
-    config->voltage = ddc_sharp_voltage;
-    config->distance = ddc_sharp_distance;
-    config->count = DDC_SHARP_TABLE_N;
-    config->vref = 5.0f;
-    config->bits = 10;
+    /* one copy of a table: smaller on the AVR than a store per field */
+    static const ddc_ir_config_t sharp = {ddc_sharp_voltage, ddc_sharp_distance,
+                                          DDC_SHARP_TABLE_N, 5.0f, 10};
+    *config = sharp;
 }
 
 uint8_t ddc_ir_distance(const ddc_ir_config_t *config, uint16_t adc, float *distance)
@@ -35,7 +34,7 @@ uint8_t ddc_ir_distance(const ddc_ir_config_t *config, uint16_t adc, float *dist
     return DDC_IR_OK;
 }
 
-void ddc_ir_forward_reading(const ddc_ir_config_t *config, uint16_t adc, float mount_x,
+uint8_t ddc_ir_forward_reading(const ddc_ir_config_t *config, uint16_t adc, float mount_x,
                             ddc_reading_t *reading)
 {
     uint8_t flag = ddc_ir_distance(config, adc, &reading->range);
@@ -44,4 +43,5 @@ void ddc_ir_forward_reading(const ddc_ir_config_t *config, uint16_t adc, float m
     reading->mount_y = 0.0f;
     /* too close: ddc_ir_distance gave the table's nearest distance, the minimum range */
     reading->flag = flag == DDC_IR_OUT_OF_RANGE ? DDC_READING_NONE : DDC_READING_VALID;
+    return flag;
 }

@@ -43,9 +43,10 @@ uint8_t ddc_ir_distance(const ddc_ir_config_t *config, uint16_t adc, float *dist
  * the heading, for the avoidance behaviours (ddc_avoid_common.h): in range, the distance;
  * too close, an obstacle at the sensor's minimum range straight ahead (never a point at the
  * sensor or the robot's centre, where no heading away from it exists); out of range,
- * nothing seen. */
-void ddc_ir_forward_reading(const ddc_ir_config_t *config, uint16_t adc, float mount_x,
-                            ddc_reading_t *reading);
+ * nothing seen. Returns ddc_ir_distance's code, so the caller can tell "too close" (a point
+ * placed at the minimum range, not where the obstacle is) from a measured one. */
+uint8_t ddc_ir_forward_reading(const ddc_ir_config_t *config, uint16_t adc, float mount_x,
+                               ddc_reading_t *reading);
 
 #ifdef __cplusplus
 }

@@ -4,15 +4,19 @@
 
 void ddc_supervisor_config_default(ddc_supervisor_config_t *config)
 {
-    config->max_tick_rate = 40.0f;
-    config->stall_pwm = 120.0f;
-    config->stall_samples = 3;
-    config->rest_samples = 5;
-    config->blocked_samples = 10;
-    config->ir_adc_min = 20;  /* 0.1 V of 5 V in 1024 counts */
-    config->ir_adc_max = 655; /* 3.2 V */
-    config->ir_stuck_travel = 0.15f;
-    config->ir_adc_far = 82; /* 0.4 V: the 1.5 m end of the rated branch */
+    /* one copy of a table: smaller on the AVR than a store per field */
+    static const ddc_supervisor_config_t defaults = {
+        40.0f,  /* max_tick_rate */
+        120.0f, /* stall_pwm */
+        3,      /* stall_samples */
+        5,      /* rest_samples */
+        10,     /* blocked_samples */
+        20,     /* ir_adc_min: 0.1 V of 5 V in 1024 counts */
+        655,    /* ir_adc_max: 3.2 V */
+        0.15f,  /* ir_stuck_travel */
+        82,     /* ir_adc_far: 0.4 V, the 1.5 m end of the rated branch */
+    };
+    *config = defaults;
 }
 
 void ddc_supervisor_reset(ddc_supervisor_t *state, uint16_t initial_faults)

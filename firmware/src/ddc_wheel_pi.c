@@ -2,10 +2,13 @@
 
 void ddc_wheel_pi_config_thesis(ddc_wheel_pi_config_t *config, uint8_t signed_output)
 {
-    config->kp = DDC_WHEEL_PI_THESIS_KP;
-    config->ki = DDC_WHEEL_PI_THESIS_KI;
-    config->out_max = DDC_PWM_MAX;
-    config->out_min = signed_output ? -DDC_PWM_MAX : 0.0f;
+    /* one copy of a table: smaller on the AVR than a store per field */
+    static const ddc_wheel_pi_config_t thesis = {DDC_WHEEL_PI_THESIS_KP, DDC_WHEEL_PI_THESIS_KI,
+                                                 0.0f, DDC_PWM_MAX};
+    *config = thesis;
+    if (signed_output) {
+        config->out_min = -DDC_PWM_MAX;
+    }
 }
 
 void ddc_wheel_pi_reset(ddc_wheel_pi_t *state)

@@ -456,3 +456,122 @@ void test_boundary_vectors(void)
                     DDC_VEC_BEHAVIOUR_RTOL);
     }
 }
+
+/* The obstacle memory: store (valid readings only), the ring, ages, reach, the nearest. */
+void test_avoid_memory(void)
+{
+    ddc_avoid_memory_config_t cfg;
+    ddc_avoid_memory_t m;
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t p = {-9.0f, -9.0f};
+    ddc_reading_t r[2];
+    uint8_t k;
+    cfg.reach = 1.0f;
+    cfg.max_age = 3;
+    ddc_avoid_memory_reset(&m);
+    /* empty: INFINITY, the point untouched */
+    CHECK(isinf(ddc_avoid_memory_step(&cfg, &m, r, 0, &pose, &p)));
+    CHECK(p.x == -9.0f && p.y == -9.0f);
+    /* sample A: a beam along +x sees 0.5 m: (0.5, 0), squared distance 0.25; a "too close"
+     * and a "none" reading beside it are not stored */
+    r[0] = reading(0.5f, 0.0f, 0.0f, 0.0f, DDC_READING_VALID);
+    r[1] = reading(0.2f, 0.0f, 0.0f, 0.0f, DDC_READING_TOO_CLOSE);
+    CHECK_CLOSE(ddc_avoid_memory_step(&cfg, &m, r, 2, &pose, &p), 0.25, 1e-6, 0.0);
+    CHECK_CLOSE(p.x, 0.5, 1e-6, 0.0);
+    CHECK_CLOSE(p.y, 0.0, 1e-6, 0.0);
+    /* A+1: driven to (0.2, 0), facing +y, nothing seen: the point is 0.3 m away, 0.09 */
+    pose.x = 0.2f;
+    pose.theta = 0.5f * DDC_PI;
+    r[0] = reading(INFINITY, 0.0f, 0.0f, 0.0f, DDC_READING_NONE);
+    CHECK_CLOSE(ddc_avoid_memory_step(&cfg, &m, r, 2, &pose, &p), 0.09, 1e-6, 0.0);
+    CHECK_CLOSE(p.x, 0.5, 1e-6, 0.0);
+    /* A+2: the last sample it is kept in (max_age 3: A, A+1, A+2) */
+    CHECK_CLOSE(ddc_avoid_memory_step(&cfg, &m, r, 0, &pose, &p), 0.09, 1e-6, 0.0);
+    /* A+3: forgotten */
+    CHECK(isinf(ddc_avoid_memory_step(&cfg, &m, r, 0, &pose, &p)));
+
+    /* the ring: seven readings, one a sample, from (0, 0) facing +x, at 0.1, 0.2, ... 0.7 m:
+     * the seventh goes over the first (six slots), so the nearest is the second, 0.2 m */
+    cfg.max_age = 100;
+    ddc_avoid_memory_reset(&m);
+    pose.x = 0.0f;
+    pose.theta = 0.0f;
+    for (k = 1; k <= 7; ++k) {
+        float d2;
+        r[0] = reading(0.1f * (float)k, 0.0f, 0.0f, 0.0f, DDC_READING_VALID);
+        d2 = ddc_avoid_memory_step(&cfg, &m, r, 1, &pose, &p);
+        CHECK_CLOSE(d2, k < 7 ? 0.01 : 0.04, 1e-6, 0.0);
+    }
+    CHECK_CLOSE(p.x, 0.2, 1e-6, 0.0);
+    /* a sensor 0.1 m ahead of the centre and looking left (+y): from (0, 0) facing +x its
+     * 0.05 m reading is the point (0.1, 0.05), squared distance 0.0125, now the nearest */
+    r[0] = reading(0.05f, 0.5f * DDC_PI, 0.1f, 0.0f, DDC_READING_VALID);
+    CHECK_CLOSE(ddc_avoid_memory_step(&cfg, &m, r, 1, &pose, &p), 0.0125, 1e-6, 0.0);
+    CHECK_CLOSE(p.x, 0.1, 1e-6, 0.0);
+    CHECK_CLOSE(p.y, 0.05, 1e-6, 0.0);
+    /* reach: at (1.75, 0) the points at x = 0.1 .. 0.7 are 1.05 .. 1.65 m away, beyond
+     * reach 1 m, and forgotten; back at (0, 0) they do not come back */
+    pose.x = 1.75f;
+    CHECK(isinf(ddc_avoid_memory_step(&cfg, &m, r, 0, &pose, &p)));
+    pose.x = 0.0f;
+    CHECK(isinf(ddc_avoid_memory_step(&cfg, &m, r, 0, &pose, &p)));
+}
+
+/* The two point guards for a remembered point: approach and turn. */
+void test_avoid_point_guards(void)
+{
+    ddc_pose_t pose = {0.0f, 0.0f, 0.0f};
+    ddc_point_t p;
+    ddc_twist_t cmd;
+    /* approach rule, distance 0.1 m, gain 1/s: dead ahead at 0.15 m, v 0.2 may approach at
+     * 1 (0.15 - 0.1) = 0.05 m/s */
+    p.x = 0.15f;
+    p.y = 0.0f;
+    CHECK_CLOSE(ddc_avoid_guard_point(&p, &pose, 0.1f, 1.0f, 0.2f), 0.05, 1e-6, 0.0);
+    /* inside the distance: no approach at all */
+    p.x = 0.05f;
+    CHECK(ddc_avoid_guard_point(&p, &pose, 0.1f, 1.0f, 0.2f) == 0.0f);
+    /* behind: driving away is free; backing towards it is not */
+    p.x = -0.05f;
+    CHECK(ddc_avoid_guard_point(&p, &pose, 0.1f, 1.0f, 0.2f) == 0.2f);
+    CHECK(ddc_avoid_guard_point(&p, &pose, 0.1f, 1.0f, -0.2f) == 0.0f);
+    /* at 45 degrees, 0.1 sqrt(2) m: allowed 0.1 sqrt(2) - 0.1 = 0.041421 along the line to
+     * it, cos 45 = 0.707107 of v, so v = 0.041421 / 0.707107 = 0.058579 */
+    p.x = 0.1f;
+    p.y = 0.1f;
+    CHECK_CLOSE(ddc_avoid_guard_point(&p, &pose, 0.1f, 1.0f, 0.2f), 0.058579, 1e-5, 0.0);
+
+    /* turn rule, period 0.1 s: a point ahead on the right (bearing -pi/4) leaves no turn to
+     * the right (spare = max(0, pi/4 - pi/2) = 0); the turn to the left is free */
+    p.x = 0.1f;
+    p.y = -0.1f;
+    cmd.v = 0.1f;
+    cmd.omega = -1.0f;
+    ddc_avoid_guard_turn(&p, &pose, 0.1f, &cmd);
+    CHECK(cmd.omega == 0.0f && cmd.v == 0.1f);
+    cmd.omega = 1.0f;
+    ddc_avoid_guard_turn(&p, &pose, 0.1f, &cmd);
+    CHECK(cmd.omega == 1.0f);
+    /* behind on the right (bearing -3 pi/4): the direction of travel may turn pi/4 towards
+     * it in the period, omega >= -(pi/4) / 0.1 = -7.853982 */
+    p.x = -0.1f;
+    cmd.omega = -10.0f;
+    ddc_avoid_guard_turn(&p, &pose, 0.1f, &cmd);
+    CHECK_CLOSE(cmd.omega, -7.853982, 1e-5, 0.0);
+    cmd.omega = -5.0f;
+    ddc_avoid_guard_turn(&p, &pose, 0.1f, &cmd);
+    CHECK(cmd.omega == -5.0f);
+    /* standing (v = 0) the heading counts as the direction of travel (a forward-only robot
+     * turns by a pivot, which moves it forward): no turn towards the point ahead either */
+    p.x = 0.1f;
+    cmd.v = 0.0f;
+    cmd.omega = -1.0f;
+    ddc_avoid_guard_turn(&p, &pose, 0.1f, &cmd);
+    CHECK(cmd.omega == 0.0f && cmd.v == 0.0f);
+    /* backing up (v < 0) the direction of travel is -x: the point at (0.1, -0.1) is then at
+     * bearing 3 pi/4 from it, and omega may be at most (pi/4) / 0.1 = 7.853982 */
+    cmd.v = -0.1f;
+    cmd.omega = 10.0f;
+    ddc_avoid_guard_turn(&p, &pose, 0.1f, &cmd);
+    CHECK_CLOSE(cmd.omega, 7.853982, 1e-5, 0.0);
+}

@@ -27,6 +27,8 @@
     X(test_reading_points)                                                                 \
     X(test_avoid_guard_and_limits)                                                         \
     X(test_avoid_hold_turn)                                                                \
+    X(test_avoid_memory)                                                                   \
+    X(test_avoid_point_guards)                                                             \
     X(test_switching_modes)                                                                \
     X(test_switching_too_close_and_none)                                                   \
     X(test_switching_held_turn)                                                            \

@@ -93,11 +93,10 @@ def test_thesis_wall_reached_without_collision():
     assert res.stats["firmware_faults"] == 0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="one forward beam never sees the wall's end it slides past: collision there",
-)
 def test_head_on_wall_of_0_6_m():
+    # the one forward beam has turned past the wall's end when the robot turns back towards
+    # the goal; the points it saw are remembered (ddc_avoid_memory_step), and the robot may
+    # not turn towards, nor approach, the nearest of them while it is near
     sc = hil.default_scenario("avoid_obstacles").replace(obstacles=_wall(0.6), world=None)
     res = hil.simulate_hil("avoid_obstacles", sc, duration=120.0)
     assert not res.trajectory.collided

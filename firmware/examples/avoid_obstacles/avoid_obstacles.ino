@@ -29,6 +29,14 @@
  * (it cannot turn away from what is ahead without moving towards it). The hardware
  * watchdog resets a hung loop, and after a watchdog reset the robot stays stopped.
  *
+ * Memory: the beam sees only what is ahead. Turning back towards the goal round a wall's end,
+ * the end is out of the beam while the robot's side sweeps towards it (a 0.6 m wall met
+ * head-on was touched so). The sketch remembers the points of the last measured readings
+ * (ddc_avoid_memory_step, in the odometry frame) and, while the nearest is within
+ * TURN_DISTANCE, does not turn towards it (ddc_avoid_guard_turn: it drives on until the point
+ * is abeam) nor approach it inside MEMORY_CLEARANCE (ddc_avoid_guard_point, on the twist the
+ * wheels will make, so that a robot held there is reported blocked).
+ *
  * Differences from listing A.3, on purpose: the IR count is converted to a distance by the
  * sensor's characteristic, with "too close" and "out of range" told apart (too close is an
  * obstacle at the sensor's minimum range straight ahead, out of range sees nothing); the
@@ -60,6 +68,11 @@ static constexpr float RELEASE_RADIUS = 0.08f; /* [m] drive again only when push
 static constexpr uint8_t TICK_MS = 100;       /* control period [ms], 10..100 */
 static constexpr uint16_t START_DELAY_MS = 2000; /* nothing moves before this [ms] */
 static constexpr float IR_MOUNT_X = 0.0f;     /* [m] the sensor ahead of the wheel axle */
+static constexpr float MEMORY_REACH = 1.00f;  /* forget remembered points beyond this [m] */
+static constexpr uint8_t MEMORY_AGE = 250;    /* and after this many ticks */
+static constexpr float MEMORY_MIN_RANGE = 0.30f; /* remember readings from this on [m] */
+static constexpr float TURN_DISTANCE = 0.20f; /* no turn towards one this near [m] */
+static constexpr float MEMORY_CLEARANCE = 0.10f; /* no approach to one inside this [m] */
 
 /* ---- the robot ------------------------------------------------------------------------ */
 static constexpr float WHEEL_RADIUS = 0.019f;
@@ -96,12 +109,19 @@ static float param[P_COUNT];
 static ddc_link_t mav;
 
 static ddc_odometry_config_t odometry;
-static ddc_boundary_config_t behaviour;
+/* the fields no parameter sets are filled here, once; configure() sets the others */
+static ddc_boundary_config_t behaviour = {
+    {0.0f, 0.0f, 0.0f, 0.0f, GUARD_GAIN},              /* limits: v_max ... from PARAMS */
+    {0.0f, 0.0f, INFINITY, INFINITY, 0.0f, 0.001f},     /* go to goal: the behaviour's limits */
+    0.0f, 0.0f, 0.0f, 0.0f, K_D, PROGRESS, 0.0f, HOLD_BAND, /* mline_tolerance 0: no Bug2 */
+    DDC_BOUNDARY_CW};
 static ddc_ir_config_t ir;
 static ddc_twist_limiter_config_t limits;
 static ddc_drive_config_t drive;
-static ddc_arrival_config_t arrive;
+static ddc_arrival_config_t arrive = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1, 1}; /* no
+                                                           goal heading: no final turn */
 static ddc_supervisor_config_t safety;
+static const ddc_avoid_memory_config_t recall = {MEMORY_REACH, MEMORY_AGE};
 
 static ddc_pose_t pose;
 static ddc_boundary_t boundary;
@@ -109,7 +129,9 @@ static ddc_twist_limiter_t limiter;
 static ddc_drive_t wheels;
 static ddc_arrival_t arrival;
 static ddc_supervisor_t supervisor;
+static ddc_avoid_memory_t memory;
 static ddc_point_t goal = {GOAL_X, GOAL_Y};
+static uint8_t tick_ms; /* the control period the port runs [ms] */
 static float tick_s;
 static uint16_t wait_ms; /* left of the start delay [ms] */
 static uint8_t started;  /* driving allowed: the delay ran out, or a start command */
@@ -117,49 +139,47 @@ static uint8_t held;     /* a command came over the link: only a start command s
 static int32_t total_ticks[2];
 static uint32_t time_ms;
 
+/* Where each parameter goes: one table, copied by one loop (in flash; a line of code per
+ * field would take some 30 bytes of flash each). */
+struct param_use {
+    float *field;
+    uint8_t from; /* P_* */
+};
+static const param_use USES[] DDC_FLASH = {
+    {&behaviour.limits.v_max, P_V_MAX},
+    {&behaviour.limits.omega_max, P_OMEGA_MAX},
+    {&behaviour.limits.stop_radius, P_STOP_RADIUS},
+    {&behaviour.limits.guard_distance, P_GUARD_DISTANCE},
+    {&behaviour.goal_law.k_s, P_K_S},
+    {&behaviour.goal_law.k_theta, P_K_THETA},
+    {&behaviour.k_o, P_K_O},
+    {&behaviour.k_theta_o, P_K_THETA_O},
+    {&behaviour.d_avoid, P_D_AVOID},
+    {&behaviour.d_follow, P_D_FOLLOW},
+    {&limits.v.max_value, P_V_MAX},
+    {&limits.v.max_rate, P_ACCEL_MAX},
+    {&limits.omega.max_value, P_OMEGA_MAX},
+    {&limits.omega.max_rate, P_ALPHA_MAX},
+    {&drive.wheel_radius, P_WHEEL_RADIUS},
+    {&drive.wheel_separation, P_WHEEL_SEPARATION},
+    {&arrive.radius, P_STOP_RADIUS},
+};
+
 /* The configuration from the parameters (at start-up and after each change). */
 static void configure()
 {
+    uint8_t i;
+    for (i = 0; i < sizeof USES / sizeof USES[0]; ++i) {
+        param_use use;
+        memcpy_P(&use, &USES[i], sizeof use);
+        *use.field = param[use.from];
+    }
     ddc_odometry_config_init(&odometry, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION],
                              TICKS_PER_REV, DDC_ODOMETRY_ARC);
-    behaviour.limits.v_max = param[P_V_MAX];
-    behaviour.limits.omega_max = param[P_OMEGA_MAX];
-    behaviour.limits.stop_radius = param[P_STOP_RADIUS];
-    behaviour.limits.guard_distance = param[P_GUARD_DISTANCE];
-    behaviour.limits.guard_gain = GUARD_GAIN;
-    behaviour.goal_law.k_s = param[P_K_S];
-    behaviour.goal_law.k_theta = param[P_K_THETA];
-    behaviour.goal_law.v_max = INFINITY; /* the behaviour's limits apply */
-    behaviour.goal_law.omega_max = INFINITY;
-    behaviour.goal_law.stop_radius = 0.0f;
-    behaviour.goal_law.singular_radius = 0.001f;
-    behaviour.k_o = param[P_K_O];
-    behaviour.k_theta_o = param[P_K_THETA_O];
-    behaviour.d_avoid = param[P_D_AVOID];
-    behaviour.d_follow = param[P_D_FOLLOW];
-    behaviour.k_d = K_D;
-    behaviour.progress = PROGRESS;
-    behaviour.mline_tolerance = 0.0f;
-    behaviour.hold_band = HOLD_BAND;
-    behaviour.direction = DDC_BOUNDARY_CW;
     ddc_ir_config_sharp(&ir);
-    limits.v.max_value = param[P_V_MAX];
-    limits.v.max_rate = param[P_ACCEL_MAX];
-    limits.omega.max_value = param[P_OMEGA_MAX];
-    limits.omega.max_rate = param[P_ALPHA_MAX];
-    drive.wheel_radius = param[P_WHEEL_RADIUS];
-    drive.wheel_separation = param[P_WHEEL_SEPARATION];
     drive.ticks_per_rev = TICKS_PER_REV;
     ddc_wheel_pi_config_thesis(&drive.pi, SIGNED_PWM);
-    arrive.radius = param[P_STOP_RADIUS];
     arrive.release = fmaxf(param[P_RELEASE_RADIUS], param[P_STOP_RADIUS]);
-    arrive.heading_tol = 0.0f; /* no goal heading */
-    arrive.k_theta = 0.0f;
-    arrive.omega_max = 0.0f;
-    arrive.omega_min = 0.0f;
-    arrive.coast = 0.0f;
-    arrive.rest_samples = 1;
-    arrive.max_turns = 1;
     ddc_supervisor_config_default(&safety);
 }
 
@@ -172,10 +192,12 @@ void setup()
     pose.y = 0.0f;
     pose.theta = 0.0f;
     ddc_boundary_reset(&boundary);
+    ddc_avoid_memory_reset(&memory);
     ddc_twist_limiter_reset(&limiter);
     ddc_drive_reset(&wheels);
     ddc_arrival_reset(&arrival);
-    tick_s = 0.001f * (float)ddc_port_init(TICK_MS);
+    tick_ms = ddc_port_init(TICK_MS);
+    tick_s = 0.001f * (float)tick_ms;
     ddc_supervisor_reset(&supervisor, ddc_port_watchdog_reset() ? DDC_FAULT_WATCHDOG : 0);
     wait_ms = START_DELAY_MS;
     ddc_port_serial_init(DDC_PORT_SERIAL_BAUD);
@@ -189,10 +211,13 @@ void loop()
     float pwm[2];
     float speeds[2];
     int16_t duty[2];
-    float x0 = pose.x;
-    float y0 = pose.y;
+    ddc_point_t was = {pose.x, pose.y}; /* where the step starts */
     float heading;
-    ddc_reading_t ahead; /* the forward sensor */
+    ddc_reading_t ahead;  /* the forward sensor */
+    ddc_point_t recalled; /* the nearest point remembered */
+    uint8_t near;         /* and it is nearer than TURN_DISTANCE */
+    uint8_t measured;     /* the sensor measured a distance */
+    uint8_t stopped = 0;  /* the memory's guard stopped a forward command */
     ddc_twist_t cmd;
     uint8_t elapsed = ddc_port_tick_wait();
     float dt = tick_s * (float)elapsed;
@@ -208,14 +233,25 @@ void loop()
 
     adc = ddc_port_read_range_adc();
     ddc_supervisor_range(&safety, &supervisor, adc,
-                         sqrtf((pose.x - x0) * (pose.x - x0) + (pose.y - y0) * (pose.y - y0)));
-    ddc_ir_forward_reading(&ir, adc, IR_MOUNT_X, &ahead);
+                         ddc_avoid_goal_distance(&pose, &was)); /* the travel */
+    /* the memory takes measured points only ("too close" is placed at the minimum range) */
+    measured = (uint8_t)(ddc_ir_forward_reading(&ir, adc, IR_MOUNT_X, &ahead) == DDC_IR_OK &&
+                         ahead.range >= MEMORY_MIN_RANGE);
     ddc_boundary_step(&behaviour, &boundary, &pose, &goal, &ahead, 1, &cmd);
     ddc_avoid_guard_period(&behaviour.limits, &ahead, 1, &pose, tick_s, &cmd);
+    /* a point the beam has turned past (the memory): no turning towards it while near */
+    near = ddc_avoid_memory_step(&recall, &memory, &ahead, measured, &pose, &recalled) <
+           TURN_DISTANCE * TURN_DISTANCE;
+    if (near) {
+        float v = cmd.v;
+        ddc_avoid_guard_turn(&recalled, &pose, tick_s, &cmd);
+        cmd.v = ddc_avoid_guard_point(&recalled, &pose, MEMORY_CLEARANCE, GUARD_GAIN, v);
+        stopped = (uint8_t)(v > 0.0f && cmd.v <= 0.0f);
+    }
     ddc_arrival_step(&arrive, &arrival, &pose, &goal, 0.0f, 0,
                      ddc_wrap_to_pi(pose.theta - heading) / dt, 0, &cmd);
     if (wait_ms > 0) {
-        uint16_t step = (uint16_t)(elapsed * (uint16_t)(tick_s * 1000.0f + 0.5f));
+        uint16_t step = (uint16_t)(elapsed * tick_ms);
         wait_ms = step >= wait_ms ? 0 : (uint16_t)(wait_ms - step);
         started = (uint8_t)(wait_ms == 0 && !held); /* from the next step on */
         cmd.v = 0.0f;
@@ -225,7 +261,12 @@ void loop()
         cmd.omega = 0.0f;
     }
     if (cmd.v == 0.0f && cmd.omega == 0.0f) {
+        if (stopped) { /* the memory's guard holds it still */
+            ddc_supervisor_guard(&safety, &supervisor, 1);
+        }
         ddc_twist_limiter_reset(&limiter);
+        speeds[DDC_LEFT] = 0.0f;
+        speeds[DDC_RIGHT] = 0.0f;
     } else {
         ddc_twist_limiter_step(&limits, &limiter, &cmd, dt, &cmd);
         ddc_drive_reachable(&cmd, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION],
@@ -246,16 +287,13 @@ void loop()
             float k = allowed / actual.v;
             cmd.v *= k;
             cmd.omega *= k;
+            speeds[DDC_LEFT] *= k; /* what the wheels are asked for, after the clamp */
+            speeds[DDC_RIGHT] *= k;
             limiter.v.value = cmd.v;
             limiter.omega.value = cmd.omega;
         }
     }
     ddc_drive_step(&drive, &wheels, &cmd, ticks, dt, pwm);
-    ddc_twist_to_wheels(&cmd, param[P_WHEEL_RADIUS], param[P_WHEEL_SEPARATION], speeds);
-    if (!SIGNED_PWM) { /* what the wheels are asked for after the clamp */
-        speeds[DDC_LEFT] = fmaxf(speeds[DDC_LEFT], 0.0f);
-        speeds[DDC_RIGHT] = fmaxf(speeds[DDC_RIGHT], 0.0f);
-    }
     duty[DDC_LEFT] = ddc_round_pwm(pwm[DDC_LEFT]);
     duty[DDC_RIGHT] = ddc_round_pwm(pwm[DDC_RIGHT]);
     if (ddc_supervisor_drive(&supervisor, duty, speeds, duty) != DDC_FAULT_NONE) {
