@@ -31,11 +31,13 @@
  *
  * Memory: the beam sees only what is ahead. Turning back towards the goal round a wall's end,
  * the end is out of the beam while the robot's side sweeps towards it (a 0.6 m wall met
- * head-on was touched so). The sketch remembers the points of the last measured readings
- * (ddc_avoid_memory_step, in the odometry frame) and, while the nearest is within
- * TURN_DISTANCE, does not turn towards it (ddc_avoid_guard_turn: it drives on until the point
- * is abeam) nor approach it inside MEMORY_CLEARANCE (ddc_avoid_guard_point, on the twist the
- * wheels will make, so that a robot held there is reported blocked).
+ * head-on was touched so). The sketch remembers the points of its last measured readings
+ * (ddc_avoid_memory_step, in the odometry frame; only readings of MEMORY_MIN_RANGE or more:
+ * nearer than about 15 cm the sensor's output falls again, and a reading of 20-30 cm may be
+ * an obstacle at 8-15 cm) and, while the nearest is within TURN_DISTANCE, does not turn
+ * towards it (ddc_avoid_guard_turn: it drives on until the point is abeam) nor approach it
+ * inside MEMORY_CLEARANCE (ddc_avoid_guard_point); a robot that rule holds still counts as
+ * held by the guard for the supervisor's "blocked".
  *
  * Differences from listing A.3, on purpose: the IR count is converted to a distance by the
  * sensor's characteristic, with "too close" and "out of range" told apart (too close is an
