@@ -74,7 +74,7 @@ static constexpr float MEMORY_REACH = 1.00f;  /* forget remembered points beyond
 static constexpr uint8_t MEMORY_AGE = 250;    /* and after this many ticks */
 static constexpr float MEMORY_MIN_RANGE = 0.30f; /* remember readings from this on [m] */
 static constexpr float TURN_DISTANCE = 0.20f; /* no turn towards one this near [m] */
-static constexpr float MEMORY_CLEARANCE = 0.10f; /* no approach to one inside this [m] */
+static constexpr float MEMORY_CLEARANCE = 0.12f; /* no approach to one inside this [m] */
 
 /* ---- the robot ------------------------------------------------------------------------ */
 static constexpr float WHEEL_RADIUS = 0.019f;
@@ -219,7 +219,7 @@ void loop()
     ddc_point_t recalled; /* the nearest point remembered */
     uint8_t near;         /* and it is nearer than TURN_DISTANCE */
     uint8_t measured;     /* the sensor measured a distance */
-    uint8_t stopped = 0;  /* the memory's guard stopped a forward command */
+    uint8_t stopped = 0;  /* the memory's guards stopped a moving command */
     ddc_twist_t cmd;
     uint8_t elapsed = ddc_port_tick_wait();
     float dt = tick_s * (float)elapsed;
@@ -241,15 +241,6 @@ void loop()
                          ahead.range >= MEMORY_MIN_RANGE);
     ddc_boundary_step(&behaviour, &boundary, &pose, &goal, &ahead, 1, &cmd);
     ddc_avoid_guard_period(&behaviour.limits, &ahead, 1, &pose, tick_s, &cmd);
-    /* a point the beam has turned past (the memory): no turning towards it while near */
-    near = ddc_avoid_memory_step(&recall, &memory, &ahead, measured, &pose, &recalled) <
-           TURN_DISTANCE * TURN_DISTANCE;
-    if (near) {
-        float v = cmd.v;
-        ddc_avoid_guard_turn(&recalled, &pose, tick_s, &cmd);
-        cmd.v = ddc_avoid_guard_point(&recalled, &pose, MEMORY_CLEARANCE, GUARD_GAIN, v);
-        stopped = (uint8_t)(v > 0.0f && cmd.v <= 0.0f);
-    }
     ddc_arrival_step(&arrive, &arrival, &pose, &goal, 0.0f, 0,
                      ddc_wrap_to_pi(pose.theta - heading) / dt, 0, &cmd);
     if (wait_ms > 0) {
@@ -262,8 +253,17 @@ void loop()
         cmd.v = 0.0f;
         cmd.omega = 0.0f;
     }
+    /* a point the beam has turned past (the memory): while it is near, no turn towards it
+     * and no approach inside MEMORY_CLEARANCE */
+    near = ddc_avoid_memory_step(&recall, &memory, &ahead, measured, &pose, &recalled) <
+           TURN_DISTANCE * TURN_DISTANCE;
+    if (near && (cmd.v != 0.0f || cmd.omega != 0.0f)) {
+        ddc_avoid_guard_turn(&recalled, &pose, tick_s, &cmd);
+        cmd.v = ddc_avoid_guard_point(&recalled, &pose, MEMORY_CLEARANCE, GUARD_GAIN, cmd.v);
+        stopped = (uint8_t)(cmd.v == 0.0f && cmd.omega == 0.0f);
+    }
     if (cmd.v == 0.0f && cmd.omega == 0.0f) {
-        if (stopped) { /* the memory's guard holds it still */
+        if (stopped) { /* the memory's guards hold it still */
             ddc_supervisor_guard(&safety, &supervisor, 1);
         }
         ddc_twist_limiter_reset(&limiter);
