@@ -35,7 +35,8 @@
  * towards the goal and its side sweeps towards that end. The memory keeps the points of the
  * last DDC_AVOID_MEMORY_SIZE valid readings (flag DDC_READING_VALID; a "too close" one has
  * no point where the obstacle is), in the frame of the pose it is fed (the odometry's), each
- * new one over the oldest (a ring), and hands back the nearest. A point is handed back in
+ * new one in the slot after the last one stored (a ring: over the oldest stored), and hands
+ * back the nearest. A point is handed back in
  * the sample that stored it and in the max_age - 1 samples after it, and forgotten in the
  * next, or as soon as it is farther than reach from the centre. The caller applies the two
  * point guards below to the nearest while it is near: the period guard's turn rule
