@@ -31,6 +31,7 @@ single-robot loop, and a robot picks its slot by index.
 
 from __future__ import annotations
 
+import hashlib
 import math
 import types
 from typing import Any, NamedTuple
@@ -89,6 +90,8 @@ LAW_SLOTS = 4
 #: robot's reach, at every control sample): contacts and small gaps at the plant rate.
 WATCH = 0.25
 _OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy", **NO_REFCOUNT}
+#: Longest law tag in a copy's name (its cache files' names hold it: at most 255 bytes).
+_TAG_MAX = 120
 
 # the copies' bindings (see ``team_loop``)
 law_step0 = null_step
@@ -258,6 +261,171 @@ def _law(
 
 
 @njit(**_OPTIONS)
+def robots_phase(
+    k: int,
+    record: bool,
+    dt: float,
+    control_every: int,
+    neighbour_range: float,
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    slots: NDArray[np.int64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    keys: NDArray[np.uint64],
+    leaders: NDArray[np.int64],
+    recip: NDArray[np.float64],
+    sensors: NDArray[np.float64],
+    n_sensors: NDArray[np.int64],
+    reach: NDArray[np.float64],
+    w: WorldArrays,
+    obs: NDArray[np.float64],
+    events: NDArray[np.float64],
+    robot_clearance: NDArray[np.float64],
+    rec: NDArray[np.float64],
+    rows: NDArray[np.int64],
+    snap: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    h: float,
+    s_cells: NDArray[np.int64],
+    s_start: NDArray[np.int64],
+    s_items: NDArray[np.int64],
+    scratch: NDArray[np.float64],
+    iscratch: NDArray[np.int64],
+) -> None:  # pragma: no cover - compiled
+    """Phases 1 and 2 of a sample step ``k``: each running robot's control, row, plant step.
+
+    Sense, team block and law; a row if ``record``; the plant step.
+
+    Each robot reads only its own state and the sample snapshot (the others' poses and
+    commands of the sample, :mod:`diffdrive.multi.loop`) and writes only its own rows, so
+    the robots are cut into ``C = (iscratch.shape[0] - 1) // 2`` blocks of consecutive
+    indices, each with its own query and sort scratch (rows ``1 + 2 c`` and ``2 + 2 c`` of
+    ``iscratch``, row ``N + c`` of ``scratch``); the blocks run in parallel in
+    ``run_world_parallel``'s copy and one after the other otherwise, with the same results.
+    """
+    n = st.shape[0]
+    chunks = (iscratch.shape[0] - 1) // 2
+    for c in prange(chunks):
+        near = iscratch[1 + 2 * c]
+        ni = iscratch[2 + 2 * c]
+        nd = scratch[n + c, 0:MAX_NEIGHBOURS]
+        for i in range(c * n // chunks, (c + 1) * n // chunks):
+            if st[i, K.S_STATUS] != K.STATUS_RUNNING:
+                continue
+            _control(
+                i,
+                k,
+                dt,
+                control_every,
+                neighbour_range,
+                st,
+                p,
+                slots,
+                cparams,
+                cstate,
+                goals,
+                keys,
+                leaders,
+                recip,
+                sensors,
+                n_sensors,
+                reach,
+                w,
+                obs,
+                events,
+                robot_clearance,
+                snap,
+                radii,
+                h,
+                s_cells,
+                s_start,
+                s_items,
+                near,
+                nd,
+                ni,
+            )
+            if record and rows[i] < rec.shape[1]:
+                record_row(st[i], rec[i], rows[i], obs[i])
+                rows[i] += 1
+            plant_step(st[i], p[i], k, keys[i])
+
+
+@njit(cache=True, inline="always", **NO_REFCOUNT)
+def _control(
+    i: int,
+    k: int,
+    dt: float,
+    control_every: int,
+    neighbour_range: float,
+    st: NDArray[np.float64],
+    p: NDArray[np.float64],
+    slots: NDArray[np.int64],
+    cparams: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    keys: NDArray[np.uint64],
+    leaders: NDArray[np.int64],
+    recip: NDArray[np.float64],
+    sensors: NDArray[np.float64],
+    n_sensors: NDArray[np.int64],
+    reach: NDArray[np.float64],
+    w: WorldArrays,
+    obs: NDArray[np.float64],
+    events: NDArray[np.float64],
+    robot_clearance: NDArray[np.float64],
+    snap: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    h: float,
+    s_cells: NDArray[np.int64],
+    s_start: NDArray[np.int64],
+    s_items: NDArray[np.int64],
+    near: NDArray[np.int64],
+    nd: NDArray[np.float64],
+    ni: NDArray[np.int64],
+) -> None:  # pragma: no cover - compiled
+    """Robot ``i``'s control sample at step ``k``: sense, team block, law, command."""
+    m = grid_query(snap, h, s_cells, s_start, s_items, snap[i, 0], snap[i, 1], reach[i], i, near)
+    gap = math.inf
+    for q in range(m):
+        j = near[q]
+        ex, ey = snap[j, 0] - snap[i, 0], snap[j, 1] - snap[i, 1]
+        gap = min(gap, math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j])
+    if gap < robot_clearance[i]:
+        robot_clearance[i] = gap
+    if gap < st[i, K.S_MINCLR]:
+        st[i, K.S_MINCLR] = gap
+    o = obs[i]
+    block = o[OBS_HEADER:]
+    ns = n_sensors[i]
+    if ns > 0:
+        team_sense(
+            w,
+            sensors[i],
+            ns,
+            st[i, K.S_X],
+            st[i, K.S_Y],
+            st[i, K.S_TH],
+            keys[i],
+            K.SENSE_COUNTER + k * 128,
+            block,
+            snap,
+            radii,
+            near,
+            m,
+        )
+    sample_odometry(st[i], p[i])
+    x, y, th = feedback_pose(st[i], p[i])
+    fill_header(o, k * dt, x, y, th, goals[i])
+    at = OBS_HEADER + READINGS_AT + READING_FIELDS * int(o[OBS_HEADER])
+    fill_team(o[at:], i, leaders[i], snap, radii, recip, near, m, neighbour_range, nd, ni)
+    v, om, mode = _law(slots[i], cparams[i], cstate[i], o, dt * control_every)
+    set_command(st[i], p[i], v, om)
+    note_mode(st[i], events[i], k * dt, float(mode))
+
+
+@njit(**_OPTIONS)
 def run_world(
     st: NDArray[np.float64],
     p: NDArray[np.float64],
@@ -293,11 +461,13 @@ def run_world(
 ) -> None:  # pragma: no cover - compiled
     """Run one team world from rest to the end (see the module docstring).
 
-    ``scratch`` is ``(N + 1, 12)`` floats: in rows ``< N``, columns 0..5 the sample snapshot
+    ``scratch`` is ``(N + C, 12)`` floats: in rows ``< N``, columns 0..5 the sample snapshot
     ``x, y, theta, v, omega, running``, 6..7 the positions of the step grid, 8 the step's
-    clearance, 9 the radius, 10..11 the positions a step before; row ``N`` the neighbour
-    sort's distances. ``iscratch`` is ``(3, max(N, MAX_NEIGHBOURS))`` int64: row 0 the robot
-    a step's contact is with (-1 none), 1 a query's output, 2 the neighbour sort's indices.
+    clearance, 9 the radius, 10..11 the positions a step before; row ``N + c`` the neighbour
+    sort's distances of block ``c`` (see :func:`robots_phase`; ``C = 1`` for a serial run).
+    ``iscratch`` is ``(1 + 2 C, max(N, MAX_NEIGHBOURS))`` int64: row 0 the robot a step's
+    contact is with (-1 none), rows ``1 + 2 c`` a query's output and ``2 + 2 c`` the
+    neighbour sort's indices (row 1 also the step's contact queries).
     ``grid_c`` / ``grid_s`` are each ``4 N + B + 1`` int64: cells (2 N), bucket, start,
     items. ``h`` holds the two
     cell sizes. ``counts[0]`` counts contacts (logged in ``contacts`` as ``(t, i, j)``).
@@ -310,10 +480,8 @@ def run_world(
     clr = scratch[:n, 8]
     radii = scratch[:n, 9]
     prev = scratch[:n, 10:12]
-    nd = scratch[n, 0:MAX_NEIGHBOURS]
     other = iscratch[0]
     near = iscratch[1]
-    ni = iscratch[2]
     c_cells = grid_c[0 : 2 * n].reshape((n, 2))
     c_bucket = grid_c[2 * n : 3 * n]
     c_start = grid_c[3 * n : 3 * n + nb + 1]
@@ -333,13 +501,14 @@ def run_world(
         robot_clearance[i] = math.inf
         pos[i, 0] = st[i, K.S_X]
         pos[i, 1] = st[i, K.S_Y]
-    nd[:] = 0.0
+    scratch[n:, :] = 0.0
     counts[0] = 0
     k = 0
     running = n
     next_record = 0
     while k < n_steps and running > 0:
-        if control_every == 1 or k % control_every == 0:
+        sample = control_every == 1 or k % control_every == 0
+        if sample:
             for i in range(n):
                 snap[i, 0] = st[i, K.S_X]
                 snap[i, 1] = st[i, K.S_Y]
@@ -349,59 +518,51 @@ def run_world(
                 snap[i, 4] = st[i, K.S_OM] if on else 0.0
                 snap[i, 5] = 1.0 if on else 0.0
             grid_build(snap, h[1], s_cells, s_bucket, s_start, s_items)
-            for i in range(n):
-                if st[i, K.S_STATUS] != K.STATUS_RUNNING:
-                    continue
-                m = grid_query(
-                    snap, h[1], s_cells, s_start, s_items, snap[i, 0], snap[i, 1], reach[i], i, near
-                )
-                gap = math.inf
-                for q in range(m):
-                    j = near[q]
-                    ex, ey = snap[j, 0] - snap[i, 0], snap[j, 1] - snap[i, 1]
-                    gap = min(gap, math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j])
-                if gap < robot_clearance[i]:
-                    robot_clearance[i] = gap
-                if gap < st[i, K.S_MINCLR]:
-                    st[i, K.S_MINCLR] = gap
-                o = obs[i]
-                block = o[OBS_HEADER:]
-                ns = n_sensors[i]
-                if ns > 0:
-                    team_sense(
-                        w,
-                        sensors[i],
-                        ns,
-                        st[i, K.S_X],
-                        st[i, K.S_Y],
-                        st[i, K.S_TH],
-                        keys[i],
-                        K.SENSE_COUNTER + k * 128,
-                        block,
-                        snap,
-                        radii,
-                        near,
-                        m,
-                    )
-                sample_odometry(st[i], p[i])
-                x, y, th = feedback_pose(st[i], p[i])
-                fill_header(o, k * dt, x, y, th, goals[i])
-                at = OBS_HEADER + READINGS_AT + READING_FIELDS * int(o[OBS_HEADER])
-                fill_team(
-                    o[at:], i, leaders[i], snap, radii, recip, near, m, neighbour_range, nd, ni
-                )
-                v, om, mode = _law(slots[i], cparams[i], cstate[i], o, dt * control_every)
-                set_command(st[i], p[i], v, om)
-                note_mode(st[i], events[i], k * dt, float(mode))
-        if k == next_record:
+        record = k == next_record
+        if record:
             next_record += record_every
+        if not sample:
+            # the plant steps between samples are not worth a parallel launch
             for i in range(n):
-                if st[i, K.S_STATUS] == K.STATUS_RUNNING and rows[i] < rec.shape[1]:
-                    record_row(st[i], rec[i], rows[i], obs[i])
-                    rows[i] += 1
-        for i in range(n):
-            if st[i, K.S_STATUS] == K.STATUS_RUNNING:
-                plant_step(st[i], p[i], k, keys[i])
+                if st[i, K.S_STATUS] == K.STATUS_RUNNING:
+                    if record and rows[i] < rec.shape[1]:
+                        record_row(st[i], rec[i], rows[i], obs[i])
+                        rows[i] += 1
+                    plant_step(st[i], p[i], k, keys[i])
+        else:
+            robots_phase(
+                k,
+                record,
+                dt,
+                control_every,
+                neighbour_range,
+                st,
+                p,
+                slots,
+                cparams,
+                cstate,
+                goals,
+                keys,
+                leaders,
+                recip,
+                sensors,
+                n_sensors,
+                reach,
+                w,
+                obs,
+                events,
+                robot_clearance,
+                rec,
+                rows,
+                snap,
+                radii,
+                h[1],
+                s_cells,
+                s_start,
+                s_items,
+                scratch,
+                iscratch,
+            )
         k += 1
         for i in range(n):
             prev[i, 0] = pos[i, 0]
@@ -547,9 +708,15 @@ def run_worlds(
 
 
 class TeamLoop(NamedTuple):
-    """The team loop compiled for one tuple of laws."""
+    """The team loop compiled for one tuple of laws.
+
+    ``run_world`` runs one world on the calling thread, ``run_world_parallel`` the same
+    with each control sample's robots in parallel (:func:`robots_phase`; the same bits),
+    ``run_worlds`` a batch of worlds in parallel, each on one thread.
+    """
 
     run_world: Any
+    run_world_parallel: Any
     run_worlds: Any
 
 
@@ -557,8 +724,15 @@ _COPIES: dict[tuple[Any, ...], TeamLoop] = {}
 _NAMES: dict[str, dict[str, Any]] = {
     "team_sense": {"cache": True, **NO_ALLOC},
     "_law": {"cache": True, "inline": "always", "error_model": "numpy", **NO_REFCOUNT},
+    "_control": {"cache": True, "inline": "always", **NO_REFCOUNT},
+    "robots_phase": _OPTIONS,
     "run_world": _OPTIONS,
     "run_worlds": {"parallel": True, **_OPTIONS},
+}
+#: The parallel world's own copies (compiled with the names above bound as for ``run_world``).
+_PARALLEL_NAMES: dict[str, tuple[str, dict[str, Any]]] = {
+    "robots_phase": ("robots_phase_parallel", {"parallel": True, **_OPTIONS}),
+    "run_world": ("run_world_parallel", _OPTIONS),
 }
 
 
@@ -583,19 +757,29 @@ def team_loop(steps: tuple[Any, ...], world: bool) -> TeamLoop:
             + K._source_tag(py)
         )
     tag = "__".join(parts) + ("_w" if world else "_n")
+    if len(tag) > _TAG_MAX:  # the cache's file names must stay within the file system's limit
+        digest = hashlib.sha256(tag.encode()).hexdigest()[:16]
+        tag = f"{tag[: _TAG_MAX - 17]}_{digest}"
     g = dict(globals())
     for s in range(LAW_SLOTS):
         g[f"law_step{s}"] = steps[s] if s < len(steps) else null_step
     g["team_clearance"] = world_clearance if world else no_clearance
     made: dict[str, Any] = {}
-    for name, options in _NAMES.items():
+
+    def bind(into: dict[str, Any], name: str, as_name: str, options: dict[str, Any]) -> None:
         original = globals()[name]
-        fn = types.FunctionType(original.py_func.__code__, g, name)
-        fn.__qualname__ = f"{name}__{tag}"
+        fn = types.FunctionType(original.py_func.__code__, into, name)
+        fn.__qualname__ = f"{as_name}__{tag}"
         fn.__doc__ = original.py_func.__doc__
         dispatcher = njit(**options)(fn)
-        g[name] = dispatcher
-        made[name] = dispatcher
-    out = TeamLoop(made["run_world"], made["run_worlds"])
+        into[name] = dispatcher
+        made[as_name] = dispatcher
+
+    for name, options in _NAMES.items():
+        bind(g, name, name, options)
+    gp = dict(g)  # the parallel world: the same law and sensing copies, its own two
+    for name, (as_name, options) in _PARALLEL_NAMES.items():
+        bind(gp, name, as_name, options)
+    out = TeamLoop(made["run_world"], made["run_world_parallel"], made["run_worlds"])
     _COPIES[key] = out
     return out

@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
@@ -33,6 +34,7 @@ from .loop import LAW_SLOTS, WATCH, team_loop
 
 __all__ = [
     "MAX_CONTACTS",
+    "PARALLEL_FROM",
     "Team",
     "TeamResult",
     "member_seed",
@@ -43,6 +45,8 @@ __all__ = [
 
 #: Contacts between robots a run logs (more are counted, not logged).
 MAX_CONTACTS = 4096
+#: Robots from which one world's control samples run on several threads (``parallel=None``).
+PARALLEL_FROM = 32
 
 OnCollision = Literal["stop", "record"]
 
@@ -330,7 +334,7 @@ class _Packed:
         self.n_events = K.MAX_EVENTS if record else 64
 
 
-def _outputs(pk: _Packed, worlds: int) -> dict[str, NDArray[Any]]:
+def _outputs(pk: _Packed, worlds: int, chunks: int = 1) -> dict[str, NDArray[Any]]:
     n = pk.n
     return {
         "st": np.zeros((worlds, n, K.STATE_SIZE)),
@@ -341,8 +345,8 @@ def _outputs(pk: _Packed, worlds: int) -> dict[str, NDArray[Any]]:
         "contacts": np.zeros((worlds, MAX_CONTACTS, 3)),
         "counts": np.zeros((worlds, 1), dtype=np.int64),
         "rclr": np.zeros((worlds, n)),
-        "scratch": np.zeros((worlds, n + 1, 12)),
-        "iscratch": np.zeros((worlds, 3, max(n, MAX_NEIGHBOURS)), dtype=np.int64),
+        "scratch": np.zeros((worlds, n + chunks, 12)),
+        "iscratch": np.zeros((worlds, 1 + 2 * chunks, max(n, MAX_NEIGHBOURS)), dtype=np.int64),
         "grid_c": np.zeros((worlds, pk.grid_len), dtype=np.int64),
         "grid_s": np.zeros((worlds, pk.grid_len), dtype=np.int64),
     }
@@ -375,12 +379,29 @@ def _result(
     )
 
 
-def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Callable[[], Any]]:
+def _chunks(n_robots: int, worlds: int, parallel: bool | None) -> int:
+    """Blocks a single world's control samples are cut into (1: on the calling thread)."""
+    if parallel is not None and not isinstance(parallel, bool):
+        raise ParameterError(f"parallel must be True, False or None, got {parallel!r}")
+    threads = numba.get_num_threads()
+    if worlds != 1 or threads < 2 or n_robots < 2:
+        return 1  # a batch runs its worlds in parallel, each on one thread
+    if parallel is None:
+        parallel = n_robots >= PARALLEL_FROM
+    return min(threads, n_robots) if parallel else 1
+
+
+def prepare(
+    teams: Sequence[Team], record: bool, parallel: bool | None = None
+) -> tuple[Callable[[], None], Callable[[], Any]]:
     """Pack a batch of team worlds; return ``(execute, results)``.
 
     ``execute()`` runs the compiled loop over the packed arrays (from rest each time: a
     second call repeats the first), ``results()`` reads them into :class:`TeamResult`
     objects. :func:`simulate_teams` calls both once; a benchmark times ``execute`` alone.
+    ``parallel`` (for a single world): its robots' control samples on numba's threads
+    (``True``), on the calling thread (``False``), or on threads from
+    :data:`PARALLEL_FROM` robots on (``None``); the results are the same bits either way.
     """
     pks = [_Packed(t, record) for t in teams]
     pk0 = pks[0]
@@ -407,7 +428,9 @@ def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Ca
             )
     loop = team_loop(tuple(lw.step for lw in pk0.laws), pk0.has_world)
     worlds = len(teams)
-    o = _outputs(pk0, worlds)
+    chunks = _chunks(pk0.n, worlds, parallel)
+    run_one = loop.run_world_parallel if chunks > 1 else loop.run_world
+    o = _outputs(pk0, worlds, chunks)
 
     def stack(attr: str) -> NDArray[Any]:
         return np.ascontiguousarray(np.stack([getattr(pk, attr) for pk in pks]))
@@ -444,7 +467,7 @@ def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Ca
             _many()
 
     def _one() -> None:
-        loop.run_world(
+        run_one(
             o["st"][0],
             *(a[0] for a in args),
             *tail,
@@ -487,15 +510,20 @@ def prepare(teams: Sequence[Team], record: bool) -> tuple[Callable[[], None], Ca
     return execute, results
 
 
-def _run(teams: Sequence[Team], record: bool) -> list[TeamResult]:
-    execute, results = prepare(teams, record)
+def _run(teams: Sequence[Team], record: bool, parallel: bool | None = None) -> list[TeamResult]:
+    execute, results = prepare(teams, record, parallel)
     execute()
     out: list[TeamResult] = results()
     return out
 
 
-def simulate_team(team: Team, *, record: bool = True) -> TeamResult:
+def simulate_team(team: Team, *, record: bool = True, parallel: bool | None = None) -> TeamResult:
     """Run one team world in the compiled team loop.
+
+    ``parallel``: each control sample's robots on numba's threads (``True``), on the
+    calling thread (``False``), or on threads from :data:`PARALLEL_FROM` robots on
+    (``None``, where a parallel launch at every sample costs less than it saves). The
+    result does not depend on it, nor on the number of threads, bit for bit.
 
     Examples
     --------
@@ -508,7 +536,7 @@ def simulate_team(team: Team, *, record: bool = True) -> TeamResult:
     """
     if not isinstance(team, Team):
         raise ParameterError(f"simulate_team() takes a Team, got {type(team).__name__}")
-    return _run([team], record)[0]
+    return _run([team], record, parallel)[0]
 
 
 def simulate_teams(teams: Sequence[Team], *, record: bool = True) -> list[TeamResult]:
