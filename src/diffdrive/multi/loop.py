@@ -65,8 +65,8 @@ from ..sim.kernel import (
     set_command,
     world_clearance,
 )
-from ..sim.sensing import T_NEAREST, _min_ray, beam_reading
-from ..world.queries import world_distance_kernel
+from ..sim.sensing import T_NEAREST, beam_reading
+from ..world.queries import inside_kernel, ray_walk_dir_kernel, world_distance_kernel
 from ..world.world import WorldArrays
 from .block import (
     MAX_NEIGHBOURS,
@@ -168,10 +168,18 @@ def team_sense(
         else:
             half, rays = sensors[i, 7], int(sensors[i, 8])
             heading = theta + mth
-            d = _min_ray(w, ox, oy, heading, half, rays, 2.0 * sensors[i, 5] + 1.0)
+            far = 2.0 * sensors[i, 5] + 1.0
+            # as ``_min_ray`` with each ray's direction computed once for the world and
+            # the discs
+            blocked = inside_kernel(w, ox, oy)
+            d = 0.0 if blocked else math.inf
             for jr in range(rays):
                 off = 0.0 if rays == 1 else -half + 2.0 * half * jr / (rays - 1)
                 dx, dy = math.cos(heading + off), math.sin(heading + off)
+                if not blocked:
+                    dw = ray_walk_dir_kernel(w, ox, oy, dx, dy, far)
+                    if dw < d:
+                        d = dw
                 for q in range(m):
                     j = near[q]
                     dj = _ray_disc(ox, oy, dx, dy, snap[j, 0], snap[j, 1], radii[j])
@@ -571,37 +579,40 @@ def run_world(
             pos[i, 1] = st[i, K.S_Y]
         if n > 1:
             grid_build(pos, h[0], c_cells, c_bucket, c_start, c_items)
-        # clearances first, for every robot; statuses after, so the order does not matter
+        # clearances first, for every robot; contacts and statuses after, so the order
+        # does not matter
+        clearance_phase(
+            st,
+            w,
+            pos,
+            radii,
+            rmax,
+            h[0],
+            c_cells,
+            c_start,
+            c_items,
+            robot_clearance,
+            scratch,
+            iscratch,
+        )
         for i in range(n):
-            other[i] = -1
-            if st[i, K.S_STATUS] != K.STATUS_RUNNING:
-                continue
-            x, y = pos[i, 0], pos[i, 1]
-            c = team_clearance(w, x, y) - radii[i]
-            if n > 1:
-                m = grid_query(
-                    pos, h[0], c_cells, c_start, c_items, x, y, radii[i] + rmax + WATCH, i, near
+            if other[i] >= 0:  # touching another: log the contacts that start now
+                _log_contacts(
+                    i,
+                    k * dt,
+                    st,
+                    pos,
+                    prev,
+                    radii,
+                    rmax,
+                    h[0],
+                    c_cells,
+                    c_start,
+                    c_items,
+                    near,
+                    contacts,
+                    counts,
                 )
-                best = math.inf
-                for q in range(m):
-                    j = near[q]
-                    ex, ey = pos[j, 0] - x, pos[j, 1] - y
-                    gap = math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j]
-                    if gap < best:
-                        best = gap
-                        if gap <= 0.0:
-                            other[i] = j
-                    if gap <= 0.0 and (j > i or st[j, K.S_STATUS] != K.STATUS_RUNNING):
-                        # the pair's contact is logged once, by its lower running index,
-                        # at the step it starts
-                        fx, fy = prev[j, 0] - prev[i, 0], prev[j, 1] - prev[i, 1]
-                        if math.sqrt(fx * fx + fy * fy) - radii[i] - radii[j] > 0.0:
-                            _log_contact(contacts, counts, k * dt, i, j)
-                if best < robot_clearance[i]:
-                    robot_clearance[i] = best
-                if best < c:
-                    c = best
-            clr[i] = c
         for i in range(n):
             if st[i, K.S_STATUS] != K.STATUS_RUNNING:
                 continue
@@ -621,6 +632,92 @@ def run_world(
                 running -= 1
     for i in range(n):
         rows[i] = finish(st[i], n_steps, k, rec[i], rows[i], obs[i])
+
+
+@njit(**_OPTIONS)
+def clearance_phase(
+    st: NDArray[np.float64],
+    w: WorldArrays,
+    pos: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    rmax: float,
+    h: float,
+    c_cells: NDArray[np.int64],
+    c_start: NDArray[np.int64],
+    c_items: NDArray[np.int64],
+    robot_clearance: NDArray[np.float64],
+    scratch: NDArray[np.float64],
+    iscratch: NDArray[np.int64],
+) -> None:  # pragma: no cover - compiled
+    """Phase 3's clearances: each running robot's to the world and the others (step grid).
+
+    Writes ``scratch[i, 8]`` (the clearance), ``iscratch[0, i]`` (the robot it touches,
+    the nearest of those, or -1) and lowers ``robot_clearance[i]``; in blocks as
+    :func:`robots_phase` (in parallel in ``run_world_parallel``'s copy).
+    """
+    n = st.shape[0]
+    chunks = (iscratch.shape[0] - 1) // 2
+    other = iscratch[0]
+    for c in prange(chunks):
+        near = iscratch[1 + 2 * c]
+        for i in range(c * n // chunks, (c + 1) * n // chunks):
+            other[i] = -1
+            if st[i, K.S_STATUS] != K.STATUS_RUNNING:
+                continue
+            x, y = pos[i, 0], pos[i, 1]
+            cl = team_clearance(w, x, y) - radii[i]
+            if n > 1:
+                m = grid_query(
+                    pos, h, c_cells, c_start, c_items, x, y, radii[i] + rmax + WATCH, i, near
+                )
+                best = math.inf
+                for q in range(m):
+                    j = near[q]
+                    ex, ey = pos[j, 0] - x, pos[j, 1] - y
+                    gap = math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j]
+                    if gap < best:
+                        best = gap
+                        if gap <= 0.0:
+                            other[i] = j
+                if best < robot_clearance[i]:
+                    robot_clearance[i] = best
+                if best < cl:
+                    cl = best
+            scratch[i, 8] = cl
+
+
+@njit(cache=True, **NO_ALLOC)
+def _log_contacts(
+    i: int,
+    t: float,
+    st: NDArray[np.float64],
+    pos: NDArray[np.float64],
+    prev: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    rmax: float,
+    h: float,
+    c_cells: NDArray[np.int64],
+    c_start: NDArray[np.int64],
+    c_items: NDArray[np.int64],
+    near: NDArray[np.int64],
+    contacts: NDArray[np.float64],
+    counts: NDArray[np.int64],
+) -> None:  # pragma: no cover - compiled
+    """Log the contacts of running robot ``i`` that start at ``t`` [s].
+
+    Called before any status of the step is set. A pair's contact is logged once, by its
+    lower running index, at the step it starts.
+    """
+    x, y = pos[i, 0], pos[i, 1]
+    m = grid_query(pos, h, c_cells, c_start, c_items, x, y, radii[i] + rmax + WATCH, i, near)
+    for q in range(m):
+        j = near[q]
+        ex, ey = pos[j, 0] - x, pos[j, 1] - y
+        gap = math.sqrt(ex * ex + ey * ey) - radii[i] - radii[j]
+        if gap <= 0.0 and (j > i or st[j, K.S_STATUS] != K.STATUS_RUNNING):
+            fx, fy = prev[j, 0] - prev[i, 0], prev[j, 1] - prev[i, 1]
+            if math.sqrt(fx * fx + fy * fy) - radii[i] - radii[j] > 0.0:
+                _log_contact(contacts, counts, t, i, j)
 
 
 @njit(cache=True, **NO_ALLOC)
@@ -726,12 +823,14 @@ _NAMES: dict[str, dict[str, Any]] = {
     "_law": {"cache": True, "inline": "always", "error_model": "numpy", **NO_REFCOUNT},
     "_control": {"cache": True, "inline": "always", **NO_REFCOUNT},
     "robots_phase": _OPTIONS,
+    "clearance_phase": _OPTIONS,
     "run_world": _OPTIONS,
     "run_worlds": {"parallel": True, **_OPTIONS},
 }
 #: The parallel world's own copies (compiled with the names above bound as for ``run_world``).
 _PARALLEL_NAMES: dict[str, tuple[str, dict[str, Any]]] = {
     "robots_phase": ("robots_phase_parallel", {"parallel": True, **_OPTIONS}),
+    "clearance_phase": ("clearance_phase_parallel", {"parallel": True, **_OPTIONS}),
     "run_world": ("run_world_parallel", _OPTIONS),
 }
 

@@ -177,9 +177,10 @@ def beam_reading(
     lo, hi = sensors[i, 4], sensors[i, 5]
     r, flag = math.inf, FLAG_NONE
     nc = _noise_counter(counter, i)
-    u1 = uniform(key, nc)
-    u2 = uniform(key, nc + 1)
-    noise = sensors[i, 6] * _gauss(u1, u2)
+    std = sensors[i, 6]
+    # a noiseless sensor skips the draws: std times a finite sample is +-0, which adds
+    # nothing to a distance or voltage >= 0
+    noise = std * _gauss(uniform(key, nc), uniform(key, nc + 1)) if std != 0.0 else 0.0
     if kind == T_SHARP:
         vref, bits = sensors[i, 10], int(sensors[i, 11])
         v = sharp_voltage_kernel(d) + noise

@@ -44,6 +44,7 @@ __all__ = [
     "distance",
     "inside_kernel",
     "nearest_point",
+    "ray_walk_dir_kernel",
     "ray_walk_kernel",
     "raycast",
     "raycast_kernel",
@@ -177,8 +178,19 @@ def ray_walk_kernel(
     """
     if w.cell_items.shape[0] == 0:
         return math.inf
-    dx = math.cos(angle)
-    dy = math.sin(angle)
+    return ray_walk_dir_kernel(w, x, y, math.cos(angle), math.sin(angle), max_range)
+
+
+@njit(cache=True, inline="always", **NO_ALLOC)
+def ray_walk_dir_kernel(
+    w: WorldArrays, x: float, y: float, dx: float, dy: float, max_range: float
+) -> float:  # pragma: no cover - compiled
+    """:func:`ray_walk_kernel` along the direction ``(dx, dy) = (cos, sin)`` of its angle.
+
+    For a caller that needs the direction itself too (it then computes it once).
+    """
+    if w.cell_items.shape[0] == 0:
+        return math.inf
     x0, y0, cell = w.grid[0], w.grid[1], w.grid[2]
     nx, ny = w.grid_shape[0], w.grid_shape[1]
     x1 = x0 + nx * cell
