@@ -9,9 +9,12 @@ sensing and team block run at every plant step (``control_period = dt``: the sam
 step as IR-SIM, which senses and decides every step) and, in a second column, every fifth
 step (50 ms, the packaged team scenarios' sample). One world, ``record=False``; the
 compiled loop alone (``diffdrive.multi.team.prepare``'s ``execute``: from rest to the end),
-best of the rounds after a warm-up run (compilation excluded), and, in "whole call", one
-``simulate_team`` with its packing and results in Python. The growth
-exponent is the slope of log(cost per robot-step) against log(N) from 10 to 1,000 robots.
+best of the rounds after a warm-up run (compilation excluded), on the calling thread
+("serial", ``parallel=False``) and with each control sample's robots and each step's
+clearances on all of numba's threads ("threads", ``parallel=True``: the same bits), and,
+in "whole call", one ``simulate_team`` as a user calls it (threads from
+``PARALLEL_FROM`` robots on) with its packing and results in Python. The growth exponent
+is the slope of log(cost per robot-step) against log(N) from 10 to 1,000 robots, serial.
 
 IR-SIM (``pip install ir-sim``, the ``bench`` extra): the same number of diff-drive robots
 in one IR-SIM world with the ``dash`` behaviour (straight to the goal) and an 8-beam
@@ -38,7 +41,7 @@ import numpy as np
 from results import write_section
 
 from diffdrive.multi import Team, simulate_team
-from diffdrive.multi.team import prepare
+from diffdrive.multi.team import PARALLEL_FROM, prepare
 from diffdrive.registry import make_controller
 from diffdrive.sensors import Ring, SharpGP2Y0A02
 from diffdrive.sim import Scenario, SimConfig
@@ -78,11 +81,8 @@ def team_of(n: int, steps: int, control_every: int) -> Team:
     return Team(members)
 
 
-def time_team(n: int, steps: int, control_every: int, rounds: int) -> dict[str, float]:
-    """The compiled loop alone (``prepare``'s ``execute``) and the whole ``simulate_team``."""
-    team = team_of(n, steps, control_every)
-    execute, _ = prepare([team], False)
-    execute()  # compiles on the first size
+def _best(execute: Any, rounds: int) -> tuple[float, float]:
+    """Best wall and CPU seconds of ``rounds`` calls of ``execute``."""
     best, best_cpu = math.inf, math.inf
     for _ in range(rounds):
         c0 = time.process_time()
@@ -90,16 +90,26 @@ def time_team(n: int, steps: int, control_every: int, rounds: int) -> dict[str, 
         execute()
         best = min(best, time.perf_counter() - t0)
         best_cpu = min(best_cpu, time.process_time() - c0)
+    return best, best_cpu
+
+
+def time_team(n: int, steps: int, control_every: int, rounds: int) -> dict[str, float]:
+    """The compiled loop alone (``prepare``'s ``execute``), serial and on threads, and the
+    whole ``simulate_team``."""
+    team = team_of(n, steps, control_every)
+    work = n * steps
+    out: dict[str, float] = {}
+    for key, parallel in (("", False), ("par_", True)):
+        execute, _ = prepare([team], False, parallel)
+        execute()  # compiles on the first size
+        best, best_cpu = _best(execute, rounds)
+        out[key + "rate"] = work / best
+        out[key + "ns"] = best / work * 1e9
+        out[key + "cpu_ns"] = best_cpu / work * 1e9
     t0 = time.perf_counter()
     simulate_team(team, record=False)
-    whole = time.perf_counter() - t0
-    work = n * steps
-    return {
-        "rate": work / best,
-        "ns": best / work * 1e9,
-        "cpu_ns": best_cpu / work * 1e9,
-        "whole_ns": whole / work * 1e9,
-    }
+    out["whole_ns"] = (time.perf_counter() - t0) / work * 1e9
+    return out
 
 
 def _irsim_world(n: int) -> str:
@@ -164,6 +174,15 @@ def time_irsim(n: int, steps: int, rounds: int) -> dict[str, float] | str:
         return f"failed: {type(exc).__name__}: {str(exc)[:80]}"
 
 
+def _layer() -> str:
+    import numba
+
+    try:
+        return str(numba.threading_layer())
+    except ValueError:  # no parallel region has run yet
+        return str(numba.config.THREADING_LAYER)
+
+
 def _fmt(v: Any, digits: int = 0) -> str:
     if isinstance(v, str):
         return v
@@ -207,7 +226,8 @@ def main(argv: list[str] | None = None) -> int:
         "## Several robots in one world (`bench/bench_multi.py`)",
         "",
         f"Machine: {platform.machine()}, `nproc` = {os.cpu_count()} (numba threads: "
-        f"{numba.get_num_threads()}); Python {platform.python_version()}, numba "
+        f"{numba.get_num_threads()}, threading layer {_layer()}; a world runs on threads from "
+        f"{PARALLEL_FROM} robots on); Python {platform.python_version()}, numba "
         f"{numba.__version__}, numpy {np.__version__}, IR-SIM {irv}. Date: "
         f"{_dt.datetime.now(_dt.UTC):%Y-%m-%d %H:%M} UTC. Load average at the start: "
         f"{load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, at the end: "
@@ -215,14 +235,16 @@ def main(argv: list[str] | None = None) -> int:
         "",
         " ".join((__doc__ or "").split("\n\n")[1].split()),
         "",
-        "| robots | steps | control every step: robot-steps/s | ns / robot-step | CPU ns | "
-        "whole call ns | every 5th step: robot-steps/s | ns / robot-step | CPU ns | "
-        "IR-SIM dash: robot-steps/s | per CPU-second | ours (every step) / IR-SIM: wall | CPU |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| robots | steps | control every step: serial robot-steps/s | ns / robot-step | CPU ns "
+        "| threads: robot-steps/s | ns / robot-step | CPU ns | whole call ns | every 5th step: "
+        "serial robot-steps/s | CPU ns | threads: robot-steps/s | IR-SIM dash: robot-steps/s | "
+        "per CPU-second | ours (every step, threads) / IR-SIM: wall | ours (serial) / IR-SIM: "
+        "CPU |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     verdict_rate = verdict_irsim = "-"
     for n, steps, e, f, irs in rows:
-        ratio = e["rate"] / irs["rate"] if isinstance(irs, dict) else None
+        ratio = e["par_rate"] / irs["rate"] if isinstance(irs, dict) else None
         cpu_ratio = (1e9 / e["cpu_ns"]) / irs["cpu_rate"] if isinstance(irs, dict) else None
         ir_cols = (
             f"{_fmt(irs['rate'])} | {_fmt(irs['cpu_rate'])}"
@@ -231,14 +253,15 @@ def main(argv: list[str] | None = None) -> int:
         )
         lines.append(
             f"| {n:,} | {steps:,} | {_fmt(e['rate'])} | {_fmt(e['ns'])} | {_fmt(e['cpu_ns'])} | "
-            f"{_fmt(e['whole_ns'])} | {_fmt(f['rate'])} | {_fmt(f['ns'])} | {_fmt(f['cpu_ns'])} | "
-            f"{ir_cols} | {'-' if ratio is None else f'{ratio:,.0f}x'} | "
+            f"{_fmt(e['par_rate'])} | {_fmt(e['par_ns'])} | {_fmt(e['par_cpu_ns'])} | "
+            f"{_fmt(e['whole_ns'])} | {_fmt(f['rate'])} | {_fmt(f['cpu_ns'])} | "
+            f"{_fmt(f['par_rate'])} | {ir_cols} | {'-' if ratio is None else f'{ratio:,.0f}x'} | "
             f"{'-' if cpu_ratio is None else f'{cpu_ratio:,.0f}x'} |"
         )
         if n == 100:
             verdict_rate = (
-                f"every step {'pass' if e['rate'] >= TARGET else 'FAIL'}, every 5th step "
-                f"{'pass' if f['rate'] >= TARGET else 'FAIL'}"
+                f"every step {'pass' if e['par_rate'] >= TARGET else 'FAIL'}, every 5th step "
+                f"{'pass' if f['par_rate'] >= TARGET else 'FAIL'}"
             )
             if ratio is not None and cpu_ratio is not None:
                 verdict_irsim = (
@@ -251,18 +274,19 @@ def main(argv: list[str] | None = None) -> int:
     e100, f100 = rows[2][2], rows[2][3]
     lines += [
         "",
-        "Growth exponent of the cost per robot-step from 10 to 1,000 robots (slope of log cost "
-        f"on log N): CPU time {slope(2, 'cpu_ns'):.3f} (control every step) and "
+        "Growth exponent of the serial cost per robot-step from 10 to 1,000 robots (slope of "
+        f"log cost on log N): CPU time {slope(2, 'cpu_ns'):.3f} (control every step) and "
         f"{slope(3, 'cpu_ns'):.3f} (every 5th); wall time {slope(2, 'ns'):.3f} and "
         f"{slope(3, 'ns'):.3f}. A cost growing like log N would give about "
         f"{1 / math.log(100):.2f} over this range, a constant one 0.",
         "",
-        f"100 robots in one world (target >= {TARGET:,} robot-steps/s, wall clock): "
-        f"{_fmt(e100['rate'])} with control every step, {_fmt(f100['rate'])} every 5th step: "
-        f"{verdict_rate}. Per CPU-second (one thread: a world runs on one core; a batch of "
-        f"worlds runs in parallel) {1e9 / e100['cpu_ns']:,.0f} and {1e9 / f100['cpu_ns']:,.0f}"
-        " robot-steps. Against IR-SIM's dash run of 100 robots (control every step): "
-        f"{verdict_irsim} (target >= {TARGET_IRSIM:.0f}x).",
+        f"100 robots in one world (target >= {TARGET:,} robot-steps/s, wall clock, on "
+        f"{numba.get_num_threads()} threads): {_fmt(e100['par_rate'])} with control every "
+        f"step, {_fmt(f100['par_rate'])} every 5th step: {verdict_rate}; serial (one thread) "
+        f"{_fmt(e100['rate'])} and {_fmt(f100['rate'])}. Per CPU-second (serial; a batch of "
+        f"worlds runs one world per thread) {1e9 / e100['cpu_ns']:,.0f} and "
+        f"{1e9 / f100['cpu_ns']:,.0f} robot-steps. Against IR-SIM's dash run of 100 robots "
+        f"(control every step): {verdict_irsim} (target >= {TARGET_IRSIM:.0f}x).",
     ]
     text = "\n".join(lines)
     print(text)
