@@ -19,8 +19,10 @@ others as discs besides). Layout, offsets from ``team_at(obs)``:
     the number of neighbours listed (the nearest, at most :data:`MAX_NEIGHBOURS`, whose
     centres lie within the team's ``neighbour_range``), nearest first;
 ``T_NEIGHBOURS + NEIGHBOUR_FIELDS * j``
-    neighbour ``j``: ``x, y, theta, v, omega, radius, reciprocal`` (``reciprocal`` 1.0 when
-    it runs a reciprocal avoider and is still moving, so it takes half of the avoidance).
+    neighbour ``j``: ``x, y, theta, v, omega, radius, reciprocal, cos theta, sin theta``
+    (``reciprocal`` 1.0 when it runs a reciprocal avoider and is still moving, so it takes
+    half of the avoidance; the heading's cosine and sine are computed once per robot and
+    sample, not once per robot that lists it).
 
 A robot's state moves on only after every robot of the world has been given its block for
 the sample, so what one reads never depends on the order the robots are computed in.
@@ -54,7 +56,7 @@ __all__ = [
 T_ID, T_RADIUS, T_V, T_OMEGA, T_HAS_LEADER, T_LEADER = 0, 1, 2, 3, 4, 5
 T_N = 10
 T_NEIGHBOURS = 11
-NEIGHBOUR_FIELDS = 7
+NEIGHBOUR_FIELDS = 9
 #: Most neighbours one robot's block lists.
 MAX_NEIGHBOURS = 10
 #: Floats of a team block.

@@ -389,8 +389,7 @@ def orca_step(
             prefx, prefy = cb * prefx + sb * prefy, -sb * prefx + cb * prefy
         for j in range(n):
             b = at + T_NEIGHBOURS + NEIGHBOUR_FIELDS * j
-            nth = obs[b + 2]
-            ncs, nsn = math.cos(nth), math.sin(nth)
+            ncs, nsn = obs[b + 7], obs[b + 8]  # cos, sin of its heading
             qx, qy = obs[b] + d * ncs, obs[b + 1] + d * nsn
             nux = obs[b + 3] * ncs - d * obs[b + 4] * nsn
             nuy = obs[b + 3] * nsn + d * obs[b + 4] * ncs

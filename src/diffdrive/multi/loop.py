@@ -65,7 +65,7 @@ from ..sim.kernel import (
     set_command,
     world_clearance,
 )
-from ..sim.sensing import T_NEAREST, beam_reading
+from ..sim.sensing import T_NEAREST, beam_far, beam_noise, beam_reading_with
 from ..world.queries import inside_kernel, ray_walk_dir_kernel, world_distance_kernel
 from ..world.world import WorldArrays
 from .block import (
@@ -134,11 +134,15 @@ def team_sense(
     radii: NDArray[np.float64],
     near: NDArray[np.int64],
     m: int,
+    wdist: float,
 ) -> None:  # pragma: no cover - compiled
     """``sense_all`` with the discs of robots ``near[:m]`` (centres ``snap``) in the world.
 
     Each beam's true distance is the least of the world's and the discs'; the noise, ADC and
     dropout are then the single-robot sensors' own (:func:`~diffdrive.sim.sensing.beam_reading`).
+    ``wdist`` is the distance [m] from ``(x, y)`` to the world's obstacles (0 if not known):
+    a beam whose origin lies farther from them than its rays need casting
+    (:func:`~diffdrive.sim.sensing.beam_far`) casts none into the world.
     """
     block[N_READINGS_AT] = n
     c, s = math.cos(theta), math.sin(theta)
@@ -168,15 +172,18 @@ def team_sense(
         else:
             half, rays = sensors[i, 7], int(sensors[i, 8])
             heading = theta + mth
-            far = 2.0 * sensors[i, 5] + 1.0
+            noise = beam_noise(sensors, i, key, counter)
+            far = beam_far(sensors, i, noise)
             # as ``_min_ray`` with each ray's direction computed once for the world and
-            # the discs
+            # the discs; the world is out of reach when it is farther from the robot's
+            # centre than the origin's offset and ``far`` (with a margin for rounding)
             blocked = inside_kernel(w, ox, oy)
+            out_of_reach = wdist - math.sqrt(mx * mx + my * my) > far * (1.0 + 1e-9) + 1e-9
             d = 0.0 if blocked else math.inf
             for jr in range(rays):
                 off = 0.0 if rays == 1 else -half + 2.0 * half * jr / (rays - 1)
                 dx, dy = math.cos(heading + off), math.sin(heading + off)
-                if not blocked:
+                if not (blocked or out_of_reach):
                     dw = ray_walk_dir_kernel(w, ox, oy, dx, dy, far)
                     if dw < d:
                         d = dw
@@ -185,7 +192,7 @@ def team_sense(
                     dj = _ray_disc(ox, oy, dx, dy, snap[j, 0], snap[j, 1], radii[j])
                     if dj < d:
                         d = dj
-            r, flag = beam_reading(sensors, i, d, key, counter)
+            r, flag = beam_reading_with(sensors, i, d, noise, key, counter)
         base = READINGS_AT + READING_FIELDS * i
         block[base] = r
         block[base + 1] = angle
@@ -200,6 +207,7 @@ def fill_team(
     i: int,
     leader: int,
     snap: NDArray[np.float64],
+    trig: NDArray[np.float64],
     radii: NDArray[np.float64],
     recip: NDArray[np.float64],
     near: NDArray[np.int64],
@@ -208,7 +216,10 @@ def fill_team(
     nd: NDArray[np.float64],
     ni: NDArray[np.int64],
 ) -> None:  # pragma: no cover - compiled
-    """Write robot ``i``'s team block (``team`` starts at ``team_at``) from the snapshot."""
+    """Write robot ``i``'s team block (``team`` starts at ``team_at``) from the snapshot.
+
+    ``trig[j]`` holds the cosine and sine of robot ``j``'s snapshot heading.
+    """
     team[T_ID] = i
     team[T_RADIUS] = radii[i]
     team[T_V] = snap[i, 3]
@@ -249,6 +260,8 @@ def fill_team(
             team[b + f] = snap[j, f]
         team[b + 5] = radii[j]
         team[b + 6] = recip[j] if snap[j, 5] != 0.0 else 0.0
+        team[b + 7] = trig[j, 0]
+        team[b + 8] = trig[j, 1]
 
 
 @njit(cache=True, inline="always", **NO_REFCOUNT)
@@ -315,6 +328,7 @@ def robots_phase(
     """
     n = st.shape[0]
     chunks = (iscratch.shape[0] - 1) // 2
+    table = scratch[:n]
     for c in prange(chunks):
         near = iscratch[1 + 2 * c]
         ni = iscratch[2 + 2 * c]
@@ -344,7 +358,7 @@ def robots_phase(
                 obs,
                 events,
                 robot_clearance,
-                snap,
+                table,
                 radii,
                 h,
                 s_cells,
@@ -383,7 +397,7 @@ def _control(
     obs: NDArray[np.float64],
     events: NDArray[np.float64],
     robot_clearance: NDArray[np.float64],
-    snap: NDArray[np.float64],
+    table: NDArray[np.float64],
     radii: NDArray[np.float64],
     h: float,
     s_cells: NDArray[np.int64],
@@ -393,7 +407,13 @@ def _control(
     nd: NDArray[np.float64],
     ni: NDArray[np.int64],
 ) -> None:  # pragma: no cover - compiled
-    """Robot ``i``'s control sample at step ``k``: sense, team block, law, command."""
+    """Robot ``i``'s control sample at step ``k``: sense, team block, law, command.
+
+    ``table`` is ``scratch[:N]`` (the snapshot in columns 0..5, its headings' cosines and
+    sines in 12..13, the distances to the world in 14; see ``run_world``).
+    """
+    snap = table[:, 0:6]
+    trig = table[:, 12:14]
     m = grid_query(snap, h, s_cells, s_start, s_items, snap[i, 0], snap[i, 1], reach[i], i, near)
     gap = math.inf
     for q in range(m):
@@ -422,12 +442,13 @@ def _control(
             radii,
             near,
             m,
+            table[i, 14],
         )
     sample_odometry(st[i], p[i])
     x, y, th = feedback_pose(st[i], p[i])
     fill_header(o, k * dt, x, y, th, goals[i])
     at = OBS_HEADER + READINGS_AT + READING_FIELDS * int(o[OBS_HEADER])
-    fill_team(o[at:], i, leaders[i], snap, radii, recip, near, m, neighbour_range, nd, ni)
+    fill_team(o[at:], i, leaders[i], snap, trig, radii, recip, near, m, neighbour_range, nd, ni)
     v, om, mode = _law(slots[i], cparams[i], cstate[i], o, dt * control_every)
     set_command(st[i], p[i], v, om)
     note_mode(st[i], events[i], k * dt, float(mode))
@@ -469,9 +490,11 @@ def run_world(
 ) -> None:  # pragma: no cover - compiled
     """Run one team world from rest to the end (see the module docstring).
 
-    ``scratch`` is ``(N + C, 12)`` floats: in rows ``< N``, columns 0..5 the sample snapshot
+    ``scratch`` is ``(N + C, 15)`` floats: in rows ``< N``, columns 0..5 the sample snapshot
     ``x, y, theta, v, omega, running``, 6..7 the positions of the step grid, 8 the step's
-    clearance, 9 the radius, 10..11 the positions a step before; row ``N + c`` the neighbour
+    clearance, 9 the radius, 10..11 the positions a step before, 12..13 the cosine and sine
+    of the snapshot's heading, 14 the distance from the robot's centre to the world (at its
+    position now, for the sensors); row ``N + c`` the neighbour
     sort's distances of block ``c`` (see :func:`robots_phase`; ``C = 1`` for a serial run).
     ``iscratch`` is ``(1 + 2 C, max(N, MAX_NEIGHBOURS))`` int64: row 0 the robot a step's
     contact is with (-1 none), rows ``1 + 2 c`` a query's output and ``2 + 2 c`` the
@@ -484,6 +507,7 @@ def run_world(
     dt = p[0, K.P_DT]
     nb = grid_c.shape[0] - 4 * n - 1
     snap = scratch[:n, 0:6]
+    trig = scratch[:n, 12:14]
     pos = scratch[:n, 6:8]
     clr = scratch[:n, 8]
     radii = scratch[:n, 9]
@@ -509,6 +533,7 @@ def run_world(
         robot_clearance[i] = math.inf
         pos[i, 0] = st[i, K.S_X]
         pos[i, 1] = st[i, K.S_Y]
+        scratch[i, 14] = team_clearance(w, pos[i, 0], pos[i, 1])
     scratch[n:, :] = 0.0
     counts[0] = 0
     k = 0
@@ -525,6 +550,8 @@ def run_world(
                 snap[i, 3] = st[i, K.S_V] if on else 0.0
                 snap[i, 4] = st[i, K.S_OM] if on else 0.0
                 snap[i, 5] = 1.0 if on else 0.0
+                trig[i, 0] = math.cos(snap[i, 2])
+                trig[i, 1] = math.sin(snap[i, 2])
             grid_build(snap, h[1], s_cells, s_bucket, s_start, s_items)
         record = k == next_record
         if record:
@@ -651,8 +678,9 @@ def clearance_phase(
 ) -> None:  # pragma: no cover - compiled
     """Phase 3's clearances: each running robot's to the world and the others (step grid).
 
-    Writes ``scratch[i, 8]`` (the clearance), ``iscratch[0, i]`` (the robot it touches,
-    the nearest of those, or -1) and lowers ``robot_clearance[i]``; in blocks as
+    Writes ``scratch[i, 8]`` (the clearance), ``scratch[i, 14]`` (the distance to the
+    world), ``iscratch[0, i]`` (the robot it touches, the nearest of those, or -1) and
+    lowers ``robot_clearance[i]``; in blocks as
     :func:`robots_phase` (in parallel in ``run_world_parallel``'s copy).
     """
     n = st.shape[0]
@@ -665,7 +693,9 @@ def clearance_phase(
             if st[i, K.S_STATUS] != K.STATUS_RUNNING:
                 continue
             x, y = pos[i, 0], pos[i, 1]
-            cl = team_clearance(w, x, y) - radii[i]
+            wd = team_clearance(w, x, y)
+            scratch[i, 14] = wd
+            cl = wd - radii[i]
             if n > 1:
                 m = grid_query(
                     pos, h, c_cells, c_start, c_items, x, y, radii[i] + rmax + WATCH, i, near

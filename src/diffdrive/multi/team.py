@@ -345,7 +345,7 @@ def _outputs(pk: _Packed, worlds: int, chunks: int = 1) -> dict[str, NDArray[Any
         "contacts": np.zeros((worlds, MAX_CONTACTS, 3)),
         "counts": np.zeros((worlds, 1), dtype=np.int64),
         "rclr": np.zeros((worlds, n)),
-        "scratch": np.zeros((worlds, n + chunks, 12)),
+        "scratch": np.zeros((worlds, n + chunks, 15)),
         "iscratch": np.zeros((worlds, 1 + 2 * chunks, max(n, MAX_NEIGHBOURS)), dtype=np.int64),
         "grid_c": np.zeros((worlds, pk.grid_len), dtype=np.int64),
         "grid_s": np.zeros((worlds, pk.grid_len), dtype=np.int64),

@@ -49,6 +49,7 @@ from .base import check_mount, sensor_rays
 
 __all__ = [
     "SHARP_MAX_RANGE",
+    "SHARP_MAX_RANGE_VOLTAGE",
     "SHARP_MIN_RANGE",
     "SHARP_TABLE_DISTANCE_M",
     "SHARP_TABLE_VOLTAGE_V",
@@ -92,6 +93,8 @@ _INV_V = np.ascontiguousarray(SHARP_TABLE_VOLTAGE_V[_FAR:][::-1])
 _INV_D = np.ascontiguousarray(SHARP_TABLE_DISTANCE_M[_FAR:][::-1])
 _V_NEAR = float(SHARP_TABLE_VOLTAGE_V[_FAR])
 _V_FAR = float(SHARP_TABLE_VOLTAGE_V[-1])
+#: The voltage [V] at the rated maximum range: every farther object gives less.
+SHARP_MAX_RANGE_VOLTAGE = _V_FAR
 
 
 @njit(cache=True, **NO_ALLOC)

@@ -41,6 +41,7 @@ from ..params import ParameterError
 from ..sensors import Nearest, Ring, SharpGP2Y0A02, Ultrasonic
 from ..sensors.sharp import (
     SHARP_MAX_RANGE,
+    SHARP_MAX_RANGE_VOLTAGE,
     SHARP_MIN_RANGE,
     adc_count_kernel,
     sharp_adc_to_distance_kernel,
@@ -50,7 +51,16 @@ from ..world.queries import inside_kernel, ray_walk_kernel, world_distance_kerne
 from ..world.world import WorldArrays
 from .noise import uniform
 
-__all__ = ["MAX_SENSOR_ROWS", "SENSOR_FIELDS", "beam_reading", "pack_sensors", "sense_all"]
+__all__ = [
+    "MAX_SENSOR_ROWS",
+    "SENSOR_FIELDS",
+    "beam_far",
+    "beam_noise",
+    "beam_reading",
+    "beam_reading_with",
+    "pack_sensors",
+    "sense_all",
+]
 
 SENSOR_FIELDS = 12
 T_NEAREST, T_SHARP, T_ULTRASONIC = 0, 1, 2
@@ -165,6 +175,45 @@ def _noise_counter(counter: int, i: int) -> int:  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always", **NO_ALLOC)
+def beam_noise(
+    sensors: NDArray[np.float64], i: int, key: np.uint64, counter: int
+) -> float:  # pragma: no cover - compiled
+    """The noise of beam sensor row ``i``'s reading in the sample whose counter is ``counter``.
+
+    Volts for the IR, metres for the ultrasonic. A noiseless sensor skips the draws: its
+    standard deviation times a finite sample is +-0, which adds nothing to a distance or a
+    voltage >= 0.
+    """
+    std = sensors[i, 6]
+    if std == 0.0:
+        return 0.0
+    nc = _noise_counter(counter, i)
+    return std * _gauss(uniform(key, nc), uniform(key, nc + 1))
+
+
+@njit(cache=True, inline="always", **NO_ALLOC)
+def beam_far(sensors: NDArray[np.float64], i: int, noise: float) -> float:  # pragma: no cover
+    """How far [m] beam sensor row ``i``'s rays must be cast for a reading with ``noise``.
+
+    No hit farther than this can change the reading: the ultrasonic reads nothing beyond its
+    ``max_range``; the IR's voltage beyond its rated range is below the 150 cm voltage, so
+    when that voltage plus the noise already reads "out of range", every farther hit (and
+    none) reads so too; otherwise ``2 max_range + 1``, where the voltage is low enough for
+    any likely noise.
+    """
+    hi = sensors[i, 5]
+    kind = int(sensors[i, 0])
+    if kind == T_ULTRASONIC:
+        return hi
+    if kind == T_SHARP:
+        vref, bits = sensors[i, 10], int(sensors[i, 11])
+        count = adc_count_kernel(SHARP_MAX_RANGE_VOLTAGE + noise, vref, bits)
+        if sharp_adc_to_distance_kernel(count, vref, bits)[2]:
+            return SHARP_MAX_RANGE
+    return 2.0 * hi + 1.0
+
+
+@njit(cache=True, inline="always", **NO_ALLOC)
 def beam_reading(
     sensors: NDArray[np.float64], i: int, d: float, key: np.uint64, counter: int
 ) -> tuple[float, int]:  # pragma: no cover - compiled
@@ -173,14 +222,17 @@ def beam_reading(
     The noise, the IR's ADC and the ultrasonic's dropout of the sample whose counter is
     ``counter``; shared by :func:`sense_all` and the team loop (:mod:`diffdrive.multi`).
     """
+    return beam_reading_with(sensors, i, d, beam_noise(sensors, i, key, counter), key, counter)
+
+
+@njit(cache=True, inline="always", **NO_ALLOC)
+def beam_reading_with(
+    sensors: NDArray[np.float64], i: int, d: float, noise: float, key: np.uint64, counter: int
+) -> tuple[float, int]:  # pragma: no cover - compiled
+    """:func:`beam_reading` with its noise (:func:`beam_noise`) drawn already."""
     kind = int(sensors[i, 0])
     lo, hi = sensors[i, 4], sensors[i, 5]
     r, flag = math.inf, FLAG_NONE
-    nc = _noise_counter(counter, i)
-    std = sensors[i, 6]
-    # a noiseless sensor skips the draws: std times a finite sample is +-0, which adds
-    # nothing to a distance or voltage >= 0
-    noise = std * _gauss(uniform(key, nc), uniform(key, nc + 1)) if std != 0.0 else 0.0
     if kind == T_SHARP:
         vref, bits = sensors[i, 10], int(sensors[i, 11])
         v = sharp_voltage_kernel(d) + noise
@@ -192,7 +244,7 @@ def beam_reading(
             r, flag = dist, FLAG_VALID
     else:
         p_drop = sensors[i, 9]
-        dropped = p_drop > 0.0 and uniform(key, nc + 2) < p_drop
+        dropped = p_drop > 0.0 and uniform(key, _noise_counter(counter, i) + 2) < p_drop
         if not dropped and d <= hi:
             if d < lo:
                 r, flag = lo, FLAG_TOO_CLOSE
@@ -232,10 +284,10 @@ def sense_all(
                 angle = math.atan2(py - oy, px - ox) - theta
                 flag = FLAG_VALID
         else:
-            d = _min_ray(
-                w, ox, oy, theta + mth, sensors[i, 7], int(sensors[i, 8]), 2.0 * sensors[i, 5] + 1.0
-            )
-            r, flag = beam_reading(sensors, i, d, key, counter)
+            noise = beam_noise(sensors, i, key, counter)
+            far = beam_far(sensors, i, noise)
+            d = _min_ray(w, ox, oy, theta + mth, sensors[i, 7], int(sensors[i, 8]), far)
+            r, flag = beam_reading_with(sensors, i, d, noise, key, counter)
         base = READINGS_AT + READING_FIELDS * i
         obs[base] = r
         obs[base + 1] = angle
