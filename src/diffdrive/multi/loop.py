@@ -11,7 +11,8 @@ step ``k``:
    and runs its law. Nothing a robot reads was written in this sample, so the order the
    robots are computed in does not matter;
 2. rows are recorded (every ``record_every`` steps), then every running robot takes its
-   plant step;
+   plant step (each robot's row and step right after its own control: no robot reads
+   another's state in them);
 3. the step grid is rebuilt and every running robot's clearance to the world and to the
    other robots' discs (stopped ones included) is found; only then are the statuses set
    (collided with the world; collided with a robot when ``on_collision`` is ``stop`` — both
@@ -19,6 +20,20 @@ step ``k``:
 
 A robot that has stopped (goal, collision) stays where it is as a disc. A team of one runs
 exactly the single-robot loop's arithmetic (the tests compare the bits).
+
+Threads: in phases 1 and 2 each robot reads only its own state and the snapshot, and in
+phase 3's clearances only the step's positions, so both run over blocks of consecutive
+robots (:func:`robots_phase`, :func:`clearance_phase`), each block with its own scratch;
+``run_world_parallel`` runs the blocks of a sample step and of every step's clearances on
+numba's threads (the steps between samples on the calling thread: too little work for a
+launch), ``run_world`` one after the other. Contacts are logged after the clearances, in
+index order, and the statuses set after that, so neither depends on the blocks: a world
+gives the same bits on any number of threads. A batch of worlds (``run_worlds``) runs
+one world per thread instead.
+
+Sensing skips what cannot change a reading: a beam is cast only as far as a hit can still
+change it (:func:`~diffdrive.sim.sensing.beam_far`), and not into the world at all when the
+world is farther from the robot than that (its distance from the step's clearance).
 
 Two uniform grids (:mod:`diffdrive.multi.grid`) index the robots: one rebuilt every step with
 cells of the largest collision distance, for the contacts; one rebuilt at each sample with
