@@ -549,6 +549,8 @@ def run_world(
         pos[i, 0] = st[i, K.S_X]
         pos[i, 1] = st[i, K.S_Y]
         scratch[i, 14] = team_clearance(w, pos[i, 0], pos[i, 1])
+        trig[i, 0] = math.cos(st[i, K.S_TH])
+        trig[i, 1] = math.sin(st[i, K.S_TH])
     scratch[n:, :] = 0.0
     counts[0] = 0
     k = 0
@@ -565,8 +567,6 @@ def run_world(
                 snap[i, 3] = st[i, K.S_V] if on else 0.0
                 snap[i, 4] = st[i, K.S_OM] if on else 0.0
                 snap[i, 5] = 1.0 if on else 0.0
-                trig[i, 0] = math.cos(snap[i, 2])
-                trig[i, 1] = math.sin(snap[i, 2])
             grid_build(snap, h[1], s_cells, s_bucket, s_start, s_items)
         record = k == next_record
         if record:
@@ -624,6 +624,7 @@ def run_world(
         # clearances first, for every robot; contacts and statuses after, so the order
         # does not matter
         clearance_phase(
+            control_every == 1 or k % control_every == 0,
             st,
             w,
             pos,
@@ -678,6 +679,7 @@ def run_world(
 
 @njit(**_OPTIONS)
 def clearance_phase(
+    sample_next: bool,
     st: NDArray[np.float64],
     w: WorldArrays,
     pos: NDArray[np.float64],
@@ -695,8 +697,9 @@ def clearance_phase(
 
     Writes ``scratch[i, 8]`` (the clearance), ``scratch[i, 14]`` (the distance to the
     world), ``iscratch[0, i]`` (the robot it touches, the nearest of those, or -1) and
-    lowers ``robot_clearance[i]``; in blocks as
-    :func:`robots_phase` (in parallel in ``run_world_parallel``'s copy).
+    lowers ``robot_clearance[i]``; before a control sample (``sample_next``) every robot's
+    heading cosine and sine for the snapshot (``scratch[i, 12:14]``: no robot moves before
+    it); in blocks as :func:`robots_phase` (in parallel in ``run_world_parallel``'s copy).
     """
     n = st.shape[0]
     chunks = (iscratch.shape[0] - 1) // 2
@@ -705,6 +708,9 @@ def clearance_phase(
         near = iscratch[1 + 2 * c]
         for i in range(c * n // chunks, (c + 1) * n // chunks):
             other[i] = -1
+            if sample_next:
+                scratch[i, 12] = math.cos(st[i, K.S_TH])
+                scratch[i, 13] = math.sin(st[i, K.S_TH])
             if st[i, K.S_STATUS] != K.STATUS_RUNNING:
                 continue
             x, y = pos[i, 0], pos[i, 1]
