@@ -141,3 +141,23 @@ def test_a_failed_stream_leaves_no_file_and_an_old_one_untouched(monkeypatch, tm
     with zipfile.ZipFile(target) as z:
         assert "index.npy" in z.namelist()
     assert len(load_batch(target)) == 3
+
+
+@pytest.mark.parametrize("name", ["go-to-point", "worlds/clutter", "estimation/figure-eight-ekf"])
+def test_unrecorded_batch_gives_what_unrecorded_simulate_gives(name):
+    scs = _batch(name, 10, 2.0)
+    batch = simulate_batch(scs, record=False)
+    for sc, traj in zip(scs, batch, strict=True):
+        _same(simulate(sc, record=False), traj)
+        # two rows: the start at rest (t = 0, both poses the start, no command, no speed)
+        # and the final state
+        assert traj.time.tolist() == [0.0, pytest.approx(2.0)]
+        assert traj.pose[0].tolist() == list(sc.start)
+        assert traj.pose_odom[0].tolist() == list(sc.start)
+        assert not traj.command[0].any()
+        assert not traj.wheel_speed[0].any()
+        assert traj.pose[1].tolist() == list(traj.final_pose)
+        for f in dataclasses.fields(traj):
+            a = getattr(traj, f.name)
+            if isinstance(a, np.ndarray):
+                assert not a.flags.writeable, f.name

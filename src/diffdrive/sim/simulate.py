@@ -28,7 +28,7 @@ from .scenario import Scenario
 from .sensing import pack_sensors
 from .slices import run_batch_sliced, run_one_sliced
 from .stream import BatchRecording, BatchWriter, load_batch
-from .trajectory import Trajectory
+from .trajectory import Trajectory, record_columns
 
 __all__ = ["pack_params", "run_key", "simulate", "simulate_batch", "trajectory_from_state"]
 
@@ -190,6 +190,7 @@ def _trajectory(
     rows: int,
     events: NDArray[np.float64],
     erec: NDArray[np.float64] | None = None,
+    columns: dict[str, NDArray[np.float64]] | None = None,
 ) -> Trajectory:
     return trajectory_from_state(
         st,
@@ -201,6 +202,7 @@ def _trajectory(
         name=scenario.name,
         mode_names=_mode_names(scenario),
         erec=erec,
+        columns=columns,
     )
 
 
@@ -215,17 +217,19 @@ def trajectory_from_state(
     name: str,
     mode_names: tuple[str, ...],
     erec: NDArray[np.float64] | None = None,
+    columns: dict[str, NDArray[np.float64]] | None = None,
 ) -> Trajectory:
     """The :class:`Trajectory` of a run from the kernel's state, record and events.
 
     The one place a run's status, goal time, clearance and final poses are read from the
     state (``kernel.S_*``): the simulator's runs and the hardware-in-the-loop runs
-    (:mod:`diffdrive.embedded.hil`) both end here.
+    (:mod:`diffdrive.embedded.hil`) both end here. ``columns``: the record's first ``rows``
+    rows already split into fields (:func:`~diffdrive.sim.trajectory.record_columns`).
     """
     tg = st[K.S_TGOAL]
     mc = st[K.S_MINCLR]
-    return Trajectory.from_record(
-        rec[:rows],  # a view: from_record copies each column
+    return Trajectory.from_columns(
+        record_columns(rec[:rows]) if columns is None else columns,
         events=events,
         n_events=int(st[K.S_NSWITCH]),
         status=_STATUS[int(st[K.S_STATUS])],
@@ -680,14 +684,26 @@ def _run_batch(
             st[sel], rec[sel], events[sel], rows[sel], obs[sel] = g_st, g_rec, g_ev, g_rows, g_obs
             est[sel], erec[sel] = g_est, g_erec
     out = []
-    for i, sc in enumerate(items):
-        if record:
+    if record:
+        for i, sc in enumerate(items):
             e_i, p_i, r_i, n_i = est[i], ep[i], erec[i], int(rows[i])
             _close_estimate(e_i, p_i, r_i, n_i)
             out.append(_trajectory(sc, st[i], rec[i], n_i, events[i], r_i))
-        else:
-            r = _start_and_end(sc.start, st[i], obs[i], width)
+        return out
+    # unrecorded: every run's two rows (the start at rest, the final state) in one stack,
+    # split into fields once; each trajectory's fields are views of those (two rows a run)
+    ends = np.zeros((n, 2, width))
+    ends[:, 0, 1:4] = starts
+    ends[:, 0, 4:7] = starts
+    for i in range(n):
+        K.record_row(st[i], ends[i], 1, obs[i])
+    cols = record_columns(ends)
+    filtered = ep.shape[1] > 0
+    for i, sc in enumerate(items):
+        r_i = None
+        if filtered:
             e_i, p_i, r_i = _estimation_start_and_end(sc, est[i], ep[i], keys[i])
             _close_estimate(e_i, p_i, r_i, 2)
-            out.append(_trajectory(sc, st[i], r, 2, events[i], r_i))
+        columns = {name: a[i] for name, a in cols.items()}
+        out.append(_trajectory(sc, st[i], ends[i], 2, events[i], r_i, columns))
     return out

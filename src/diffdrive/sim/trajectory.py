@@ -33,6 +33,29 @@ def _frozen(a: NDArray[Any]) -> NDArray[Any]:
     return a
 
 
+#: The trajectory's fields in the kernel's record: the column (or columns) each one holds.
+_RECORD_FIELDS: tuple[tuple[str, int | slice], ...] = (
+    ("time", 0),
+    ("pose", slice(1, 4)),
+    ("pose_odom", slice(4, 7)),
+    ("command", slice(7, 9)),
+    ("wheel_speed", slice(9, 11)),
+    ("pwm", slice(11, 13)),
+    ("mode", 13),
+    ("ranges", slice(len(REC_COLUMNS), None)),
+)
+
+
+def record_columns(rec: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
+    """The record ``(rows, w)``, or a stack of records ``(n, rows, w)``, split into fields.
+
+    Each field is a read-only contiguous copy of its columns. Split once for a stack, run
+    ``i``'s fields are the views ``[i]`` of those copies (a batch's unrecorded runs share them:
+    two rows each).
+    """
+    return {name: _frozen(rec[..., cols]) for name, cols in _RECORD_FIELDS}
+
+
 def _show_figures_inline() -> None:
     """In a running IPython kernel, display matplotlib Figures as PNG (once per session).
 
@@ -138,6 +161,21 @@ class Trajectory:
 
         ``estimate``: the filter's record (columns ``estimation.filters.EST_COLUMNS``), if any.
         """
+        return cls.from_columns(
+            record_columns(rec), events=events, n_events=n_events, estimate=estimate, **fields
+        )
+
+    @classmethod
+    def from_columns(
+        cls,
+        columns: dict[str, NDArray[np.float64]],
+        *,
+        events: NDArray[np.float64],
+        n_events: int,
+        estimate: NDArray[np.float64] | None = None,
+        **fields: Any,
+    ) -> Trajectory:
+        """Build from a record already split into read-only fields (:func:`record_columns`)."""
         if estimate is not None:
             e = estimate
             cov = np.empty((len(e), 3, 3))
@@ -153,16 +191,17 @@ class Trajectory:
         ev = tuple(
             (float(e[0]), int(e[1]), int(e[2])) for e in events[: min(n_events, len(events))]
         )
+        c = columns
         return cls(
-            time=_frozen(rec[:, 0]),
-            pose=_frozen(rec[:, 1:4]),
-            pose_odom=_frozen(rec[:, 4:7]),
-            command=_frozen(rec[:, 7:9]),
-            wheel_speed=_frozen(rec[:, 9:11]),
-            pwm=_frozen(rec[:, 11:13]),
-            mode=_frozen(rec[:, 13]),
+            time=c["time"],
+            pose=c["pose"],
+            pose_odom=c["pose_odom"],
+            command=c["command"],
+            wheel_speed=c["wheel_speed"],
+            pwm=c["pwm"],
+            mode=c["mode"],
             events=ev,
-            ranges=_frozen(rec[:, len(REC_COLUMNS) :]),
+            ranges=c["ranges"],
             **fields,
         )
 
