@@ -1,0 +1,154 @@
+"""Batches against a plain numpy vectorised loop of the same law (issue 14, target 3).
+
+The law and robots of ``bench_sim.py``'s batch case (the cartesian go-to-point law on the
+kinematic unicycle, Euler, dt = 1 ms, 1,000 steps, robot ``i`` starting at
+``batch_start(i)``), run three ways in one process:
+
+- numpy: one array per state variable, the law and the Euler step as whole-array
+  operations, the way a numpy user would write it for N robots at once;
+- ``simulate_batch`` with the scenarios built beforehand ("pre-built");
+- ``simulate_batch`` end to end: building the ``Scenario`` objects included.
+
+Ratio = numpy time / our time (>= 1.0 is the target, end to end). Also the fixed cost of a
+100-robot call: the time of a 1-step call of 100 robots over that of a 1,000-step call.
+Best of the rounds, wall clock; the machine is shared, so the ratio is the number to read.
+
+Usage: ``python bench/bench_batch.py [--rounds N] [--write]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from bench_sim import DT, GOAL, K_S, K_THETA, SINGULAR_RADIUS, batch_start  # noqa: E402
+from results import write_section  # noqa: E402
+
+from diffdrive.controllers import make_controller  # noqa: E402
+from diffdrive.robot import Robot  # noqa: E402
+from diffdrive.sim import Scenario, SimConfig, simulate_batch  # noqa: E402
+
+STEPS = 1_000
+SIZES = (10_000, 100_000)
+TARGET = 1.0
+TARGET_FIXED = 0.10
+
+
+def numpy_batch(n: int, steps: int) -> np.ndarray:
+    """The law for ``n`` robots at once in numpy; returns the final poses ``(n, 3)``."""
+    i = np.arange(n, dtype=float)
+    x, y, th = 0.001 * i, -0.0005 * i, 0.0001 * i
+    gx, gy = GOAL
+    for _ in range(steps):
+        ex, ey = gx - x, gy - y
+        d = np.sqrt(ex * ex + ey * ey)
+        a = np.arctan2(ey, ex) - th
+        e = a - 2.0 * math.pi * np.floor((a + math.pi) / (2.0 * math.pi))
+        e = np.where(e <= -math.pi, e + 2.0 * math.pi, e)
+        near = d <= SINGULAR_RADIUS
+        v = np.where(near, K_S * d, K_S * d * np.cos(e))
+        om = np.where(near, 0.0, K_THETA * e)
+        x = x + v * DT * np.cos(th)
+        y = y + v * DT * np.sin(th)
+        th = th + om * DT
+    return np.stack([x, y, th], axis=1)
+
+
+def build(n: int, steps: int) -> list[Scenario]:
+    controller = make_controller("cartesian", k_s=K_S, k_theta=K_THETA)
+    cfg = SimConfig(dt=DT, duration=steps * DT, stop_at_goal=False)
+    robot = Robot(max_wheel_speed=math.inf)  # the ideal unicycle numpy's loop is
+    return [
+        Scenario(controller, start=batch_start(i), goal=GOAL, sim=cfg, robot=robot)
+        for i in range(n)
+    ]
+
+
+def best(fn, rounds: int) -> tuple[float, object]:
+    t_best, out = math.inf, None
+    for _ in range(rounds):
+        t = time.perf_counter()
+        out = fn()
+        t_best = min(t_best, time.perf_counter() - t)
+    return t_best, out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--write", action="store_true", help="record bench/RESULTS.md")
+    args = ap.parse_args()
+    load0 = os.getloadavg()
+    simulate_batch(build(64, 10), record=False)  # compile, start the threads
+    rows, verdicts, notes = [], [], []
+    for n in SIZES:
+        rounds = args.rounds if n <= 10_000 else 1
+        t_np, poses = best(lambda n=n: numpy_batch(n, STEPS), rounds)
+        scs = build(n, STEPS)
+        t_pre, trajs = best(lambda scs=scs: simulate_batch(scs, record=False), rounds)
+        t_all, _ = best(lambda n=n: simulate_batch(build(n, STEPS), record=False), rounds)
+        err = max(
+            math.hypot(trajs[k].final_pose[0] - poses[k, 0], trajs[k].final_pose[1] - poses[k, 1])
+            for k in (0, n // 2, n - 1)
+        )
+        notes.append(f"{n:,} robots: largest final-position difference (3 robots) {err:.1e} m")
+        ok = t_np / t_all >= TARGET
+        verdicts.append(ok)
+        rows.append(
+            f"| {n:,} | {t_np:.3f} | {t_pre:.3f} | {t_np / t_pre:.2f} | {t_all:.3f} | "
+            f"{t_np / t_all:.2f} | {'pass' if ok else 'FAIL'} |"
+        )
+    small = build(100, STEPS)
+    one = [sc.replace(sim=SimConfig(dt=DT, duration=DT, stop_at_goal=False)) for sc in small]
+    simulate_batch(one, record=False)
+    t_one, _ = best(lambda: simulate_batch(one, record=False), 20)
+    t_full, _ = best(lambda: simulate_batch(small, record=False), 10)
+    fixed = t_one / t_full
+    load1 = os.getloadavg()
+    now = time.gmtime()
+    text = "\n".join(
+        [
+            "## Batches against numpy (`bench/bench_batch.py`)",
+            "",
+            f"Machine: {platform.machine()}, `nproc` = {os.cpu_count()}; Python "
+            f"{platform.python_version()}, numpy {np.__version__}. Date: "
+            f"{time.strftime('%Y-%m-%d %H:%M UTC', now)}. Load average at the start: "
+            f"{' '.join(f'{v:.2f}' for v in load0)}, at the end: "
+            f"{' '.join(f'{v:.2f}' for v in load1)}.",
+            "",
+            f"The cartesian go-to-point law on the kinematic unicycle, {STEPS:,} steps of 1 ms, "
+            "no recording. numpy: the law and the Euler step as whole-array operations over "
+            "the robots. Ours: `simulate_batch` with the scenarios built beforehand, and end to "
+            "end (building the `Scenario` objects included). Best of the rounds (one round at "
+            "100,000 robots), wall clock; ratio = numpy time / ours.",
+            "",
+            "| robots | numpy [s] | ours, pre-built [s] | ratio | ours, end to end [s] "
+            "| ratio | target (end to end >= 1.0) |",
+            "|---:|---:|---:|---:|---:|---:|---|",
+            *rows,
+            "",
+            f"Fixed cost of a 100-robot call: a 1-step call takes {t_one * 1e3:.2f} ms, the "
+            f"{STEPS:,}-step call {t_full * 1e3:.2f} ms: {fixed:.0%} "
+            f"(target <= {TARGET_FIXED:.0%}: {'pass' if fixed <= TARGET_FIXED else 'FAIL'}).",
+            "",
+            *(f"- {n}" for n in notes),
+        ]
+    )
+    print(text)
+    if args.write:
+        write_section("bench_batch", text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
