@@ -10,7 +10,7 @@ void ddc_supervisor_config_default(ddc_supervisor_config_t *config)
         120.0f, /* stall_pwm */
         3,      /* stall_samples */
         5,      /* rest_samples */
-        10,     /* blocked_samples */
+        4,      /* blocked_samples */
         20,     /* ir_adc_min: 0.1 V of 5 V in 1024 counts */
         655,    /* ir_adc_max: 3.2 V */
         0.15f,  /* ir_stuck_travel */

@@ -75,7 +75,7 @@ typedef struct {
 } ddc_supervisor_t;
 
 /* Limits for the thesis robot: 40 counts/s (about 2.4 times its top wheel speed), stall at
- * >= 120 PWM for 3 samples, at rest after 5 quiet samples, blocked after 10 samples (1 s at 100 ms), range sensor open below 0.1 V and shorted above 3.2 V (the
+ * >= 120 PWM for 3 samples, at rest after 5 quiet samples, blocked after 4 samples (400 ms at 100 ms), range sensor open below 0.1 V and shorted above 3.2 V (the
  * GP2Y0A02 peaks at about 2.8 V) on a 5 V 10-bit ADC, stuck after 0.15 m in range. */
 void ddc_supervisor_config_default(ddc_supervisor_config_t *config);
 

@@ -394,12 +394,13 @@ void test_supervisor_blocked(void)
     int k;
     ddc_supervisor_config_default(&cfg);
     ddc_supervisor_reset(&st, 0);
-    /* 9 samples held, one free: the count starts again; then 10 in a row is blocked */
-    for (k = 0; k < 9; ++k) {
+    /* 3 samples held, one free: the count starts again; then 4 in a row (400 ms at the
+       100 ms period, inside the 500 ms a fault must be reported in) is blocked */
+    for (k = 0; k < 3; ++k) {
         CHECK(ddc_supervisor_guard(&cfg, &st, 1) == 0);
     }
     CHECK(ddc_supervisor_guard(&cfg, &st, 0) == 0);
-    for (k = 1; k <= 10; ++k) {
-        CHECK((ddc_supervisor_guard(&cfg, &st, 1) == DDC_FAULT_BLOCKED) == (k == 10));
+    for (k = 1; k <= 4; ++k) {
+        CHECK((ddc_supervisor_guard(&cfg, &st, 1) == DDC_FAULT_BLOCKED) == (k == 4));
     }
 }

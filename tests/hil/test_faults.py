@@ -105,8 +105,9 @@ def test_head_on_wall_of_0_6_m():
 
 def test_wall_of_1_2_m_ends_blocked_and_reported():
     # a forward-only robot facing the wall inside the guard distance cannot turn away
-    # without approaching it: the guard holds it still, and after 1 s the supervisor says
-    # so (blocked) and both motors stay off. Safe, but the goal is not reached.
+    # without approaching it: the guard holds it still (both motors at 0 from then on), and
+    # after 4 samples (400 ms) the supervisor says so (blocked), within the 500 ms a fault
+    # must be reported in. Safe, but the goal is not reached.
     sc = hil.default_scenario("avoid_obstacles").replace(obstacles=_wall(1.2), world=None)
     res = hil.simulate_hil("avoid_obstacles", sc, duration=120.0)
     traj, st = res.trajectory, res.stats
@@ -115,6 +116,9 @@ def test_wall_of_1_2_m_ends_blocked_and_reported():
     after = traj.time > st["firmware_fault_at"] + 0.002
     assert after.any()
     assert np.all(traj.pwm[after] == 0.0)
+    # the hold began when the motors last drove; the report follows within 500 ms
+    driving = traj.time[np.any(traj.pwm != 0.0, axis=1) & (traj.time < st["firmware_fault_at"])]
+    assert st["firmware_fault_at"] - driving.max() <= REPORT_WITHIN
 
 
 def test_memory_fits_the_budget():
