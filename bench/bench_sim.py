@@ -62,6 +62,7 @@ POSE_TOLERANCE = 1e-6  # m, C loop vs compiled simulate, case 1
 TARGET_SINGLE_RATIO = 0.3
 TARGET_BATCH_RATIO = 0.5
 TARGET_PYTHON_RATE = 300_000.0
+TARGET_PER_CORE = 0.8  # case 5: steps per CPU-second against the C loop's
 
 
 # --- the C loop ---------------------------------------------------------------------------
@@ -119,8 +120,14 @@ def sim_config(n_steps: int) -> SimConfig:
     return SimConfig(dt=DT, duration=n_steps * DT, stop_at_goal=False)
 
 
+#: The robot of the kinematic cases: the ideal unicycle the C loop is (no top wheel speed; the
+#: default robot's would clip both wheels early on, and the runs would differ from the C loop's)
+IDEAL = Robot(max_wheel_speed=math.inf)
+
+
 def scenario(n_steps: int, **changes: Any) -> Scenario:
     controller = make_controller("cartesian", k_s=K_S, k_theta=K_THETA)
+    changes.setdefault("robot", IDEAL)
     return Scenario(controller, start=START, goal=GOAL, sim=sim_config(n_steps), **changes)
 
 
@@ -133,8 +140,8 @@ def python_go_to_point(
     x, y, theta = float(pose[0]), float(pose[1]), float(pose[2])
     ex, ey = float(goal[0]) - x, float(goal[1]) - y
     d = math.sqrt(ex * ex + ey * ey)
-    if d <= SINGULAR_RADIUS:
-        return K_S * d, 0.0
+    if d <= SINGULAR_RADIUS:  # at rest, as the built-in law
+        return 0.0, 0.0
     a = math.atan2(ey, ex) - theta
     e = a - _TWO_PI * math.floor((a + math.pi) / _TWO_PI)
     if e <= -math.pi:
@@ -149,7 +156,7 @@ def numba_bare_law(x, y, th, gx, gy, k_s, k_theta, dt, r_sing, n):  # pragma: no
         ex, ey = gx - x, gy - y
         d = math.sqrt(ex * ex + ey * ey)
         if d <= r_sing:
-            v, om = k_s * d, 0.0
+            v, om = 0.0, 0.0
         else:
             a = math.atan2(ey, ex) - th
             e = a - _TWO_PI * math.floor((a + math.pi) / _TWO_PI)
@@ -363,7 +370,8 @@ def main(argv: list[str] | None = None) -> int:
     cfg = sim_config(BATCH_STEPS)
     t0 = time.perf_counter()
     batch = [
-        Scenario(controller, start=batch_start(i), goal=GOAL, sim=cfg) for i in range(BATCH_ROBOTS)
+        Scenario(controller, start=batch_start(i), goal=GOAL, sim=cfg, robot=IDEAL)
+        for i in range(BATCH_ROBOTS)
     ]
     t_build = time.perf_counter() - t0
     simulate_batch(batch[:8], record=False)
@@ -391,6 +399,30 @@ def main(argv: list[str] | None = None) -> int:
     py_err = math.hypot(
         tr4.final_pose[0] - tr1.final_pose[0], tr4.final_pose[1] - tr1.final_pose[1]
     )
+
+    # 5. the same batch stated as arrays: one scenario and the robots' starts (issue 14,
+    # target 6: >= 0.8 x the C loop per core, by CPU time)
+    starts = np.array([batch_start(i) for i in range(BATCH_ROBOTS)])
+    one = batch[0]
+    simulate_batch(one, starts=starts[:8], record=False)
+    run5 = side_by_side(
+        lambda: simulate_batch(one, starts=starts, record=False),
+        exe,
+        BATCH_ROBOTS,
+        BATCH_STEPS,
+        rounds_long,
+        1,
+    )
+    cases.append(
+        make_case(
+            "5. batch as arrays 10,000 x 1,000",
+            n3,
+            run5,
+            ">= 0.8 x C per core",
+            lambda case: case.cpu_ratio >= TARGET_PER_CORE,
+        )
+    )
+    same5 = bool(np.array_equal(run5.result.final_pose, [t.final_pose for t in tr3]))
 
     # --- where the time goes ---
     one_step = scenario(1)
@@ -423,6 +455,7 @@ def main(argv: list[str] | None = None) -> int:
         pose_ok=pose_ok,
         tr1_pose=tr1.final_pose,
         b_err=b_err,
+        same5=same5,
         py_err=py_err,
         t_build=t_build,
         fixed=(t_fixed1, t_fixed2, t_fixed3),
@@ -510,6 +543,8 @@ def report(cases: list[Case], info: dict[str, str], **d: Any) -> list[str]:
         f"{fmt_pose(d['tr1_pose'])}; position difference {d['pos_err']:.2e} m "
         f"(tolerance {POSE_TOLERANCE:g} m): {'pass' if d['pose_ok'] else '**FAIL**'}",
         f"- case 3 robot 0 final position vs the C loop's: {d['b_err']:.2e} m",
+        "- case 5 (the batch as arrays) gives case 3's final poses bit for bit: "
+        + ("yes" if d["same5"] else "**no**"),
         f"- case 4 (Python controller) final position vs case 1: {d['py_err']:.2e} m",
         "",
         "Where the time goes (best times):",

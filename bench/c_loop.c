@@ -4,7 +4,8 @@
  *
  *   e     = wrap(atan2(gy - y, gx - x) - theta)      wrapped to (-pi, pi]
  *   v     = k_s d cos(e),  omega = k_theta e         (eqs 4.23, 4.27)
- *   d <= singular_radius:  v = k_s d, omega = 0      (eqs 4.28, 4.29), as the Python law
+ *   d <= singular_radius:  v = omega = 0              at rest, as the package's law (eqs
+ *                                                    4.28-4.29 would drive on at v = k_s d)
  *   x += v dt cos(theta), y += v dt sin(theta), theta += omega dt
  *
  * Usage: c_loop N_ROBOTS N_STEPS REPEATS K_S K_THETA GX GY DT SINGULAR_RADIUS X0 Y0 TH0
@@ -72,7 +73,7 @@ int main(int argc, char **argv) {
                 double d = sqrt(ex * ex + ey * ey);
                 double v, om;
                 if (d <= r_sing) {
-                    v = k_s * d;
+                    v = 0.0;
                     om = 0.0;
                 } else {
                     double e = wrap_angle(atan2(ey, ex) - th);

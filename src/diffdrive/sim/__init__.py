@@ -1,5 +1,6 @@
 """The simulator: scenarios in, frozen trajectories out."""
 
+from .batch import BatchResult
 from .config import Faults, SimConfig
 from .scenario import PythonController, Scenario
 from .simulate import simulate, simulate_batch
@@ -8,6 +9,7 @@ from .trajectory import Trajectory
 
 __all__ = [
     "BatchRecording",
+    "BatchResult",
     "Faults",
     "PythonController",
     "Scenario",

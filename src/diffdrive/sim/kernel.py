@@ -324,6 +324,15 @@ def record_row(
 
 
 @njit(cache=True, error_model="numpy")
+def record_rows(
+    st: NDArray[np.float64], rec: NDArray[np.float64], row: int, obs: NDArray[np.float64]
+) -> None:  # pragma: no cover - compiled
+    """``record_row`` for every robot of a batch: robot ``i``'s row ``row`` of ``rec[i]``."""
+    for i in range(st.shape[0]):
+        record_row(st[i], rec[i], row, obs[i])
+
+
+@njit(cache=True, error_model="numpy")
 def init_state(
     st: NDArray[np.float64], start: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
@@ -640,6 +649,35 @@ def start_run(
         law_estimate_init(est, ep, key)
 
 
+@njit(cache=True, error_model="numpy")
+def start_batch(
+    st: NDArray[np.float64],
+    starts: NDArray[np.float64],
+    obs: NDArray[np.float64],
+    cstate: NDArray[np.float64],
+    est: NDArray[np.float64],
+    ep: NDArray[np.float64],
+    keys: NDArray[np.uint64],
+) -> None:  # pragma: no cover - compiled
+    """``start_run`` for every robot of a batch (a leading robot axis on every array)."""
+    for i in range(st.shape[0]):
+        start_run(st[i], starts[i], obs[i], cstate[i], est[i], ep[i], keys[i])
+
+
+@njit(cache=True, error_model="numpy")
+def finish_batch(
+    st: NDArray[np.float64],
+    n_steps: int,
+    ks: NDArray[np.int64],
+    rec: NDArray[np.float64],
+    rows: NDArray[np.int64],
+    obs: NDArray[np.float64],
+) -> None:  # pragma: no cover - compiled
+    """``finish`` for every robot of a batch; ``rows`` becomes each run's rows recorded."""
+    for i in range(st.shape[0]):
+        rows[i] = finish(st[i], n_steps, ks[i], rec[i], rows[i], obs[i])
+
+
 @njit(**_LOOP_OPTIONS)
 def run_one(
     st: NDArray[np.float64],
@@ -808,11 +846,13 @@ class Loop(NamedTuple):
     run_batch: Any
     advance_batch: Any
     start_run: Any
+    start_batch: Any
 
 
 _LOOP_NAMES: dict[str, dict[str, Any]] = {
     "take_sample": {"cache": True, "inline": "always", "error_model": "numpy"},
     "start_run": {"cache": True, "error_model": "numpy"},
+    "start_batch": {"cache": True, "error_model": "numpy"},
     "advance": _LOOP_OPTIONS,
     "run_one": _LOOP_OPTIONS,
     "run_batch": {"parallel": True, **_LOOP_OPTIONS},

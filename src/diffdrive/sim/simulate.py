@@ -5,13 +5,13 @@ from __future__ import annotations
 import functools
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import replace
 from typing import Any, overload
 
 import numba
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..controllers.base import CompiledController
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
@@ -22,6 +22,7 @@ from ..observation import OBS_HEADER, obs_size
 from ..params import ParameterError
 from ..robot import PLANT_MODELS, Robot
 from . import kernel as K
+from .batch import BatchResult, batch_arrays, from_trajectories, run_arrays
 from .budget import available_memory
 from .config import Faults, SimConfig
 from .scenario import Scenario
@@ -492,13 +493,46 @@ def simulate_batch(
 def simulate_batch(
     scenarios: Sequence[Scenario], *, record: bool = True, stream: str | os.PathLike[str]
 ) -> BatchRecording: ...
+@overload
 def simulate_batch(
-    scenarios: Sequence[Scenario],
+    scenarios: Scenario,
     *,
+    starts: ArrayLike | None = None,
+    goals: ArrayLike | None = None,
+    seeds: ArrayLike | None = None,
+    record: bool = True,
+    stream: None = None,
+) -> BatchResult: ...
+@overload
+def simulate_batch(
+    scenarios: Scenario,
+    *,
+    starts: ArrayLike | None = None,
+    goals: ArrayLike | None = None,
+    seeds: ArrayLike | None = None,
+    record: bool = True,
+    stream: str | os.PathLike[str],
+) -> BatchRecording: ...
+def simulate_batch(
+    scenarios: Sequence[Scenario] | Scenario,
+    *,
+    starts: ArrayLike | None = None,
+    goals: ArrayLike | None = None,
+    seeds: ArrayLike | None = None,
     record: bool = True,
     stream: str | os.PathLike[str] | None = None,
-) -> list[Trajectory] | BatchRecording:
+) -> list[Trajectory] | BatchRecording | BatchResult:
     """Run many scenarios in one compiled, parallel batch.
+
+    Two ways to state a batch:
+
+    - a sequence of scenarios; the result is a list of trajectories;
+    - one scenario and arrays over the robots, ``starts`` ``(n, 3)``, ``goals`` ``(n, 2)``
+      or ``(n, 3)`` and ``seeds`` ``(n,)`` (any of them; an omitted one is the scenario's,
+      for every robot): robot ``i`` runs as the scenario would with ``starts[i]``,
+      ``goals[i]`` and ``seeds[i]``. No scenario is built per robot, and the result, a
+      :class:`~diffdrive.sim.batch.BatchResult`, holds the outcomes as arrays and builds a
+      robot's trajectory only when it is asked for: the fast way to run many robots.
 
     Every scenario must use a built-in controller and share ``dt``, ``duration``,
     ``control_period`` and ``record_dt``; robots, gains, starts, goals, faults and seeds may
@@ -512,6 +546,18 @@ def simulate_batch(
     :class:`~diffdrive.sim.stream.BatchRecording`, which reads each trajectory back from it
     when asked for.
     """
+    if isinstance(scenarios, Scenario):
+        return _simulate_arrays(scenarios, starts, goals, seeds, record, stream)
+    if starts is not None or goals is not None or seeds is not None:
+        raise ParameterError(
+            "starts, goals and seeds go with one scenario (simulate_batch(scenario, starts=...)),"
+            " not with a sequence of scenarios"
+        )
+    if isinstance(scenarios, (str, bytes)) or not isinstance(scenarios, Iterable):
+        raise ParameterError(
+            "simulate_batch() takes a sequence of scenarios or one scenario, got "
+            + type(scenarios).__name__
+        )
     items = list(scenarios)
     if stream is not None:
         if not record:
@@ -583,6 +629,30 @@ def simulate_batch(
             for traj in _run_batch(items[start : start + chunk], True, w, sensors):
                 writer.add(traj)
     return load_batch(stream)
+
+
+def _simulate_arrays(
+    scenario: Scenario,
+    starts: ArrayLike | None,
+    goals: ArrayLike | None,
+    seeds: ArrayLike | None,
+    record: bool,
+    stream: str | os.PathLike[str] | None,
+) -> BatchResult | BatchRecording:
+    """``simulate_batch(scenario, starts=..., goals=..., seeds=...)``."""
+    s, g, seed_arr = batch_arrays(scenario, starts, goals, seeds)
+    if not record and stream is None:
+        return run_arrays(scenario, s, g, seed_arr)
+    # recorded: the robots' scenarios through the chunked path (the record dominates)
+    items = [
+        scenario.replace(
+            start=tuple(s[i]), goal=tuple(g[i]), sim=replace(scenario.sim, seed=int(seed_arr[i]))
+        )
+        for i in range(len(s))
+    ]
+    if stream is not None:
+        return simulate_batch(items, record=record, stream=stream)
+    return from_trajectories(scenario, s, g, seed_arr, simulate_batch(items, record=True))
 
 
 def _estimate_columns(scenario: Scenario) -> int:
@@ -695,8 +765,7 @@ def _run_batch(
     ends = np.zeros((n, 2, width))
     ends[:, 0, 1:4] = starts
     ends[:, 0, 4:7] = starts
-    for i in range(n):
-        K.record_row(st[i], ends[i], 1, obs[i])
+    K.record_rows(st, ends, 1, obs)
     cols = record_columns(ends)
     filtered = ep.shape[1] > 0
     for i, sc in enumerate(items):

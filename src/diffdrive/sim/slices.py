@@ -159,8 +159,7 @@ def run_batch_sliced(
 ) -> None:
     """``loop.run_batch`` in slices (same arguments, same result)."""
     n = st.shape[0]
-    for i in range(n):
-        loop.start_run(st[i], starts[i], obs[i], cstate[i], est[i], ep[i], keys[i])
+    loop.start_batch(st, starts, obs, cstate, est, ep, keys)
     rows[:] = 0
     ks = np.zeros(n, dtype=np.int64)
     running = [n]
@@ -188,5 +187,4 @@ def run_batch_sliced(
             ep,
             erec,
         )
-    for i in range(n):
-        rows[i] = K.finish(st[i], n_steps, ks[i], rec[i], rows[i], obs[i])
+    K.finish_batch(st, n_steps, ks, rec, rows, obs)
