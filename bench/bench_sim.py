@@ -55,6 +55,7 @@ START = (0.0, 0.0, 0.0)
 DT = 0.001
 SINGULAR_RADIUS = 1e-3  # CartesianConfig's default: inside it v = k_s d, omega = 0
 SINGLE_STEPS = 100_000
+DRIVE_STEPS = 14_000  # case 4's robot drives for about 14 s, then rests at the goal
 SHORT_STEPS = 10_000  # short runs (a few ms) for a per-step cost that contention rarely hits
 BATCH_ROBOTS, BATCH_STEPS = 10_000, 1_000
 POSE_TOLERANCE = 1e-6  # m, C loop vs compiled simulate, case 1
@@ -396,6 +397,10 @@ def main(argv: list[str] | None = None) -> int:
         make_case("4. Python controller", SINGLE_STEPS, run4, ">= 300,000 steps/s", check4)
     )
     tr4 = run4.result
+    # the same controller while the robot is still driving (the first 14 s: it rests inside
+    # the singular radius from about 15 s on, where the law returns at once)
+    drive4 = sc4.replace(sim=sim_config(DRIVE_STEPS))
+    t_drive4, _ = best_of(lambda: simulate(drive4, record=False), rounds)
     py_err = math.hypot(
         tr4.final_pose[0] - tr1.final_pose[0], tr4.final_pose[1] - tr1.final_pose[1]
     )
@@ -457,6 +462,7 @@ def main(argv: list[str] | None = None) -> int:
         b_err=b_err,
         same5=same5,
         py_err=py_err,
+        t_drive4=t_drive4,
         t_build=t_build,
         fixed=(t_fixed1, t_fixed2, t_fixed3),
         short=(t_short1, t_short2),
@@ -546,6 +552,8 @@ def report(cases: list[Case], info: dict[str, str], **d: Any) -> list[str]:
         "- case 5 (the batch as arrays) gives case 3's final poses bit for bit: "
         + ("yes" if d["same5"] else "**no**"),
         f"- case 4 (Python controller) final position vs case 1: {d['py_err']:.2e} m",
+        f"- case 4 while the robot drives (its first {DRIVE_STEPS:,} steps, before it comes to "
+        f"rest at the goal): {DRIVE_STEPS / d['t_drive4']:,.0f} steps/s",
         "",
         "Where the time goes (best times):",
         "",

@@ -494,10 +494,15 @@ class FunctionController:
 
     def __call__(self, obs: Observation) -> Command:
         """Call the function with ``(t, pose, goal)``."""
-        out = self.function(obs.t, obs.pose, obs.goal)
+        v, omega = self.twist(self.function(obs.t, obs.pose, obs.goal))
+        return Command(v, omega, 0)
+
+    @staticmethod
+    def twist(out: Any) -> tuple[float, float]:
+        """The function's output ``(v, omega)`` as two floats, or a clear error."""
         try:
-            return Command(float(out[0]), float(out[1]), 0)
-        except (TypeError, IndexError, ValueError):
+            return float(out[0]), float(out[1])
+        except (TypeError, IndexError, ValueError, OverflowError):
             raise ParameterError(
                 f"the Python controller must return (v, omega) as two numbers, got {_short(out)}"
             ) from None

@@ -16,7 +16,14 @@ from numpy.typing import ArrayLike, NDArray
 from ..controllers.base import CompiledController
 from ..controllers.wheel_pi import ContinuousPIConfig, FirmwarePIConfig
 from ..kinematics import INTEGRATORS
-from ..law import Command, Observation, as_controller, goal_vector, state_size
+from ..law import (
+    Command,
+    FunctionController,
+    Observation,
+    as_controller,
+    goal_vector,
+    state_size,
+)
 from ..motors import MotorParams, motor_discrete
 from ..observation import OBS_HEADER, obs_size
 from ..params import ParameterError
@@ -443,6 +450,17 @@ def _run_python(
     )  # fmt: skip
     step = _entry_point(step, (st, p, goal, k, k, re, key, rec, row, events, w, sensors, obs,
                                est, ep, erec, 0.0, 0.0, 0.0, pose, n_steps))  # fmt: skip
+    if isinstance(controller, FunctionController):
+        # a plain f(t, pose, goal): called as FunctionController calls it, without building
+        # the Observation and Command it never reads (a third of the time of a cheap step)
+        fn, twist = controller.function, controller.twist
+        while k < n_steps and st[K.S_STATUS] == K.STATUS_RUNNING:
+            v, omega = twist(fn(k * dt, pose.copy(), g_user))
+            k, row = step(
+                st, p, goal, k, min(k + ce, n_steps), re, key, rec, row, events, w, sensors,
+                obs, est, ep, erec, v, omega, 0.0, pose, n_steps,
+            )  # fmt: skip
+        return int(K.finish(st, n_steps, k, rec, row, obs))
     while k < n_steps and st[K.S_STATUS] == K.STATUS_RUNNING:
         out = controller(Observation(k * dt, dt_ctrl, pose.copy(), g_user, block.copy()))
         v, omega, mode = _command(out)
