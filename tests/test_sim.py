@@ -83,6 +83,26 @@ def test_batch_rejects_mixed_timing_and_python_controllers(cartesian):
         simulate_batch([a, a.replace(controller=lambda t, p, g: (0.0, 0.0))])
 
 
+def test_batch_rejects_other_sensors_or_obstacles_and_takes_equal_ones(cartesian):
+    from diffdrive.sensors import SharpGP2Y0A02, Ultrasonic
+
+    wall = ({"segment": [[0.5, -1.0], [0.5, -0.5]]},)
+    a = Scenario(cartesian, obstacles=wall, sensors=(SharpGP2Y0A02(),))
+    # the same world object, other sensors: the batch would sense with scenario 0's
+    with pytest.raises(ParameterError, match=r"scenario 1 .* other sensors"):
+        simulate_batch([a, a.replace(sensors=(Ultrasonic(),))], record=False)
+    with pytest.raises(ParameterError, match=r"scenario 2 .* other obstacles"):
+        simulate_batch(
+            [a, a, a.replace(obstacles=({"circle": {"center": [0.5, 0.5], "radius": 0.1}},))]
+        )
+    # equal obstacles and sensors built apart (other objects) make one batch
+    b = Scenario(cartesian, obstacles=wall, sensors=(SharpGP2Y0A02(),), sim=SimConfig(duration=1.0))
+    c = Scenario(cartesian, obstacles=wall, sensors=(SharpGP2Y0A02(),), sim=SimConfig(duration=1.0))
+    assert b.world is not c.world
+    out = simulate_batch([b, c], record=False)
+    assert out[0].final_pose == out[1].final_pose == simulate(b, record=False).final_pose
+
+
 def test_python_controller_gives_the_same_bits_as_the_builtin(cartesian):
     sc = Scenario(cartesian, sim=SimConfig(seed=5, control_period=0.01), faults=Faults(slip=0.05))
     ref = simulate(sc)

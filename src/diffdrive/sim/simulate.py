@@ -587,7 +587,9 @@ def simulate_batch(
         with writer:
             pass
         return load_batch(stream)
-    first = items[0].sim
+    s0 = items[0]
+    first = s0.sim
+    shared = (first.dt, first.n_steps, first.control_every, first.record_every)
     for i, sc in enumerate(items):
         if not isinstance(sc, Scenario):
             raise ParameterError(f"scenario {i} is a {type(sc).__name__}, not a Scenario")
@@ -596,29 +598,23 @@ def simulate_batch(
                 f"scenario {i} ({sc.name}) has a Python controller; batches run built-in "
                 "controllers only (use simulate() for it)"
             )
-        s = sc.sim
-        if (s.dt, s.n_steps, s.control_every, s.record_every) != (
-            first.dt,
-            first.n_steps,
-            first.control_every,
-            first.record_every,
-        ):
+        s = sc.sim  # (the same object, as a batch's scenarios often share it: equal at once)
+        if s is not first and (s.dt, s.n_steps, s.control_every, s.record_every) != shared:
             raise ParameterError(
                 f"scenario {i} ({sc.name}) has a different dt, duration, control_period or "
                 "record_dt from scenario 0; a batch shares them"
             )
-    w, sensors = _world_and_sensors(items[0])
-    for i, sc in enumerate(items):
-        same = (sc.obstacles, sc.bounds, sc.sensors) == (
-            items[0].obstacles,
-            items[0].bounds,
-            items[0].sensors,
-        )
-        if not same and sc.world is not items[0].world:
+        if sc.sensors is not s0.sensors and sc.sensors != s0.sensors:
             raise ParameterError(
-                f"scenario {i} ({sc.name}) has other obstacles or sensors than scenario 0; "
-                "a batch shares its world and sensors"
+                f"scenario {i} ({sc.name}) has other sensors than scenario 0; a batch shares "
+                "its sensors"
             )
+        if sc.world is not s0.world and (sc.obstacles, sc.bounds) != (s0.obstacles, s0.bounds):
+            raise ParameterError(
+                f"scenario {i} ({sc.name}) has other obstacles than scenario 0; a batch "
+                "shares its world"
+            )
+    w, sensors = _world_and_sensors(s0)
     if not record:
         return _run_batch(items, False, w, sensors)
     # recorded: in chunks of robots, each chunk's record freed once its trajectories have
