@@ -199,6 +199,7 @@ def _trajectory(
     events: NDArray[np.float64],
     erec: NDArray[np.float64] | None = None,
     columns: dict[str, NDArray[np.float64]] | None = None,
+    mode_names: tuple[str, ...] | None = None,
 ) -> Trajectory:
     return trajectory_from_state(
         st,
@@ -208,7 +209,7 @@ def _trajectory(
         goal=scenario.goal,
         seed=scenario.sim.seed,
         name=scenario.name,
-        mode_names=_mode_names(scenario),
+        mode_names=_mode_names(scenario) if mode_names is None else mode_names,
         erec=erec,
         columns=columns,
     )
@@ -682,7 +683,15 @@ def _run_batch(
     """Run validated ``items`` (sharing their settings, world and sensors) in one batch."""
     first = items[0].sim
     n = len(items)
-    p = np.stack([pack_params(sc) for sc in items])
+    # the robots of a batch often share their configs: pack each combination once
+    packed: dict[tuple[int, int, int], NDArray[np.float64]] = {}
+    p = np.empty((n, K.PARAM_SIZE))
+    for i, sc in enumerate(items):
+        ids = (id(sc.robot), id(sc.sim), id(sc.faults))
+        row = packed.get(ids)
+        if row is None:
+            row = packed[ids] = pack_params(sc)
+        p[i] = row
     goals = np.stack([goal_vector(sc.goal) for sc in items])
     starts = np.array([sc.start for sc in items])
     keys = np.array([run_key(sc.sim.seed) for sc in items], dtype=np.uint64)
@@ -782,11 +791,15 @@ def _run_batch(
     K.record_rows(st, ends, 1, obs)
     cols = record_columns(ends)
     filtered = ep.shape[1] > 0
+    names: dict[int, tuple[str, ...]] = {}  # the mode names of each controller object
     for i, sc in enumerate(items):
         r_i = None
         if filtered:
             e_i, p_i, r_i = _estimation_start_and_end(sc, est[i], ep[i], keys[i])
             _close_estimate(e_i, p_i, r_i, 2)
         columns = {name: a[i] for name, a in cols.items()}
-        out.append(_trajectory(sc, st[i], ends[i], 2, events[i], r_i, columns))
+        modes = names.get(id(sc.controller))
+        if modes is None:
+            modes = names[id(sc.controller)] = _mode_names(sc)
+        out.append(_trajectory(sc, st[i], ends[i], 2, events[i], r_i, columns, modes))
     return out
