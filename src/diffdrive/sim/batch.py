@@ -29,7 +29,7 @@ from .trajectory import Trajectory
 
 __all__ = ["BatchResult", "batch_arrays"]
 
-#: Status codes (``kernel.STATUS_*``) by name, as :attr:`Trajectory.status` spells them.
+#: Status codes (``kernel.STATUS_*``) by name, as a trajectory's ``status`` spells them.
 STATUS_NAMES = np.array(["running", "goal", "collided", "timeout", "invalid"])
 
 
