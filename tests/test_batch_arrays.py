@@ -208,3 +208,21 @@ def test_no_robots_is_an_empty_result():
     assert len(out) == 0
     assert out.final_pose.shape == (0, 3)
     assert list(out) == []
+
+
+def test_a_big_batch_starts_with_a_short_slice(monkeypatch):
+    # the first slice of a batch holds about _FIRST_BATCH_SLICE robot-steps, so Ctrl-C is
+    # honoured soon even for many robots: 20 robots and 2,000 robot-steps -> 100 steps, not
+    # the 2,048 of a single run; the slices change nothing in the result
+    from diffdrive.sim import slices
+
+    sc = Scenario(make_controller("cartesian", k_s=0.4, k_theta=0.5), sim=SimConfig(duration=0.5))
+    starts = np.stack([np.linspace(-1, 1, 20), np.zeros(20), np.zeros(20)], axis=1)
+    whole = simulate_batch(sc, starts=starts, record=False)
+    monkeypatch.setattr(slices, "_FIRST_BATCH_SLICE", 2000)
+    seen = []
+    with slices.reporting(lambda done, total: seen.append((done, total))):
+        sliced = simulate_batch(sc, starts=starts, record=False)
+    assert seen[0] == (100, 500)
+    assert seen[-1][0] == 500
+    assert np.array_equal(whole.final_pose, sliced.final_pose)

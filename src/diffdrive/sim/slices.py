@@ -42,6 +42,9 @@ SLICE_SECONDS = 0.05
 BATCH_SLICE_SECONDS = 0.15
 
 _FIRST_SLICE = 2048  # plant steps; grown or shrunk after each slice to match SLICE_SECONDS
+#: robot-steps of a batch's first slice (about 0.1 s at the batch's tens of ns a robot-step),
+#: so that a batch of 100,000 robots does not make its first slice 2,048 steps long
+_FIRST_BATCH_SLICE = 4_000_000
 _MIN_SLICE, _MAX_SLICE = 64, 1 << 26
 
 Progress = Callable[[int, int], None]
@@ -63,10 +66,12 @@ def reporting(callback: Progress | None) -> Iterator[None]:
 class _Slicer:
     """Yields slices ``(k0, k1)``, sized so that each takes about ``seconds`` of wall time."""
 
-    def __init__(self, n_steps: int, seconds: float = SLICE_SECONDS) -> None:
+    def __init__(
+        self, n_steps: int, seconds: float = SLICE_SECONDS, first: int = _FIRST_SLICE
+    ) -> None:
         self.n_steps = n_steps
         self.seconds = seconds
-        self.size = _FIRST_SLICE
+        self.size = max(_MIN_SLICE, first)
         self.report = _PROGRESS.get()
 
     def slices(self, done: Callable[[], bool]) -> Iterator[tuple[int, int]]:
@@ -163,7 +168,8 @@ def run_batch_sliced(
     rows[:] = 0
     ks = np.zeros(n, dtype=np.int64)
     running = [n]
-    slicer = _Slicer(n_steps, BATCH_SLICE_SECONDS)
+    first = min(_FIRST_SLICE, _FIRST_BATCH_SLICE // max(1, n))
+    slicer = _Slicer(n_steps, BATCH_SLICE_SECONDS, first)
     for k0, k1 in slicer.slices(lambda: running[0] == 0):
         running[0] = loop.advance_batch(
             st,
