@@ -43,6 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..angles import wrap_to_pi
+from ..controllers.posture import POSTURE_MODES
 from ..law import command
 from ..params import ParameterError
 from ..robot import Robot
@@ -95,6 +96,9 @@ _ABI_VERSION = 2
 _N_VECTORS = 32
 # ATmega328P interrupt vectors
 VEC_INT0, VEC_INT1, VEC_TIMER2_COMPA, VEC_TIMER0_OVF = 1, 2, 7, 16
+#: The posture law's mode code when it has come to rest at the goal.
+_POSTURE_STOPPED = POSTURE_MODES.index("stopped")
+
 #: The law each sketch runs, as the simulator declares it: its modes name the recorded ones.
 _TWIN_LAW = {
     "go_to_point": "cartesian",
@@ -1266,10 +1270,10 @@ class _SketchLoop:
         self.arrived = False
 
     def __call__(self, t: float, pose: Any, goal: Any) -> tuple[float, float]:
-        v, w = command(self.law, t, pose, goal, self.k.tick)[:2]
+        v, w, mode = command(self.law, t, pose, goal, self.k.tick)
         d = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
-        if self.posture:
-            stopped = int(self.law.state[-1]) == 3
+        if self.posture:  # the law says it has stopped by its mode (POSTURE_MODES)
+            stopped = mode == _POSTURE_STOPPED
         else:
             stopped = d < self.k.stop_radius
         if self.arrived and d > self.release:
