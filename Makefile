@@ -11,12 +11,15 @@ FUZZ_SECONDS ?= 600
 
 .PHONY: demo test lint typecheck native ffi pytest bench firmware docs fuzz mutate mutate-known clean
 
-# installing the package compiles the firmware's C core into diffdrive.embedded._ddc (setup.py)
+# installing the package compiles the firmware's C core into diffdrive.embedded._ddc (setup.py),
+# then `diffdrive compile` compiles the simulator's kernels for the packaged scenarios and the
+# report into the numba cache (about a minute on two cores), so the first run starts in a second
 $(DEMO_STAMP): pyproject.toml setup.py
 	sh tools/install-build-deps.sh $(PYTHON)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e .
+	$(BIN)/diffdrive compile --quiet
 	@touch $(DEMO_STAMP)
 
 # the test toolchain (pytest, ruff, mypy, ...) on top of the package

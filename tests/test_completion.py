@@ -21,6 +21,7 @@ SUBCOMMANDS = {
     "sweep",
     "calibrate",
     "check",
+    "compile",
 }
 
 

@@ -42,3 +42,16 @@ def test_demo_installs_only_the_package(tmp_path: Path) -> None:
 def test_test_installs_the_test_extra(tmp_path: Path) -> None:
     installs = _installs(_dry_run("lint", tmp_path / "venv"))
     assert any(line.endswith('-e ".[test]"') for line in installs), installs
+
+
+def test_the_install_step_compiles_ahead_of_time(tmp_path: Path) -> None:
+    # `make demo` and `make test` both go through the install step: right after the package
+    # is installed, `diffdrive compile` fills the numba cache, so the first run is warm
+    lines = _dry_run("demo", tmp_path / "venv")
+    install = next(i for i, line in enumerate(lines) if line.endswith("pip install --quiet -e ."))
+    compile_at = next(i for i, line in enumerate(lines) if "/diffdrive compile" in line)
+    assert (
+        install
+        < compile_at
+        < next(i for i, line in enumerate(lines) if "diffdrive reproduce" in line)
+    )

@@ -535,6 +535,26 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     return EXIT_FAIL if result.errors else EXIT_OK
 
 
+def cmd_compile(args: argparse.Namespace) -> int:
+    """Fill the numba cache with the compiled code of the packaged scenarios and reproduce."""
+    from .precompile import precompile
+
+    if args.jobs < 1:
+        raise UsageError(f"--jobs must be at least 1, got {args.jobs}")
+    if not args.quiet and sys.stderr.isatty():
+        with _progress_bar("compiling") as update:
+
+            def tick(done: int, total: int) -> None:
+                update(done, total, "compiling loop copies")
+
+            summary = precompile(args.jobs, args.only, progress=tick)
+    else:
+        summary = precompile(args.jobs, args.only)
+    if not args.quiet:
+        print(summary.describe())
+    return EXIT_OK
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
     """Run every behaviour on every packaged world; write compare.csv and compare.md."""
     import time
@@ -831,6 +851,7 @@ def _build_parser() -> argparse.ArgumentParser:
             "controller.k_theta=0.5:1:3 --json",
         ],
         "check": ["diffdrive check my.yaml", "diffdrive check my.yaml --json"],
+        "compile": ["diffdrive compile", "diffdrive compile --jobs 1 --only go-to-point"],
         "calibrate": [
             "diffdrive calibrate cw.csv ccw.csv",
             "diffdrive calibrate cw*.csv ccw*.csv --side 1.0 --json",
@@ -973,6 +994,27 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write the verdict to this file")
     json_flag(p)
     p.set_defaults(func=cmd_check)
+
+    p = add(
+        "compile",
+        help="compile ahead of time what the packaged scenarios and reproduce run (once, "
+        "after installing)",
+    )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=os.cpu_count() or 1,
+        help="processes to compile in (default: the CPU count)",
+    )
+    p.add_argument(
+        "--only",
+        nargs="+",
+        metavar="NAME",
+        help="compile only these runs: packaged scenarios or team worlds (e.g. go-to-point), "
+        "WORLD:BEHAVIOUR of compare, wheel-steps, path-distance",
+    )
+    p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    p.set_defaults(func=cmd_compile)
 
     from .embedded.link import register_cli  # diffdrive connect: the robot over MAVLink
 

@@ -54,6 +54,7 @@ __all__ = [
     "fixed_heading_error",
     "polar_errors",
     "settling_time",
+    "wheel_step_scenarios",
 ]
 
 #: Length of the asymptotic check [s]: long enough for the slowest stable angle mode of the
@@ -598,13 +599,10 @@ def _table_errata(
 WHEEL_STEP_RAD_S = 0.6
 
 
-@cache
-def _simulated_wheel_steps() -> tuple[dict[str, Any], ...]:
-    import control
-
+def wheel_step_scenarios() -> list[Scenario]:
+    """The wheel-speed steps of Table 4.1's designs: one open-loop run per wheel-loop design."""
     robot0 = Robot(model="dynamic")
-    plant = inner_loop.our_plant(robot0.motor, k_pwm=1.0)
-    scenarios = [
+    return [
         Scenario(
             make_controller("constant", v=WHEEL_STEP_RAD_S * robot0.wheel_radius, omega=0.0),
             goal=(100.0, 0.0),
@@ -614,6 +612,15 @@ def _simulated_wheel_steps() -> tuple[dict[str, Any], ...]:
         )
         for d in _designs()
     ]
+
+
+@cache
+def _simulated_wheel_steps() -> tuple[dict[str, Any], ...]:
+    import control
+
+    robot0 = Robot(model="dynamic")
+    plant = inner_loop.our_plant(robot0.motor, k_pwm=1.0)
+    scenarios = wheel_step_scenarios()
     rows = []
     for d, traj in zip(_designs(), simulate_batch(scenarios), strict=True):
         info = control.step_info(
