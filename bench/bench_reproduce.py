@@ -4,6 +4,11 @@ Target (issue 5): the full reproduction in under 60 s on a 2-core machine. The b
 the same run is one ``diffdrive run go-to-point`` (process start, imports, one simulation,
 warm cache), so the ratio says how many such runs the whole report costs.
 
+Then a fresh install as ``make demo`` leaves it (issue 14): ``diffdrive compile --jobs 2``
+into another empty cache, and after it the first and second ``diffdrive run go-to-point
+--no-plot`` (targets 3 s and 1 s) and the first ``diffdrive reproduce --jobs 2`` (target
+30 s).
+
 Usage: ``python bench/bench_reproduce.py [--write]``.
 """
 
@@ -48,8 +53,22 @@ def main() -> int:
         ]
         base = min(runs)
         results = json.loads((out / "results.json").read_text())
+        # a fresh install: compile ahead of time into an empty cache, then run
+        env2 = {**env, "NUMBA_CACHE_DIR": str(Path(tmp) / "numba-cache-2")}
+        compiled = timed([*EXE, "compile", "--jobs", "2", "--quiet"], env2)
+        first, second = (
+            timed([*EXE, "run", "go-to-point", "--no-plot", "--quiet", "--force", "--out", r], env2)
+            for r in (f"{tmp}/r2", f"{tmp}/r2")
+        )
+        out2 = Path(tmp) / "report-2"
+        after = timed([*EXE, "reproduce", "--out", str(out2), "--jobs", "2", "--quiet"], env2)
     errors = [k for k, v in results.items() if v["verdict"] == "error"]
     ok = warm < 60.0 and cold < 60.0 and not errors
+    ok = ok and first <= 3.0 and second <= 1.0 and after <= 30.0
+
+    def met(value: float, target: float) -> str:
+        return f"<= {target:g} s: {'met' if value <= target else 'missed'}"
+
     cpu = next(
         (
             ln.split(":", 1)[1].strip()
@@ -73,6 +92,19 @@ def main() -> int:
             f"| baseline: `diffdrive run go-to-point --no-plot` (best of 3) | {base:.2f} | 1x | |",
             "",
             f"{len(results)} figures and tables, {len(errors)} failed.",
+            "",
+            "A fresh install as `make demo` leaves it (issue 14): `diffdrive compile --jobs 2` "
+            "into another empty cache, then:",
+            "",
+            "| run | wall [s] | target |",
+            "| --- | ---: | --- |",
+            f"| `diffdrive compile --jobs 2` (empty cache) | {compiled:.1f} | |",
+            f"| first `diffdrive run go-to-point --no-plot` after it | {first:.2f} "
+            f"| {met(first, 3.0)} |",
+            f"| second | {second:.2f} | {met(second, 1.0)} |",
+            f"| first `diffdrive reproduce --jobs 2` after it | {after:.1f} | {met(after, 30.0)} |",
+            "",
+            "Command: `python bench/bench_reproduce.py --write`.",
         ]
     )
     print(text)

@@ -94,6 +94,14 @@ STATUS_RUNNING, STATUS_GOAL, STATUS_COLLIDED, STATUS_TIMEOUT, STATUS_INVALID = 0
 #: Options of the loop functions (``advance``, ``run_one``, ``run_batch``): no reference
 #: counting, see :mod:`diffdrive._jit` (more than halves the time per step, bench/RESULTS.md).
 _LOOP_OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy", **NO_REFCOUNT}
+#: The parts of a plant step that every loop copy calls (``set_command``, ``sample_odometry``,
+#: ``plant_step``, ``check_goal``; the team loop and the Gymnasium kernel call them too):
+#: compiled once, as functions of their own, and cached, rather than inlined by numba into
+#: each copy, where its inliner would type and lower their bodies again for every law (about
+#: 1.3 s of the 2.9 s a copy took to compile). ``forceinline`` marks the compiled function
+#: for LLVM to inline at its call sites (from the cache too: numba keeps each function's IR
+#: for linking), so the loop runs as fast as with numba's inlining, and computes the same.
+_STEP_OPTIONS: dict[str, Any] = {**_LOOP_OPTIONS, "forceinline": True}
 
 # recorded columns
 REC_COLUMNS = (
@@ -148,7 +156,7 @@ def firmware_wheel_loop(
         st[S_PWL + side] = float(int(out))  # analogWrite takes an integer duty
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(**_STEP_OPTIONS)
 def set_command(
     st: NDArray[np.float64], p: NDArray[np.float64], v: float, omega: float
 ) -> None:  # pragma: no cover - compiled
@@ -171,7 +179,7 @@ def set_command(
         firmware_wheel_loop(st, p)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(**_STEP_OPTIONS)
 def sample_odometry(
     st: NDArray[np.float64], p: NDArray[np.float64]
 ) -> None:  # pragma: no cover - compiled
@@ -231,7 +239,7 @@ def _encoder(
         st[idx_count] += n
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(**_STEP_OPTIONS)
 def plant_step(
     st: NDArray[np.float64], p: NDArray[np.float64], k: int, key: np.uint64
 ) -> None:  # pragma: no cover - compiled
@@ -286,7 +294,7 @@ def plant_step(
     st[S_T] = (k + 1) * dt
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(**_STEP_OPTIONS)
 def check_goal(
     st: NDArray[np.float64], p: NDArray[np.float64], goal: NDArray[np.float64]
 ) -> bool:  # pragma: no cover - compiled
