@@ -13,7 +13,7 @@ FUZZ_SECONDS ?= 600
 
 # installing the package compiles the firmware's C core into diffdrive.embedded._ddc (setup.py),
 # then `diffdrive compile` compiles the simulator's kernels for the packaged scenarios and the
-# report into the numba cache (about a minute on two cores), so the first run starts in a second
+# report into the numba cache (under a minute on two cores), so the first run starts in a second
 $(DEMO_STAMP): pyproject.toml setup.py
 	sh tools/install-build-deps.sh $(PYTHON)
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)

@@ -4,7 +4,10 @@ A cold run spends most of its time in numba compiling the simulation loop for it
 ``(law, sensing, world, estimating)`` copy of the loop takes a few seconds, see
 :func:`diffdrive.sim.kernel.specialised`). :func:`precompile` compiles, once, everything the
 packaged scenarios and ``diffdrive reproduce`` run, so that the first run after an install
-loads machine code from the cache (``diffdrive._jit``) instead of compiling it.
+loads machine code from the cache (``diffdrive._jit``) instead of compiling it. A run already
+compiles only the copy of the loop its law and features need; what is left is that copy's
+own cost, which no first run can avoid, so it is paid once, at install (``make demo`` and
+``make test`` run ``diffdrive compile``; after ``pip install`` the user runs it).
 
 It finds what to compile by running it: each *unit* below is a packaged scenario (through
 :func:`~diffdrive.sim.simulate` or, for a file of several runs, :func:`~diffdrive.sim.
@@ -247,8 +250,6 @@ class _Counter:
 
 def _run_units(units: Sequence[tuple[str, str]]) -> int:
     """Run ``units`` here; return how many functions numba compiled for them."""
-    import diffdrive  # noqa: F401  (installs the package's cache locator)
-
     counter = _Counter()
     try:
         with warnings.catch_warnings():
@@ -316,12 +317,16 @@ def precompile(
                 )
         units = [known[name] for name in dict.fromkeys(only)]
     by_key: dict[tuple[Any, ...], list[tuple[str, str]]] = {}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        for unit in units:
-            by_key.setdefault(_group_key(*unit), []).append(unit)
+    counter = _Counter()  # building the worlds compiles a little (before any worker starts)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            for unit in units:
+                by_key.setdefault(_group_key(*unit), []).append(unit)
+    finally:
+        counter.close()
     groups = list(by_key.values())
-    done, compiled = 0, 0
+    done, compiled = 0, counter.count
     if jobs == 1 or len(groups) == 1:
         for group in groups:
             compiled += _run_units(group)
