@@ -20,18 +20,6 @@ from diffdrive.scenarios.loader import load_scenario
 from diffdrive.sim import BatchRecording, BatchResult, Scenario, SimConfig, simulate, simulate_batch
 
 
-def _same(a, b) -> None:
-    for f in dataclasses.fields(a):
-        x, y = getattr(a, f.name), getattr(b, f.name)
-        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-            assert isinstance(x, np.ndarray), f.name
-            assert isinstance(y, np.ndarray), f.name
-            assert x.shape == y.shape, f.name
-            assert np.array_equal(x, y, equal_nan=True), f.name
-        else:
-            assert x == y, f.name
-
-
 def _alone(sc: Scenario, start, goal, seed: int) -> Scenario:
     return sc.replace(
         start=tuple(start), goal=tuple(goal), sim=dataclasses.replace(sc.sim, seed=int(seed))
@@ -68,7 +56,7 @@ def _arrays(sc: Scenario, n: int):
         ("posture", []),
     ],
 )
-def test_each_robot_runs_as_simulate_runs_it(name, overrides, n):
+def test_each_robot_runs_as_simulate_runs_it(name, overrides, n, same_trajectory):
     if name == "posture":
         law = make_controller("posture", k_s=0.1, k_theta=0.4)
         sc = Scenario(law, goal=(1.0, 1.0, math.pi / 2), sim=SimConfig(duration=3.0))
@@ -80,8 +68,8 @@ def test_each_robot_runs_as_simulate_runs_it(name, overrides, n):
     assert len(out) == n
     for i in range(n):
         one = simulate(_alone(sc, starts[i], goals[i], seeds[i]), record=False)
-        _same(one, out[i])
-        _same(one, simulate(out.scenario_of(i), record=False))
+        same_trajectory(one, out[i])
+        same_trajectory(one, simulate(out.scenario_of(i), record=False))
         # the arrays say what the trajectory says
         assert tuple(out.final_pose[i]) == one.final_pose
         assert tuple(out.final_pose_odom[i]) == one.final_pose_odom
@@ -100,7 +88,7 @@ def test_each_robot_runs_as_simulate_runs_it(name, overrides, n):
         assert out.final_distance[i] == pytest.approx(one.final_distance, abs=1e-15)
 
 
-def test_recorded_and_streamed_arrays_give_what_simulate_gives(tmp_path):
+def test_recorded_and_streamed_arrays_give_what_simulate_gives(tmp_path, same_trajectory):
     sc = load_scenario("worlds/clutter", ["simulation.duration=2.0"])
     starts, goals, seeds = _arrays(sc, 9)
     mem = simulate_batch(sc, starts=starts, goals=goals, seeds=seeds)
@@ -110,8 +98,8 @@ def test_recorded_and_streamed_arrays_give_what_simulate_gives(tmp_path):
     for i in range(9):
         one = simulate(_alone(sc, starts[i], goals[i], seeds[i]))
         assert len(one.time) > 2  # recorded, not only the two ends
-        _same(one, mem[i])
-        _same(one, disk[i])
+        same_trajectory(one, mem[i])
+        same_trajectory(one, disk[i])
         assert tuple(mem.final_pose[i]) == one.final_pose
     disk.close()
 

@@ -24,19 +24,6 @@ from diffdrive.sim.stream import BatchRecording, load_batch
 S = importlib.import_module("diffdrive.sim.simulate")
 
 
-def _same(a, b) -> None:
-    for f in dataclasses.fields(a):
-        x, y = getattr(a, f.name), getattr(b, f.name)
-        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-            assert isinstance(x, np.ndarray), f.name
-            assert isinstance(y, np.ndarray), f.name
-            assert x.shape == y.shape, f.name
-            assert x.dtype == y.dtype, f.name
-            assert np.array_equal(x, y, equal_nan=True), f.name
-        else:
-            assert x == y, f.name
-
-
 def _batch(name: str, n: int, duration: float) -> list:
     sc = load_scenario(name, [f"simulation.duration={duration}"])
     return [
@@ -51,7 +38,9 @@ def _batch(name: str, n: int, duration: float) -> list:
     ("name", "duration"),
     [("go-to-point", 3.0), ("worlds/clutter", 3.0), ("estimation/figure-eight-ekf", 2.0)],
 )
-def test_chunks_and_stream_give_what_simulate_gives(name, duration, monkeypatch, tmp_path):
+def test_chunks_and_stream_give_what_simulate_gives(
+    name, duration, monkeypatch, tmp_path, same_trajectory
+):
     scs = _batch(name, 12, duration)
     # a chunk's record of 1 byte: every chunk holds the fewest robots a chunk may (8 or
     # 4 per thread), so 12 robots run in at least two chunks
@@ -62,9 +51,9 @@ def test_chunks_and_stream_give_what_simulate_gives(name, duration, monkeypatch,
     assert len(disk) == 12
     for sc, a, b in zip(scs, mem, disk, strict=True):
         one = simulate(sc)
-        _same(one, a)
-        _same(one, b)
-    _same(disk[-1], mem[11])
+        same_trajectory(one, a)
+        same_trajectory(one, b)
+    same_trajectory(disk[-1], mem[11])
     assert [t.final_pose for t in disk[2:5]] == [t.final_pose for t in mem[2:5]]
     disk.close()
 
@@ -144,11 +133,11 @@ def test_a_failed_stream_leaves_no_file_and_an_old_one_untouched(monkeypatch, tm
 
 
 @pytest.mark.parametrize("name", ["go-to-point", "worlds/clutter", "estimation/figure-eight-ekf"])
-def test_unrecorded_batch_gives_what_unrecorded_simulate_gives(name):
+def test_unrecorded_batch_gives_what_unrecorded_simulate_gives(name, same_trajectory):
     scs = _batch(name, 10, 2.0)
     batch = simulate_batch(scs, record=False)
     for sc, traj in zip(scs, batch, strict=True):
-        _same(simulate(sc, record=False), traj)
+        same_trajectory(simulate(sc, record=False), traj)
         # two rows: the start at rest (t = 0, both poses the start, no command, no speed)
         # and the final state
         assert traj.time.tolist() == [0.0, pytest.approx(2.0)]

@@ -11,9 +11,8 @@ a batch does not grow with its robots, only the compiled loop's does.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
 from dataclasses import replace
-from typing import Any, overload
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -25,7 +24,7 @@ from ..params import ParameterError
 from ..world import WorldError, check_free
 from . import kernel as K
 from .scenario import Scenario
-from .trajectory import Trajectory
+from .trajectory import Trajectory, TrajectorySequence
 
 __all__ = ["BatchResult", "batch_arrays"]
 
@@ -116,7 +115,7 @@ def goal_vectors(goals: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
-class BatchResult(Sequence[Trajectory]):
+class BatchResult(TrajectorySequence):
     """The outcome of an array batch: arrays over the robots, and each robot's trajectory.
 
     Indexing (``result[i]``) or iterating gives :class:`~diffdrive.sim.Trajectory` objects,
@@ -185,31 +184,11 @@ class BatchResult(Sequence[Trajectory]):
     def __len__(self) -> int:
         return len(self.starts)
 
-    @overload
-    def __getitem__(self, i: int) -> Trajectory: ...
-    @overload
-    def __getitem__(self, i: slice) -> list[Trajectory]: ...
-    def __getitem__(self, i: int | slice) -> Trajectory | list[Trajectory]:
-        if isinstance(i, slice):
-            return [self[j] for j in range(*i.indices(len(self)))]
-        n = len(self)
-        try:
-            j = int(i)
-        except (TypeError, ValueError):
-            raise TypeError(
-                f"batch indices are integers or slices, not {type(i).__name__}"
-            ) from None
-        if not -n <= j < n:
-            raise IndexError(f"robot {i} of a batch of {n}")
-        j %= n
-        traj = self._items.get(j)
+    def _trajectory(self, i: int) -> Trajectory:
+        traj = self._items.get(i)
         if traj is None:
-            traj = self._items[j] = self._build(j)
+            traj = self._items[i] = self._build(i)
         return traj
-
-    def __iter__(self) -> Iterator[Trajectory]:
-        for i in range(len(self)):
-            yield self[i]
 
     def scenario_of(self, i: int) -> Scenario:
         """Robot ``i``'s run as a scenario of its own (``simulate()`` of it gives ``self[i]``)."""

@@ -18,17 +18,16 @@ import contextlib
 import json
 import os
 import zipfile
-from collections.abc import Iterator, Sequence
 from dataclasses import fields
 from pathlib import Path
 from types import TracebackType
-from typing import Any, overload
+from typing import Any
 
 import numpy as np
 
 from ..files import atomic_target
 from ..params import ParameterError
-from .trajectory import Trajectory
+from .trajectory import Trajectory, TrajectorySequence
 
 __all__ = ["FORMAT", "BatchRecording", "BatchWriter", "load_batch"]
 
@@ -102,7 +101,7 @@ def _plain(v: Any) -> Any:
     return v
 
 
-class BatchRecording(Sequence[Trajectory]):
+class BatchRecording(TrajectorySequence):
     """The trajectories of a streamed batch, each read from the file when asked for.
 
     A sequence: ``len(rec)``, ``rec[i]``, ``rec[-1]``, slices and iteration give
@@ -135,17 +134,7 @@ class BatchRecording(Sequence[Trajectory]):
     def __len__(self) -> int:
         return len(self._runs)
 
-    @overload
-    def __getitem__(self, i: int) -> Trajectory: ...
-    @overload
-    def __getitem__(self, i: slice) -> list[Trajectory]: ...
-    def __getitem__(self, i: int | slice) -> Trajectory | list[Trajectory]:
-        if isinstance(i, slice):
-            return [self[j] for j in range(*i.indices(len(self)))]
-        n = len(self._runs)
-        if not -n <= i < n:
-            raise IndexError(f"run {i} of a batch of {n}")
-        i %= n
+    def _trajectory(self, i: int) -> Trajectory:
         run = self._runs[i]
         arrays: dict[str, Any] = {}
         for name in _ARRAYS:
@@ -156,10 +145,6 @@ class BatchRecording(Sequence[Trajectory]):
                 arrays[name] = a
         scalars = {k: _scalar(k, v) for k, v in run.items()}
         return Trajectory(**arrays, **scalars)
-
-    def __iter__(self) -> Iterator[Trajectory]:
-        for i in range(len(self)):
-            yield self[i]
 
     def close(self) -> None:
         """Release the file."""

@@ -5,9 +5,10 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,7 +19,7 @@ from ..estimation.filters import EST_COLUMNS as _EST_COLUMNS
 from ..files import atomic_target, atomic_write_text
 from .kernel import REC_COLUMNS
 
-__all__ = ["Trajectory", "atomic_write_text"]
+__all__ = ["Trajectory", "TrajectorySequence", "atomic_write_text"]
 
 
 def _frozen(a: NDArray[Any]) -> NDArray[Any]:
@@ -414,3 +415,36 @@ class Trajectory:
             f"Trajectory({self.scenario!r}, {len(self.time)} samples, status={self.status}, "
             f"goal reached {ttg}, final pose {tuple(round(v, 4) for v in self.final_pose)})"
         )
+
+
+class TrajectorySequence(Sequence[Trajectory]):
+    """A sequence of runs whose trajectories are made when asked for (a batch's results).
+
+    ``seq[i]`` (negative ``i`` counts from the end) and iteration give
+    :class:`Trajectory` objects; a slice gives a list of them. A subclass says how many runs
+    there are (``__len__``) and how run ``i`` in ``0 .. len - 1`` is made (``_trajectory``).
+    """
+
+    def __len__(self) -> int:
+        raise NotImplementedError
+
+    def _trajectory(self, i: int) -> Trajectory:
+        raise NotImplementedError
+
+    @overload
+    def __getitem__(self, i: int) -> Trajectory: ...
+    @overload
+    def __getitem__(self, i: slice) -> list[Trajectory]: ...
+    def __getitem__(self, i: int | slice) -> Trajectory | list[Trajectory]:
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(len(self)))]
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
+            raise TypeError(f"run indices are integers or slices, not {type(i).__name__}")
+        n = len(self)
+        if not -n <= i < n:
+            raise IndexError(f"run {i} of a batch of {n}")
+        return self._trajectory(int(i) % n)
+
+    def __iter__(self) -> Iterator[Trajectory]:
+        for i in range(len(self)):
+            yield self._trajectory(i)
