@@ -40,6 +40,30 @@ status = main(["run", "go-to-point", "--no-plot", "--quiet", "--force", "--out",
 print("COMPILED", count[0], "STATUS", status)
 """
 
+# The same count for the go-to-point law in a parallel batch stated as arrays (16 robots:
+# above the 8 below which a batch runs its robots one after another)
+COUNT_BATCH_COMPILES = """
+import numpy as np
+from numba.core import event
+
+count = [0]
+
+class Count(event.Listener):
+    def on_start(self, ev):
+        count[0] += 1
+
+    def on_end(self, ev):
+        pass
+
+event.register("numba:compile", Count())
+from diffdrive.scenarios import load_scenario
+from diffdrive.sim import simulate_batch
+
+sc = load_scenario("go-to-point", ["simulation.duration=0.5"])
+out = simulate_batch(sc, starts=np.zeros((16, 3)), record=False)
+print("COMPILED", count[0], "ROBOTS", len(out))
+"""
+
 
 def _env(cache: Path) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "XDG_"))}
@@ -81,6 +105,15 @@ def test_a_run_after_compile_compiles_nothing(tmp_path: Path) -> None:
     assert str(cache) in line, line
     assert int(line.split()[1]) > 0, line
     assert _compiles_of_a_run(cache, tmp_path / "r1") == 0
+    batch = subprocess.run(
+        [sys.executable, "-c", COUNT_BATCH_COMPILES],
+        env=_env(cache),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert batch.returncode == 0, batch.stderr[-3000:]
+    assert batch.stdout.split()[-3:] == ["0", "ROBOTS", "16"], batch.stdout
     again = _compile(cache, "--jobs", "1", "--only", "go-to-point")  # all of it cached
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.startswith("compiled 0 functions for 1 runs"), again.stdout

@@ -113,6 +113,15 @@ def _run_scenario(name: str) -> None:
         trajs = [simulate(sc) for sc in scs]
     for traj in trajs:
         traj.summary()
+    if name == "go-to-point":
+        # the go-to-point law's parallel batch too: the first batch a user runs (the getting
+        # started page's), stated as arrays of enough robots to take the parallel path
+        import numpy as np
+
+        from .sim.simulate import SMALL_BATCH
+
+        starts = np.tile(np.array(scs[0].start), (SMALL_BATCH, 1))
+        simulate_batch(scs[0], starts=starts, record=False)[0].summary()
 
 
 def _team(name: str) -> Any:
