@@ -23,6 +23,7 @@ from ..observation import obs_size
 from ..params import ParameterError
 from ..world import WorldError, check_free
 from . import kernel as K
+from .budget import available_memory
 from .scenario import Scenario
 from .trajectory import Trajectory, TrajectorySequence
 
@@ -227,6 +228,18 @@ def run_arrays(
     law = ctrl.law
     w, sensors = S._world_and_sensors(scenario)
     width = K.N_REC + sensors.shape[0]
+    # every robot's arrays (state, parameters, events, observation, law), refused before
+    # any is made when they would not fit
+    per_robot = 8 * (
+        K.STATE_SIZE + K.PARAM_SIZE + 64 * 3 + obs_size(sensors.shape[0]) + 2 * width
+        + len(ctrl.params) + state_size(law) + 8
+    )  # fmt: skip
+    free = available_memory()
+    if free is not None and n * per_robot > free:
+        raise ParameterError(
+            f"a batch of {n:,} robots takes about {n * per_robot / 1e9:.3g} GB, more than the "
+            f"{free / 1e9:.3g} GB of memory available; run it in parts"
+        )
     p = np.tile(S.pack_params(scenario), (n, 1))
     g = goal_vectors(goals)
     st_arr = np.ascontiguousarray(starts)
