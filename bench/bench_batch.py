@@ -38,6 +38,7 @@ from bench_sim import (  # noqa: E402
     K_THETA,
     SINGULAR_RADIUS,
     batch_start,
+    best_of,
     compile_c_loop,
     run_c_loop,
 )
@@ -83,15 +84,6 @@ def build(n: int, steps: int) -> list[Scenario]:
     ]
 
 
-def best(fn, rounds: int) -> tuple[float, object]:
-    t_best, out = math.inf, None
-    for _ in range(rounds):
-        t = time.perf_counter()
-        out = fn()
-        t_best = min(t_best, time.perf_counter() - t)
-    return t_best, out
-
-
 def arrays(n: int, steps: int) -> BatchResult:
     """The same robots stated as arrays: one scenario and the robots' starts (end to end)."""
     controller = make_controller("cartesian", k_s=K_S, k_theta=K_THETA)
@@ -114,12 +106,12 @@ def main() -> int:
     rows, verdicts, notes = [], [], []
     for n in SIZES:
         rounds = args.rounds if n <= 10_000 else 1
-        t_np, poses = best(lambda n=n: numpy_batch(n, STEPS), rounds)
+        t_np, poses = best_of(lambda n=n: numpy_batch(n, STEPS), rounds)
         t_c = min(run_c_loop(exe, n, STEPS, 1)["seconds"] for _ in range(rounds))
-        t_arr, res = best(lambda n=n: arrays(n, STEPS), rounds)
+        t_arr, res = best_of(lambda n=n: arrays(n, STEPS), rounds)
         scs = build(n, STEPS)
-        t_pre, trajs = best(lambda scs=scs: simulate_batch(scs, record=False), rounds)
-        t_all, _ = best(lambda n=n: simulate_batch(build(n, STEPS), record=False), rounds)
+        t_pre, trajs = best_of(lambda scs=scs: simulate_batch(scs, record=False), rounds)
+        t_all, _ = best_of(lambda n=n: simulate_batch(build(n, STEPS), record=False), rounds)
         del scs
         err = max(
             math.hypot(trajs[k].final_pose[0] - poses[k, 0], trajs[k].final_pose[1] - poses[k, 1])
@@ -152,8 +144,8 @@ def main() -> int:
                 return simulate_batch(one if steps == 1 else small, record=False)
 
         run(1)
-        t_one, _ = best(lambda run=run: run(1), 20)
-        t_full, _ = best(lambda run=run: run(STEPS), 10)
+        t_one, _ = best_of(lambda run=run: run(1), 20)
+        t_full, _ = best_of(lambda run=run: run(STEPS), 10)
         fixed = t_one / t_full
         verdict = "pass" if fixed <= TARGET_FIXED else "**miss**"
         fixed_lines.append(

@@ -219,12 +219,12 @@ def test_a_big_batch_starts_with_a_short_slice(monkeypatch):
 def test_a_batch_too_big_for_the_memory_is_refused_before_it_starts(monkeypatch):
     import importlib
 
-    batch = importlib.import_module("diffdrive.sim.batch")
+    module = importlib.import_module("diffdrive.sim.simulate")
     # every robot needs its state (40 floats), parameters (65) and event rows (64 x 3), so
     # 1,000 robots take well over 8 * 297 * 1,000 bytes = 2.4 MB, more than 1 MB
-    monkeypatch.setattr(batch, "available_memory", lambda: 1_000_000)
+    monkeypatch.setattr(module, "available_memory", lambda: 1_000_000)
     sc = Scenario(make_controller("cartesian", k_s=0.4, k_theta=0.5), sim=SimConfig(duration=0.1))
     with pytest.raises(ParameterError, match=r"a batch of 1,000 robots takes about 0\.00[2-4]"):
         simulate_batch(sc, starts=np.zeros((1000, 3)), record=False)
-    monkeypatch.setattr(batch, "available_memory", lambda: 10_000_000)
+    monkeypatch.setattr(module, "available_memory", lambda: 10_000_000)
     assert len(simulate_batch(sc, starts=np.zeros((1000, 3)), record=False)) == 1000

@@ -17,11 +17,9 @@ from diffdrive.cli import main
 from diffdrive.params import ParameterError
 from diffdrive.precompile import precompile, unit_names
 
-# Runs `diffdrive run go-to-point` in a process of its own and prints how many functions
-# numba compiled for it: numba announces a "numba:compile" event only when it compiles,
-# not when it loads a function from the cache.
-COUNT_COMPILES = """
-import sys
+# Counts in a process of its own how many functions numba compiles: numba announces a
+# "numba:compile" event only when it compiles, not when it loads a function from the cache.
+LISTENER = """
 from numba.core import event
 
 count = [0]
@@ -34,28 +32,26 @@ class Count(event.Listener):
         pass
 
 event.register("numba:compile", Count())
+"""
+
+# `diffdrive run go-to-point`, then the count
+COUNT_COMPILES = (
+    LISTENER
+    + """
+import sys
 from diffdrive.cli import main
 
 status = main(["run", "go-to-point", "--no-plot", "--quiet", "--force", "--out", sys.argv[1]])
 print("COMPILED", count[0], "STATUS", status)
 """
+)
 
 # The same count for the go-to-point law in a parallel batch stated as arrays (16 robots:
 # above the 8 below which a batch runs its robots one after another)
-COUNT_BATCH_COMPILES = """
+COUNT_BATCH_COMPILES = (
+    LISTENER
+    + """
 import numpy as np
-from numba.core import event
-
-count = [0]
-
-class Count(event.Listener):
-    def on_start(self, ev):
-        count[0] += 1
-
-    def on_end(self, ev):
-        pass
-
-event.register("numba:compile", Count())
 from diffdrive.scenarios import load_scenario
 from diffdrive.sim import simulate_batch
 
@@ -63,6 +59,7 @@ sc = load_scenario("go-to-point", ["simulation.duration=0.5"])
 out = simulate_batch(sc, starts=np.zeros((16, 3)), record=False)
 print("COMPILED", count[0], "ROBOTS", len(out))
 """
+)
 
 
 def _env(cache: Path) -> dict[str, str]:

@@ -96,6 +96,11 @@ def _scenario_runs(name: str) -> list[Any]:
     return [_short(sc) for sc in load_scenarios(name)]
 
 
+#: Packaged scenarios whose law's parallel batch is compiled too: the go-to-point law's is
+#: the first batch a user runs (the getting-started page's); the others compile on first use.
+BATCHED = ("go-to-point",)
+
+
 def _run_scenario(name: str) -> None:
     """Run a packaged scenario as ``diffdrive run`` does (one run, or a batch of several)."""
     from .controllers.base import CompiledController
@@ -113,9 +118,7 @@ def _run_scenario(name: str) -> None:
         trajs = [simulate(sc) for sc in scs]
     for traj in trajs:
         traj.summary()
-    if name == "go-to-point":
-        # the go-to-point law's parallel batch too: the first batch a user runs (the getting
-        # started page's), stated as arrays of enough robots to take the parallel path
+    if name in BATCHED:  # its parallel batch too, stated as arrays of enough robots
         import numpy as np
 
         from .sim.simulate import SMALL_BATCH

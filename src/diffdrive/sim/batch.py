@@ -6,6 +6,9 @@ would, bit for bit, without building a :class:`~diffdrive.sim.Scenario` per robo
 a :class:`BatchResult`, holds every run's outcome as arrays (one row per robot) and builds a
 robot's :class:`~diffdrive.sim.Trajectory` only when it is asked for; so the Python work of
 a batch does not grow with its robots, only the compiled loop's does.
+
+This module holds the result and the checks of the arrays; :mod:`diffdrive.sim.simulate`
+runs them, next to the batch of scenarios whose loop they share.
 """
 
 from __future__ import annotations
@@ -17,26 +20,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..controllers.base import CompiledController
-from ..law import state_size
-from ..observation import obs_size
 from ..params import ParameterError
 from ..world import WorldError, check_free
 from . import kernel as K
-from .budget import available_memory
 from .scenario import Scenario
-from .trajectory import Trajectory, TrajectorySequence
+from .trajectory import Trajectory, TrajectorySequence, _frozen
 
-__all__ = ["BatchResult", "batch_arrays"]
+__all__ = ["BatchResult", "batch_arrays", "from_trajectories", "goal_vectors"]
 
 #: Status codes (``kernel.STATUS_*``) by name, as a trajectory's ``status`` spells them.
 STATUS_NAMES = np.array(["running", "goal", "collided", "timeout", "invalid"])
-
-
-def _frozen(a: NDArray[Any]) -> NDArray[Any]:
-    a = np.ascontiguousarray(a)
-    a.flags.writeable = False
-    return a
 
 
 def batch_arrays(
@@ -49,11 +42,6 @@ def batch_arrays(
     """
     if not isinstance(scenario, Scenario):
         raise ParameterError(f"simulate_batch() takes a Scenario, got {type(scenario).__name__}")
-    if not isinstance(scenario.controller, CompiledController):
-        raise ParameterError(
-            f"{scenario.name}: a Python controller; batches run built-in controllers only "
-            "(use simulate() for it)"
-        )
     given = {}
     for name, value, widths in (("starts", starts, (3,)), ("goals", goals, (2, 3))):
         if value is None:
@@ -205,96 +193,6 @@ class BatchResult(TrajectorySequence):
         n = len(self)
         reached = int(self.reached_goal.sum())
         return f"<BatchResult of {n} runs of {self._scenario.name!r}: {reached} reached the goal>"
-
-
-def run_arrays(
-    scenario: Scenario,
-    starts: NDArray[np.float64],
-    goals: NDArray[np.float64],
-    seeds: NDArray[np.int64],
-) -> BatchResult:
-    """Run an array batch without recording (the arrays checked by :func:`batch_arrays`)."""
-    import importlib
-
-    # the single-run helpers (``sim.simulate`` imports this module; the package's name
-    # ``simulate`` is the function)
-    S = importlib.import_module(f"{__package__}.simulate")
-    from .slices import run_batch_sliced, run_one_sliced
-
-    n = len(starts)
-    s = scenario.sim
-    ctrl = scenario.controller
-    assert isinstance(ctrl, CompiledController)
-    law = ctrl.law
-    w, sensors = S._world_and_sensors(scenario)
-    width = K.N_REC + sensors.shape[0]
-    # every robot's arrays (state, parameters, events, observation, law), refused before
-    # any is made when they would not fit
-    per_robot = 8 * (
-        K.STATE_SIZE + K.PARAM_SIZE + 64 * 3 + obs_size(sensors.shape[0]) + 2 * width
-        + len(ctrl.params) + state_size(law) + 8
-    )  # fmt: skip
-    free = available_memory()
-    if free is not None and n * per_robot > free:
-        raise ParameterError(
-            f"a batch of {n:,} robots takes about {n * per_robot / 1e9:.3g} GB, more than the "
-            f"{free / 1e9:.3g} GB of memory available; run it in parts"
-        )
-    p = np.tile(S.pack_params(scenario), (n, 1))
-    g = goal_vectors(goals)
-    st_arr = np.ascontiguousarray(starts)
-    unique, inverse = np.unique(seeds, return_inverse=True)
-    keys = np.array([S.run_key(int(v)) for v in unique], dtype=np.uint64)[inverse]
-    obs = np.zeros((n, obs_size(sensors.shape[0])))
-    events = np.zeros((n, 64, 3))
-    st = np.zeros((n, K.STATE_SIZE))
-    rows = np.zeros(n, dtype=np.int64)
-    rec = np.zeros((n, 0, width))
-    e = scenario.estimation
-    if e is None:
-        est, ep, erec = np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((n, 0, 0))
-    else:
-        from ..estimation.filters import EST_COLUMNS
-
-        est = np.zeros((n, e.state_size))
-        ep = np.stack([e.pack(scenario.robot, tuple(st_arr[i])) for i in range(n)])
-        erec = np.zeros((n, 0, len(EST_COLUMNS)))
-    loop = S._loop_for(law, w, sensors, ep)
-    cparams = np.tile(ctrl.params, (n, 1))
-    cstate = np.zeros((n, state_size(law)))
-    args = (s.n_steps, s.control_every, s.record_every)
-    if n < S.SMALL_BATCH:  # a few robots: one after another, as simulate_batch does
-        for i in range(n):
-            rows[i] = run_one_sliced(
-                loop, st[i], p[i], cparams[i], cstate[i], g[i], st_arr[i], *args, keys[i],
-                rec[i], events[i], w, sensors, obs[i], est[i], ep[i], erec[i],
-            )  # fmt: skip
-    elif n:
-        run_batch_sliced(
-            loop, st, p, cparams, cstate, g, st_arr, *args, keys, rec, events, rows, w,
-            sensors, obs, est, ep, erec,
-        )  # fmt: skip
-    mode_names = S._mode_names(scenario)
-
-    def build(i: int) -> Trajectory:
-        ends = S._start_and_end(st_arr[i], st[i], obs[i], width)
-        r_i = None
-        if ep.shape[1] > 0:
-            e_i, p_i, r_i = S._estimation_start_and_end(scenario, est[i], ep[i], keys[i])
-            S._close_estimate(e_i, p_i, r_i, 2)
-        return S.trajectory_from_state(
-            st[i],
-            ends,
-            2,
-            events[i],
-            goal=tuple(float(v) for v in goals[i]),
-            seed=int(seeds[i]),
-            name=scenario.name,
-            mode_names=mode_names,
-            erec=r_i,
-        )
-
-    return BatchResult(scenario, starts, goals, seeds, st, build)
 
 
 def from_trajectories(

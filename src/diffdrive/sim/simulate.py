@@ -29,7 +29,7 @@ from ..observation import OBS_HEADER, obs_size
 from ..params import ParameterError
 from ..robot import PLANT_MODELS, Robot
 from . import kernel as K
-from .batch import BatchResult, batch_arrays, from_trajectories, run_arrays
+from .batch import BatchResult, batch_arrays, from_trajectories, goal_vectors
 from .budget import available_memory
 from .config import Faults, SimConfig
 from .scenario import Scenario
@@ -451,20 +451,16 @@ def _run_python(
     )  # fmt: skip
     step = _entry_point(step, (st, p, goal, k, k, re, key, rec, row, events, w, sensors, obs,
                                est, ep, erec, 0.0, 0.0, 0.0, pose, n_steps))  # fmt: skip
-    if isinstance(controller, FunctionController):
-        # a plain f(t, pose, goal): called as FunctionController calls it, without building
-        # the Observation and Command it never reads (a third of the time of a cheap step)
-        fn, twist = controller.function, controller.twist
-        while k < n_steps and st[K.S_STATUS] == K.STATUS_RUNNING:
-            v, omega = twist(fn(k * dt, pose.copy(), g_user))
-            k, row = step(
-                st, p, goal, k, min(k + ce, n_steps), re, key, rec, row, events, w, sensors,
-                obs, est, ep, erec, v, omega, 0.0, pose, n_steps,
-            )  # fmt: skip
-        return int(K.finish(st, n_steps, k, rec, row, obs))
+    # a plain f(t, pose, goal) is called as FunctionController calls it, without building the
+    # Observation and Command it never reads (a third of the time of a cheap step)
+    fn = controller.function if isinstance(controller, FunctionController) else None
+    twist, mode = FunctionController.twist, 0
     while k < n_steps and st[K.S_STATUS] == K.STATUS_RUNNING:
-        out = controller(Observation(k * dt, dt_ctrl, pose.copy(), g_user, block.copy()))
-        v, omega, mode = _command(out)
+        if fn is not None:
+            v, omega = twist(fn(k * dt, pose.copy(), g_user))
+        else:
+            out = controller(Observation(k * dt, dt_ctrl, pose.copy(), g_user, block.copy()))
+            v, omega, mode = _command(out)
         k, row = step(
             st, p, goal, k, min(k + ce, n_steps), re, key, rec, row, events, w, sensors, obs,
             est, ep, erec, v, omega, float(mode), pose, n_steps,
@@ -594,11 +590,7 @@ def simulate_batch(
     for i, sc in enumerate(items):
         if not isinstance(sc, Scenario):
             raise ParameterError(f"scenario {i} is a {type(sc).__name__}, not a Scenario")
-        if not isinstance(sc.controller, CompiledController):
-            raise ParameterError(
-                f"scenario {i} ({sc.name}) has a Python controller; batches run built-in "
-                "controllers only (use simulate() for it)"
-            )
+        _built_in_only(sc, f"scenario {i} ({sc.name})")
         s = sc.sim  # (the same object, as a batch's scenarios often share it: equal at once)
         if s is not first and (s.dt, s.n_steps, s.control_every, s.record_every) != shared:
             raise ParameterError(
@@ -646,6 +638,15 @@ def simulate_batch(
     return load_batch(stream)
 
 
+def _built_in_only(scenario: Scenario, label: str) -> None:
+    """Refuse a Python controller in a batch (``label`` names the scenario in the message)."""
+    if not isinstance(scenario.controller, CompiledController):
+        raise ParameterError(
+            f"{label} has a Python controller; batches run built-in controllers only (use "
+            "simulate() for it)"
+        )
+
+
 def _simulate_arrays(
     scenario: Scenario,
     starts: ArrayLike | None,
@@ -656,8 +657,9 @@ def _simulate_arrays(
 ) -> BatchResult | BatchRecording:
     """``simulate_batch(scenario, starts=..., goals=..., seeds=...)``."""
     s, g, seed_arr = batch_arrays(scenario, starts, goals, seeds)
+    _built_in_only(scenario, scenario.name)
     if not record and stream is None:
-        return run_arrays(scenario, s, g, seed_arr)
+        return _run_arrays(scenario, s, g, seed_arr)
     # recorded: the robots' scenarios through the chunked path (the record dominates)
     items = [
         scenario.replace(
@@ -668,6 +670,89 @@ def _simulate_arrays(
     if stream is not None:
         return simulate_batch(items, record=record, stream=stream)
     return from_trajectories(scenario, s, g, seed_arr, simulate_batch(items, record=True))
+
+
+def _run_arrays(
+    scenario: Scenario,
+    starts: NDArray[np.float64],
+    goals: NDArray[np.float64],
+    seeds: NDArray[np.int64],
+) -> BatchResult:
+    """Run an array batch without recording (the arrays checked by ``batch_arrays``)."""
+    n = len(starts)
+    s = scenario.sim
+    ctrl = scenario.controller
+    assert isinstance(ctrl, CompiledController)
+    law = ctrl.law
+    w, sensors = _world_and_sensors(scenario)
+    width = K.N_REC + sensors.shape[0]
+    # every robot's arrays (state, parameters, events, observation, law), refused before
+    # any is made when they would not fit
+    per_robot = 8 * (
+        K.STATE_SIZE + K.PARAM_SIZE + 64 * 3 + obs_size(sensors.shape[0]) + 2 * width
+        + len(ctrl.params) + state_size(law) + 8
+    )  # fmt: skip
+    free = available_memory()
+    if free is not None and n * per_robot > free:
+        raise ParameterError(
+            f"a batch of {n:,} robots takes about {n * per_robot / 1e9:.3g} GB, more than the "
+            f"{free / 1e9:.3g} GB of memory available; run it in parts"
+        )
+    p = np.tile(pack_params(scenario), (n, 1))
+    g = goal_vectors(goals)
+    st_arr = np.ascontiguousarray(starts)
+    unique, inverse = np.unique(seeds, return_inverse=True)
+    keys = np.array([run_key(int(v)) for v in unique], dtype=np.uint64)[inverse]
+    obs = np.zeros((n, obs_size(sensors.shape[0])))
+    events = np.zeros((n, 64, 3))
+    st = np.zeros((n, K.STATE_SIZE))
+    rows = np.zeros(n, dtype=np.int64)
+    rec = np.zeros((n, 0, width))
+    e = scenario.estimation
+    if e is None:
+        est, ep, erec = np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((n, 0, 0))
+    else:
+        from ..estimation.filters import EST_COLUMNS
+
+        est = np.zeros((n, e.state_size))
+        ep = np.stack([e.pack(scenario.robot, tuple(st_arr[i])) for i in range(n)])
+        erec = np.zeros((n, 0, len(EST_COLUMNS)))
+    loop = _loop_for(law, w, sensors, ep)
+    cparams = np.tile(ctrl.params, (n, 1))
+    cstate = np.zeros((n, state_size(law)))
+    args = (s.n_steps, s.control_every, s.record_every)
+    if n < SMALL_BATCH:  # a few robots: one after another, as simulate_batch does
+        for i in range(n):
+            rows[i] = run_one_sliced(
+                loop, st[i], p[i], cparams[i], cstate[i], g[i], st_arr[i], *args, keys[i],
+                rec[i], events[i], w, sensors, obs[i], est[i], ep[i], erec[i],
+            )  # fmt: skip
+    elif n:
+        run_batch_sliced(
+            loop, st, p, cparams, cstate, g, st_arr, *args, keys, rec, events, rows, w,
+            sensors, obs, est, ep, erec,
+        )  # fmt: skip
+    mode_names = _mode_names(scenario)
+
+    def build(i: int) -> Trajectory:
+        ends = _start_and_end(st_arr[i], st[i], obs[i], width)
+        r_i = None
+        if ep.shape[1] > 0:
+            e_i, p_i, r_i = _estimation_start_and_end(scenario, est[i], ep[i], keys[i])
+            _close_estimate(e_i, p_i, r_i, 2)
+        return trajectory_from_state(
+            st[i],
+            ends,
+            2,
+            events[i],
+            goal=tuple(float(v) for v in goals[i]),
+            seed=int(seeds[i]),
+            name=scenario.name,
+            mode_names=mode_names,
+            erec=r_i,
+        )
+
+    return BatchResult(scenario, starts, goals, seeds, st, build)
 
 
 def _estimate_columns(scenario: Scenario) -> int:
@@ -777,11 +862,19 @@ def _run_batch(
             st[sel], rec[sel], events[sel], rows[sel], obs[sel] = g_st, g_rec, g_ev, g_rows, g_obs
             est[sel], erec[sel] = g_est, g_erec
     out = []
+    names: dict[int, tuple[str, ...]] = {}  # the mode names of each controller object
+
+    def modes(sc: Scenario) -> tuple[str, ...]:
+        got = names.get(id(sc.controller))
+        if got is None:
+            got = names[id(sc.controller)] = _mode_names(sc)
+        return got
+
     if record:
         for i, sc in enumerate(items):
             e_i, p_i, r_i, n_i = est[i], ep[i], erec[i], int(rows[i])
             _close_estimate(e_i, p_i, r_i, n_i)
-            out.append(_trajectory(sc, st[i], rec[i], n_i, events[i], r_i))
+            out.append(_trajectory(sc, st[i], rec[i], n_i, events[i], r_i, None, modes(sc)))
         return out
     # unrecorded: every run's two rows (the start at rest, the final state) in one stack,
     # split into fields once; each trajectory's fields are views of those (two rows a run)
@@ -791,15 +884,11 @@ def _run_batch(
     K.record_rows(st, ends, 1, obs)
     cols = record_columns(ends)
     filtered = ep.shape[1] > 0
-    names: dict[int, tuple[str, ...]] = {}  # the mode names of each controller object
     for i, sc in enumerate(items):
         r_i = None
         if filtered:
             e_i, p_i, r_i = _estimation_start_and_end(sc, est[i], ep[i], keys[i])
             _close_estimate(e_i, p_i, r_i, 2)
         columns = {name: a[i] for name, a in cols.items()}
-        modes = names.get(id(sc.controller))
-        if modes is None:
-            modes = names[id(sc.controller)] = _mode_names(sc)
-        out.append(_trajectory(sc, st[i], ends[i], 2, events[i], r_i, columns, modes))
+        out.append(_trajectory(sc, st[i], ends[i], 2, events[i], r_i, columns, modes(sc)))
     return out
